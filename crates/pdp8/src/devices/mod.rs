@@ -1,0 +1,1 @@
+//! Placeholder: the I/O devices (filled in by the devices branch).

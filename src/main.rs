@@ -1,0 +1,3 @@
+//! manip8: the command-line program (placeholder until the machine lands).
+
+fn main() {}
