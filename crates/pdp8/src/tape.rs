@@ -56,3 +56,76 @@ impl Default for PunchOptions {
         }
     }
 }
+
+/// Which format a tape is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// A BIN tape (binary loader format).
+    Bin,
+    /// A RIM tape (read-in mode format).
+    Rim,
+    /// Neither: no data, or a BIN tape too damaged to read.
+    Unknown,
+}
+
+/// Tell BIN from RIM.
+///
+/// A tape that decodes as BIN with a good checksum is BIN, whatever else it looks like (so a
+/// BIN tape is never taken for RIM). Otherwise a tape on which every data word follows its own
+/// address word ([`rim::RimTape::is_strict`]) is RIM. Otherwise a tape that decodes as BIN at
+/// all (with a bad checksum) is BIN, so that loading it reports the checksum. Anything else is
+/// [`Format::Unknown`].
+///
+/// (A RIM tape passes the BIN checksum test only by chance, about once in 4096 tapes; a BIN
+/// tape looks like strict RIM only if an origin directly precedes every data word and the
+/// checksum, which no assembler punches.)
+pub fn detect(bytes: &[u8]) -> Format {
+    if bin::decode(bytes).is_ok() {
+        Format::Bin
+    } else if rim::decode(bytes).is_ok_and(|t| t.is_strict()) {
+        Format::Rim
+    } else if bin::decode_unchecked(bytes).is_ok() {
+        Format::Bin
+    } else {
+        Format::Unknown
+    }
+}
+
+/// A tape decoded for a direct load into memory.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LoadedTape {
+    /// The format it was read as.
+    pub format: Format,
+    /// Its records (for a BIN tape, those of the first section).
+    pub records: Vec<Record>,
+    /// The memory a loader fills from it: DEC's BIN loader for BIN (first section only),
+    /// DEC's RIM loader for RIM.
+    pub image: Image,
+    /// What the decoder noticed and worked around.
+    pub notes: Vec<Note>,
+}
+
+/// Detect the format and decode the tape for loading. A BIN tape must have a good checksum.
+/// If the tape is neither format, the error is what the BIN reader says about it.
+pub fn load(bytes: &[u8]) -> Result<LoadedTape, TapeError> {
+    match detect(bytes) {
+        Format::Rim => {
+            let tape = rim::decode(bytes)?;
+            Ok(LoadedTape {
+                format: Format::Rim,
+                image: tape.image(),
+                records: tape.records,
+                notes: tape.notes,
+            })
+        }
+        Format::Bin | Format::Unknown => {
+            let tape = bin::decode(bytes)?;
+            Ok(LoadedTape {
+                format: Format::Bin,
+                image: tape.image(),
+                records: tape.first.records,
+                notes: tape.notes,
+            })
+        }
+    }
+}

@@ -4,9 +4,23 @@
 //! word itself (two frames). There is no checksum and no field setting; leader and trailer are
 //! 0200 frames as on BIN tapes. (DEC's RIM loader needs the address before every word: after
 //! storing a word it clears its address pointer.)
+//!
+//! # How [`decode`] reads a tape
+//!
+//! * **Leader.** Frames 0000 and frames with channel 8 (0200–0377) are skipped until the first
+//!   frame in 0001–0177; RIM tapes have no comments.
+//! * **Words** are frame pairs: a first frame with channel 7 makes the word an address, else
+//!   it is data. Channel 7 on the second frame is ORed into the word (bit 0100), as DEC's loader
+//!   does; a note says so.
+//! * **End.** The first frame with channel 8 where a word would start is the trailer; the rest
+//!   of the tape is ignored (with a note if it holds anything but leader and blank tape: DEC's
+//!   RIM loader, which never stops, would go on reading it).
+//! * **Label.** As for BIN tapes: if the tape's first non-blank frame is not leader, it is read
+//!   both from the start and from after the first run of at least 8 leader frames; the start
+//!   wins if it is [strict](RimTape::is_strict).
 
-use super::frames::{push_leader, word_frames};
-use super::{PunchOptions, Record, TapeError};
+use super::frames::{after_first_long_leader, may_have_label, push_leader, word_frames};
+use super::{Image, LEADER, Note, PunchOptions, Record, TapeError};
 
 /// Leader and trailer lengths for [`encode`] (default: palbart's 240 and 8).
 pub use super::PunchOptions as RimOptions;
@@ -31,6 +45,148 @@ pub fn encode(records: &[Record], options: &PunchOptions) -> Result<Vec<u8>, Tap
     }
     push_leader(&mut out, options.trailer);
     Ok(out)
+}
+
+/// A decoded RIM tape.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RimTape {
+    /// The address and data words in tape order: `Origin` for an address word, `Data` for a
+    /// data word.
+    pub records: Vec<Record>,
+    /// Byte offset of the first word's first frame.
+    pub start: usize,
+    /// Byte offset of the first trailer frame (the tape's length if there is none).
+    pub end: usize,
+    /// Labels, junk after the trailer and other oddities.
+    pub notes: Vec<Note>,
+}
+
+impl RimTape {
+    /// Whether every data word comes straight after an address word, as RIM punches them.
+    /// (Tapes that are not strict load differently in DEC's loader and SIMH's.)
+    pub fn is_strict(&self) -> bool {
+        let mut after_address = false;
+        let mut any_data = false;
+        for record in &self.records {
+            match record {
+                Record::Origin(_) => after_address = true,
+                Record::Data(_) => {
+                    if !after_address {
+                        return false;
+                    }
+                    any_data = true;
+                    after_address = false;
+                }
+                Record::Field(_) => return false,
+            }
+        }
+        any_data
+    }
+
+    /// The memory DEC's RIM loader fills from this tape: each data word goes to the address
+    /// before it. A data word with no address word just before it goes to 0000, because the
+    /// loader clears its address pointer (7776) after every store and starts with it clear.
+    /// For a [strict](Self::is_strict) tape this equals `Image::from_records(&self.records)`.
+    pub fn image(&self) -> Image {
+        let mut image = Image::new();
+        let mut address = 0u16;
+        for record in &self.records {
+            match *record {
+                Record::Origin(a) => address = a,
+                Record::Data(w) => {
+                    image.set(0, address, w);
+                    address = 0;
+                }
+                Record::Field(_) => {}
+            }
+        }
+        image
+    }
+}
+
+/// Decode a RIM tape (see the module notes for the rules).
+pub fn decode(bytes: &[u8]) -> Result<RimTape, TapeError> {
+    let from_start = decode_from(bytes, 0);
+    if may_have_label(bytes) && !from_start.as_ref().is_ok_and(RimTape::is_strict) {
+        let after_label = after_first_long_leader(bytes).and_then(|at| {
+            decode_from(bytes, at)
+                .ok()
+                .filter(RimTape::is_strict)
+                .map(|t| (at, t))
+        });
+        if let Some((at, mut tape)) = after_label {
+            tape.notes.insert(
+                0,
+                Note {
+                    at: 0,
+                    message: format!(
+                        "skipped a label or junk before the leader that ends at byte {at}"
+                    ),
+                },
+            );
+            return Ok(tape);
+        }
+    }
+    from_start
+}
+
+fn decode_from(bytes: &[u8], from: usize) -> Result<RimTape, TapeError> {
+    let mut notes = Vec::new();
+    let Some(start) = bytes[from.min(bytes.len())..]
+        .iter()
+        .position(|&b| (1..=0o177).contains(&b))
+        .map(|n| from + n)
+    else {
+        return Err(TapeError::NoData);
+    };
+    let mut records = Vec::new();
+    let mut pos = start;
+    let end = loop {
+        let Some(&high) = bytes.get(pos) else {
+            notes.push(Note {
+                at: pos,
+                message: "tape ends without a trailer".to_string(),
+            });
+            break pos;
+        };
+        if high & LEADER != 0 {
+            break pos;
+        }
+        let address = high & 0o100 != 0;
+        let what = if address { "address" } else { "data word" };
+        let low = match bytes.get(pos + 1) {
+            Some(&low) if low & LEADER == 0 => low,
+            _ => return Err(TapeError::Truncated { what, at: pos }),
+        };
+        if low & 0o100 != 0 {
+            notes.push(Note {
+                at: pos + 1,
+                message: format!(
+                    "second frame {low:03o} of a word has channel 7 set: ORed into the word as 0100"
+                ),
+            });
+        }
+        let word = ((u16::from(high & 0o77) << 6) | u16::from(low)) & 0o7777;
+        records.push(if address {
+            Record::Origin(word)
+        } else {
+            Record::Data(word)
+        });
+        pos += 2;
+    };
+    if bytes[end..].iter().any(|&b| b != 0 && b != LEADER) {
+        notes.push(Note {
+            at: end,
+            message: "frames after the trailer ignored (DEC's RIM loader would go on reading them)"
+                .to_string(),
+        });
+    }
+    Ok(RimTape {
+        records,
+        start,
+        end,
+        notes,
+    })
 }
 
 #[cfg(test)]
