@@ -129,3 +129,160 @@ pub fn load(bytes: &[u8]) -> Result<LoadedTape, TapeError> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn detect_tells_the_formats_apart() {
+        let bin_tape = bin::encode(
+            &[Record::Origin(0o200), Record::Data(0o7300), Record::Data(1)],
+            &PunchOptions::default(),
+        );
+        assert_eq!(detect(&bin_tape), Format::Bin);
+        let rim_tape = rim::encode(
+            &[Record::Origin(0o200), Record::Data(0o7300), Record::Data(1)],
+            &PunchOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(detect(&rim_tape), Format::Rim);
+        assert_eq!(detect(&[0o200; 30]), Format::Unknown);
+        assert_eq!(detect(&[]), Format::Unknown);
+
+        let loaded = load(&rim_tape).unwrap();
+        assert_eq!(loaded.format, Format::Rim);
+        assert_eq!(loaded.image.get(0, 0o201), Some(1));
+        let loaded = load(&bin_tape).unwrap();
+        assert_eq!(loaded.format, Format::Bin);
+        assert_eq!(loaded.records.len(), 3);
+        assert_eq!(load(&[0o200; 30]).unwrap_err(), TapeError::NoData);
+    }
+
+    #[test]
+    fn a_bin_tape_with_a_bad_checksum_stays_bin() {
+        let mut t = bin::encode(
+            &[Record::Origin(0o200), Record::Data(5)],
+            &PunchOptions::default(),
+        );
+        t[240 + 5] ^= 1; // flip the checksum's low bit
+        assert_eq!(detect(&t), Format::Bin);
+        assert!(matches!(load(&t), Err(TapeError::Checksum { .. })));
+    }
+
+    #[test]
+    fn a_good_bin_checksum_wins_over_rim_looks() {
+        // Address/data pairs only, but the last word is the BIN checksum of the rest:
+        // 0102 0000 0000 0005 0102 0001 → sum 0212, so the last "data" word is 0212.
+        let t = [0o200, 0o102, 0, 0, 0o005, 0o102, 0o001, 0o002, 0o012, 0o200];
+        assert!(rim::decode(&t).unwrap().is_strict());
+        assert_eq!(bin::decode(&t).unwrap().first.stored_checksum, 0o212);
+        assert_eq!(detect(&t), Format::Bin);
+    }
+
+    /// Records as an assembler would punch them: fields anywhere, an origin before the first
+    /// word (a tape that starts with data 0000 would read back as blank tape).
+    fn bin_records() -> impl Strategy<Value = Vec<Record>> {
+        let record = prop_oneof![
+            4 => (0u16..0o10000).prop_map(Record::Data),
+            1 => (0u16..0o10000).prop_map(Record::Origin),
+            1 => (0u8..8).prop_map(Record::Field),
+        ];
+        (
+            prop::collection::vec((0u8..8).prop_map(Record::Field), 0..3),
+            0u16..0o10000,
+            prop::collection::vec(record, 0..200),
+        )
+            .prop_map(|(mut fields, origin, rest)| {
+                fields.push(Record::Origin(origin));
+                fields.extend(rest);
+                fields
+            })
+    }
+
+    fn rim_records() -> impl Strategy<Value = Vec<Record>> {
+        let record = prop_oneof![
+            3 => (0u16..0o10000).prop_map(Record::Data),
+            1 => (0u16..0o10000).prop_map(Record::Origin),
+        ];
+        (prop::collection::vec(record, 0..200), 0u16..0o10000).prop_map(|(mut r, w)| {
+            r.push(Record::Data(w));
+            r
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn bin_round_trip(records in bin_records(), leader in 0usize..300, trailer in 0usize..12) {
+            let tape = bin::encode(&records, &PunchOptions { leader, trailer });
+            let decoded = bin::decode(&tape).unwrap();
+            prop_assert_eq!(decoded.records(), &records[..]);
+            prop_assert_eq!(decoded.first.stored_checksum, bin::checksum(&records));
+            prop_assert!(decoded.more.is_empty());
+            prop_assert_eq!(decoded.notes.len(), usize::from(trailer == 0));
+            prop_assert_eq!(decoded.image(), Image::from_records(&records));
+            prop_assert_eq!(detect(&tape), Format::Bin);
+        }
+
+        #[test]
+        fn rim_round_trip(records in rim_records(), leader in 0usize..300, trailer in 0usize..12) {
+            let tape = rim::encode(&records, &PunchOptions { leader, trailer }).unwrap();
+            let decoded = rim::decode(&tape).unwrap();
+            // Expected: an address word before every data word, addresses stepping by one.
+            let mut expected = Vec::new();
+            let mut address = 0u16;
+            for r in &records {
+                match *r {
+                    Record::Origin(a) => address = a,
+                    Record::Data(w) => {
+                        expected.push(Record::Origin(address));
+                        expected.push(Record::Data(w));
+                        address = (address + 1) & 0o7777;
+                    }
+                    Record::Field(_) => unreachable!(),
+                }
+            }
+            prop_assert_eq!(&decoded.records, &expected);
+            prop_assert!(decoded.is_strict());
+            prop_assert_eq!(decoded.image(), Image::from_records(&records));
+            // RIM unless the tape happens to pass the BIN checksum test (about 1 in 4096).
+            if bin::decode(&tape).is_err() {
+                prop_assert_eq!(detect(&tape), Format::Rim);
+            }
+        }
+
+        #[test]
+        fn image_records_round_trip(words in prop::collection::btree_map(0u16..0o100000, 0u16..0o10000, 0..300)) {
+            let image: Image = words.iter().map(|(&a, &w)| (Location::from_extended(a), w)).collect();
+            prop_assert_eq!(image.len(), words.len());
+            let records = image.to_records();
+            prop_assert_eq!(&Image::from_records(&records), &image);
+            let tape = bin::encode(&records, &PunchOptions::default());
+            if !image.is_empty() {
+                prop_assert_eq!(&bin::decode(&tape).unwrap().image(), &image);
+            }
+        }
+
+        #[test]
+        fn decoders_never_panic_on_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+            let _ = bin::decode(&bytes);
+            let _ = rim::decode(&bytes);
+            let _ = detect(&bytes);
+            let _ = load(&bytes);
+        }
+
+        #[test]
+        fn decoders_never_panic_on_tape_like_bytes(
+            bytes in prop::collection::vec(
+                prop_oneof![Just(0u8), Just(0o200), Just(0o377), Just(0o300), Just(0o102), 0u8..0o100, any::<u8>()],
+                0..400,
+            )
+        ) {
+            let _ = bin::decode(&bytes);
+            let _ = bin::decode_unchecked(&bytes);
+            let _ = rim::decode(&bytes);
+            let _ = load(&bytes);
+        }
+    }
+}

@@ -245,4 +245,111 @@ mod tests {
             Vec::<u8>::new()
         );
     }
+
+    // ---- decoding ----
+
+    #[test]
+    fn decodes_a_hand_made_tape() {
+        let t = [
+            0o200, 0o200, //
+            0o177, 0o056, 0o060, 0o032, // 7756: 6032
+            0o177, 0o057, 0o060, 0o031, // 7757: 6031
+            0o200, 0o200,
+        ];
+        let tape = decode(&t).unwrap();
+        assert_eq!(
+            tape.records,
+            vec![
+                Record::Origin(0o7756),
+                Record::Data(0o6032),
+                Record::Origin(0o7757),
+                Record::Data(0o6031)
+            ]
+        );
+        assert!(tape.is_strict());
+        assert_eq!((tape.start, tape.end), (2, 10));
+        assert!(tape.notes.is_empty());
+        let image = tape.image();
+        assert_eq!(image.len(), 2);
+        assert_eq!(image.get(0, 0o7756), Some(0o6032));
+        assert_eq!(image.get(0, 0o7757), Some(0o6031));
+    }
+
+    #[test]
+    fn unaddressed_words_go_to_zero_as_in_decs_loader() {
+        // address 0200, data 1, data 2 (no address), address 0300, data 3
+        let t = [0o102, 0, 0, 1, 0, 2, 0o103, 0, 0, 3];
+        let tape = decode(&t).unwrap();
+        assert!(!tape.is_strict());
+        let image = tape.image();
+        assert_eq!(image.get(0, 0o200), Some(1));
+        assert_eq!(
+            image.get(0, 0),
+            Some(2),
+            "the loader cleared its pointer after 0200"
+        );
+        assert_eq!(image.get(0, 0o201), None);
+        assert_eq!(image.get(0, 0o300), Some(3));
+        assert_eq!(tape.notes[0].message, "tape ends without a trailer");
+    }
+
+    #[test]
+    fn channel_7_on_a_second_frame_is_ored_into_the_word() {
+        // data frames 0012 0134: (12 << 6) | 0134 = 1200 | 0134 = 1334
+        let t = [0o100, 0o001, 0o012, 0o134, 0o200];
+        let tape = decode(&t).unwrap();
+        assert_eq!(tape.records, vec![Record::Origin(1), Record::Data(0o1334)]);
+        assert_eq!(tape.notes.len(), 1);
+        assert_eq!(tape.notes[0].at, 3);
+    }
+
+    #[test]
+    fn truncated_words() {
+        let err = decode(&[0o200, 0o177, 0o200]).unwrap_err();
+        assert_eq!(
+            err,
+            TapeError::Truncated {
+                what: "address",
+                at: 1
+            }
+        );
+        assert_eq!(err.to_string(), "truncated address at byte 1");
+        let err = decode(&[0o177, 0o056, 0o060]).unwrap_err();
+        assert_eq!(err.to_string(), "truncated data word at byte 2");
+    }
+
+    #[test]
+    fn no_data() {
+        for t in [&[][..], &[0o200; 9][..], &[0, 0, 0o377, 0o300][..]] {
+            assert_eq!(decode(t).unwrap_err(), TapeError::NoData);
+        }
+    }
+
+    #[test]
+    fn junk_after_the_trailer_is_noted() {
+        let t = [0o177, 0o056, 0o060, 0o032, 0o200, 0, 0o044, 0o030];
+        let tape = decode(&t).unwrap();
+        assert_eq!(tape.records.len(), 2);
+        assert_eq!(tape.end, 4);
+        assert_eq!(tape.notes.len(), 1);
+        assert!(
+            tape.notes[0]
+                .to_string()
+                .starts_with("byte 4: frames after the trailer ignored")
+        );
+    }
+
+    #[test]
+    fn label_before_the_leader_is_skipped() {
+        let mut t = vec![0o201, 0o102, 0o044, 0o030, 0o044, 0o102, 0o201];
+        t.extend([0o200; 8]);
+        t.extend([0o177, 0o056, 0o060, 0o032, 0o200]);
+        let tape = decode(&t).unwrap();
+        assert_eq!(
+            tape.records,
+            vec![Record::Origin(0o7756), Record::Data(0o6032)]
+        );
+        assert_eq!(tape.start, 15);
+        assert!(tape.notes[0].message.contains("label"));
+    }
 }
