@@ -45,6 +45,21 @@
 //!
 //! A character is taken from the keyboard queue or the tape when it *arrives* in the buffer,
 //! so an initialize (which cancels a frame in flight) loses nothing the host supplied.
+//!
+//! # Host side
+//! Keystrokes ([`Teletype::type_text`], [`Teletype::queue_key`]) and tape control take the
+//! [`Bus`] because they may start a frame. Printed characters wait in a queue with the time
+//! each finished ([`Teletype::take_printed`], [`Teletype::take_output`]); with
+//! [`Teletype::set_wake_on_output`] each finished character asks the run loop to stop, and with
+//! [`Teletype::set_wake_on_input`] a program starving for input does.
+//!
+//! # Confidence
+//! The IOT meanings and the 100 ms character come from DEC's documentation as transcribed in
+//! the project's research notes (PDP-12 manual, SIMH for the KL8-E). Two points are our own
+//! reading, not quoted 8/I facts: that the keyboard flag rises at the *end* of the 100 ms frame
+//! (a serial receiver may flag half a unit earlier, about 86 ms after the start bit), and the
+//! reader-run request model above (KCC advancing the reader is documented; how a KCC during a
+//! frame behaves is inferred from how such a run control works).
 
 #[cfg(test)]
 mod tests;
@@ -115,6 +130,9 @@ pub fn asr33_code(ch: char) -> Option<u8> {
 enum Source {
     Keyboard,
     Reader,
+    /// A frame whose source was replaced while it was on the line (a new tape, cleared input):
+    /// it still arrives, but takes nothing from the new source.
+    Detached,
 }
 
 /// A frame travelling on the serial line into the keyboard buffer.
@@ -137,6 +155,7 @@ pub struct Teletype {
     line: Option<Frame>,
     last_frame_start: Option<Nanos>,
     key_unread: bool,
+    program_waiting: bool,
     keyboard_overruns: u64,
     wake_on_input: bool,
     input_wait_signalled: bool,
@@ -180,6 +199,7 @@ impl Teletype {
             line: None,
             last_frame_start: None,
             key_unread: false,
+            program_waiting: false,
             keyboard_overruns: 0,
             wake_on_input: false,
             input_wait_signalled: false,
@@ -261,11 +281,23 @@ impl Teletype {
         self.queue.len()
     }
 
-    /// Whether the program has taken everything: no keystroke queued or on the line, the
-    /// keyboard flag clear, and the reader not feeding. A scripted dialogue types its next line
-    /// when this holds.
+    /// Whether the program is waiting for input that is not coming: nothing queued or on the
+    /// line, the keyboard flag clear, the reader not feeding, and the program has shown it
+    /// wants a character since the last one arrived (a KSF found the flag clear, or a KCC/KRB
+    /// took the character). A scripted dialogue types its next line when this holds.
     pub fn input_wanted(&self) -> bool {
-        self.queue.is_empty() && self.line.is_none() && !self.keyboard_flag && !self.reader_active()
+        self.program_waiting
+            && self.queue.is_empty()
+            && self.line.is_none()
+            && !self.keyboard_flag
+            && !self.reader_active()
+    }
+
+    /// Throws away queued keystrokes that have not arrived yet (one already on the line still
+    /// arrives).
+    pub fn clear_queued_input(&mut self) {
+        self.queue.clear();
+        self.detach_line(Source::Keyboard);
     }
 
     /// When on, the device asks the run loop to return to the host once each time the keyboard
@@ -295,6 +327,7 @@ impl Teletype {
 
     /// Puts a paper tape in the low-speed reader (replacing any tape; position 0).
     pub fn load_reader_tape(&mut self, tape: Vec<u8>, bus: &mut Bus<'_>) {
+        self.detach_line(Source::Reader);
         self.tape = tape;
         self.tape_position = 0;
         self.pump(bus);
@@ -391,6 +424,14 @@ impl Teletype {
 
     // ----- internals -----
 
+    fn detach_line(&mut self, source: Source) {
+        if let Some(frame) = &mut self.line
+            && frame.source == source
+        {
+            frame.source = Source::Detached;
+        }
+    }
+
     fn reader_active(&self) -> bool {
         self.reader_on && self.tape_position < self.tape.len()
     }
@@ -440,7 +481,11 @@ impl Teletype {
                 self.key_unread = true;
             }
             Source::Reader => self.tape_position += 1,
+            // Politeness holds for a detached keystroke too; for a detached tape frame it only
+            // makes the typist wait for the program's next read, which costs nothing.
+            Source::Detached => self.key_unread = true,
         }
+        self.program_waiting = false;
         if self.keyboard_flag {
             self.keyboard_overruns += 1;
         }
@@ -481,6 +526,7 @@ impl Teletype {
         if pulses.iop1() {
             skip = self.keyboard_flag;
             if !skip {
+                self.program_waiting = true;
                 self.signal_input_wanted(bus);
             }
         }
@@ -488,6 +534,7 @@ impl Teletype {
             ac = 0;
             self.keyboard_flag = false;
             self.key_unread = false;
+            self.program_waiting = true;
             self.reader_run = true;
             self.pump(bus);
             self.signal_input_wanted(bus);
@@ -585,6 +632,7 @@ impl Device for Teletype {
         self.printing = false;
         self.line = None;
         self.key_unread = false;
+        self.program_waiting = false;
         self.reader_run = false;
         self.interrupt_enable = true;
         self.input_wait_signalled = false;

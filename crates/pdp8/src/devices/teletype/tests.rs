@@ -201,9 +201,11 @@ fn initialize_keeps_queued_input_and_the_100_ms_spacing() {
 fn input_wanted_and_waking_the_host() {
     let mut b = bench();
     b.device_mut().set_wake_on_input(true);
-    assert!(b.device().input_wanted());
+    // Nothing queued, but the program has not asked for anything yet.
+    assert!(!b.device().input_wanted());
     // A KSF finding nothing wakes the host once, not on every pass of the loop.
     assert!(!b.iot_op(0o6031, 0).skip);
+    assert!(b.device().input_wanted());
     assert!(b.take_stop());
     b.iot_op(0o6031, 0);
     assert!(!b.take_stop());
@@ -634,6 +636,41 @@ fn turning_the_reader_off_stops_after_the_frame_on_the_line() {
     b.with_bus(|tty, bus| tty.set_reader_on(true, bus));
     b.advance_to(1_100 * MS);
     assert_eq!(b.device().keyboard_buffer(), 8);
+}
+
+#[test]
+fn a_new_tape_or_cleared_input_does_not_lose_the_next_frame() {
+    let mut b = bench();
+    b.with_bus(|tty, bus| {
+        tty.load_reader_tape(vec![1, 2], bus);
+        tty.set_reader_on(true, bus);
+    });
+    b.iot_op(0o6032, 0);
+    b.advance_to(50 * MS);
+    // Frame 1 of the old tape is on the line; the new tape starts at its own frame 0.
+    b.with_bus(|tty, bus| tty.load_reader_tape(vec![7, 8], bus));
+    b.advance_to(100 * MS + PULSE);
+    assert_eq!(b.device().keyboard_buffer(), 1);
+    assert_eq!(b.device().reader_position(), 0);
+    b.iot_op(0o6036, 0);
+    b.advance_to(300 * MS);
+    assert_eq!(b.device().keyboard_buffer(), 7);
+    // The same for typed input.
+    b.with_bus(|tty, bus| {
+        tty.set_reader_on(false, bus);
+        tty.type_text("AB", bus);
+    });
+    b.iot_op(0o6032, 0);
+    b.device_mut().clear_queued_input();
+    b.with_bus(|tty, bus| tty.type_text("C", bus));
+    b.advance_to(400 * MS + 2 * PULSE + 4_250);
+    assert_eq!(b.device().keyboard_buffer(), 0o301);
+    assert_eq!(b.device().queued_input(), 1);
+    // The polite typist waits for the read of 'A' before sending 'C'.
+    assert_eq!(b.due_time(TOKEN_LINE), None);
+    b.iot_op(0o6036, 0);
+    b.advance_to(600 * MS);
+    assert_eq!(b.device().keyboard_buffer(), 0o303);
 }
 
 // ----- properties -----
