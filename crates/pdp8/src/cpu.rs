@@ -1,1 +1,516 @@
-//! Placeholder: filled in by its own branch.
+//! The processor: registers, memory, and the PDP-8/I instruction set.
+//!
+//! Two engines run the same instruction set:
+//! - [`Cpu::execute`], one whole instruction at a time, used by the machine's hot loop;
+//! - [`Cpu::cycle`], one memory cycle (major state) at a time, used by the front panel's
+//!   SING STEP key. It follows the FETCH → DEFER → EXECUTE sequence of the hardware and must
+//!   end every instruction in the same state and at the same time as [`Cpu::execute`] (a
+//!   proptest checks this).
+//!
+//! IOTs are not handled here: both engines return [`Flow::Iot`] and the machine dispatches the
+//! instruction to device 00 (the interrupt system) or to a device.
+
+mod eae;
+
+use crate::model::{MajorState, Model, Timing};
+use crate::time::Nanos;
+
+/// The 12-bit word mask.
+pub const WORD_MASK: u16 = 0o7777;
+/// Words in one memory field. Only field 0 is fitted; a memory extension would add fields of
+/// this size and put the field number above the 12 address bits.
+pub const FIELD_WORDS: usize = 4096;
+
+/// Core memory: one 4K field.
+///
+/// Addresses are always masked to 12 bits, so no access can fall outside (and the compiler
+/// drops the bounds checks in the hot loop).
+#[derive(Clone, PartialEq, Eq)]
+pub struct Memory {
+    words: Box<[u16; FIELD_WORDS]>,
+}
+
+impl std::fmt::Debug for Memory {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let used = self.words.iter().filter(|&&w| w != 0).count();
+        write!(f, "Memory {{ 4K words, {used} non-zero }}")
+    }
+}
+
+impl Default for Memory {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Memory {
+    /// Cleared memory (real core keeps its contents over power-off; a fresh emulator starts at 0).
+    pub fn new() -> Self {
+        Self {
+            words: Box::new([0; FIELD_WORDS]),
+        }
+    }
+
+    /// The word at `address` (masked to 12 bits).
+    #[inline]
+    pub fn read(&self, address: u16) -> u16 {
+        self.words[(address & WORD_MASK) as usize]
+    }
+
+    /// Stores `word` (masked to 12 bits) at `address` (masked to 12 bits).
+    #[inline]
+    pub fn write(&mut self, address: u16, word: u16) {
+        self.words[(address & WORD_MASK) as usize] = word & WORD_MASK;
+    }
+
+    /// All 4096 words of field 0.
+    pub fn words(&self) -> &[u16; FIELD_WORDS] {
+        &self.words
+    }
+
+    /// All 4096 words, writable. Callers must keep every word within 12 bits.
+    pub(crate) fn words_mut(&mut self) -> &mut [u16; FIELD_WORDS] {
+        &mut self.words
+    }
+}
+
+/// Which optional instruction-set features the processor has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Features {
+    /// The processor model.
+    pub model: Model,
+    /// The MQ register with MQA/MQL (8/E always; 8/I only with the KE8/I EAE).
+    pub mq: bool,
+    /// The EAE arithmetic (SCA, SCL, MUY, DVI, NMI, SHL, ASR, LSR).
+    pub eae: bool,
+}
+
+impl Features {
+    /// The features of `model`, with or without the EAE option.
+    pub fn new(model: Model, eae: bool) -> Self {
+        Self {
+            model,
+            mq: eae || model.has_builtin_mq(),
+            eae,
+        }
+    }
+}
+
+/// What an instruction (or a cycle) leaves for the machine to do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Nothing: go on with the next instruction (or cycle).
+    Next,
+    /// An IOT with this instruction word: the machine must dispatch it. Its time has already
+    /// been counted.
+    Iot(u16),
+    /// The instruction was a HLT (the RUN flip-flop is cleared at its end).
+    Halt,
+}
+
+/// The processor registers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Cpu {
+    /// Accumulator (12 bits).
+    pub ac: u16,
+    /// Link.
+    pub link: bool,
+    /// Program counter (12 bits).
+    pub pc: u16,
+    /// Multiplier-quotient register (12 bits; only meaningful with an MQ).
+    pub mq: u16,
+    /// EAE step counter (5 bits).
+    pub sc: u8,
+    /// The front-panel switch register (12 bits).
+    pub sr: u16,
+    /// The RUN flip-flop: false after HLT, STOP or at power-on.
+    pub run: bool,
+    /// The interrupt enable.
+    pub ion: bool,
+    /// ION was just executed: interrupts wait until the next instruction has run.
+    pub ion_delay: bool,
+}
+
+/// The progress of an instruction being run one memory cycle at a time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CycleState {
+    /// The next major state. [`MajorState::Fetch`] means "at an instruction boundary".
+    pub next: MajorState,
+    /// The instruction register.
+    pub ir: u16,
+    /// The memory address register as of the last cycle.
+    pub ma: u16,
+    /// The memory buffer register as of the last cycle.
+    pub mb: u16,
+}
+
+impl Default for CycleState {
+    fn default() -> Self {
+        Self {
+            next: MajorState::Fetch,
+            ir: 0,
+            ma: 0,
+            mb: 0,
+        }
+    }
+}
+
+impl CycleState {
+    /// Whether an instruction is partly done (the next cycle is not a fetch).
+    pub fn mid_instruction(&self) -> bool {
+        self.next != MajorState::Fetch
+    }
+}
+
+/// Whether `address` is one of the auto-index registers 0010–0017.
+#[inline(always)]
+pub fn is_autoindex(address: u16) -> bool {
+    address & 0o7770 == 0o0010
+}
+
+/// The direct address of memory-reference instruction `ir` fetched from `pc`: page zero, or
+/// the page of the instruction's own address when bit 4 (0200) is set.
+#[inline(always)]
+pub fn direct_address(ir: u16, pc: u16) -> u16 {
+    let page = if ir & 0o200 != 0 { pc & 0o7600 } else { 0 };
+    page | (ir & 0o177)
+}
+
+/// The effective address an instruction would use, without changing anything (for traces):
+/// through the pointer for an indirect reference (already incremented if it auto-indexes).
+/// `None` for IOT and OPR.
+pub fn effective_address(ir: u16, pc: u16, memory: &Memory) -> Option<u16> {
+    if ir >> 9 >= 6 {
+        return None;
+    }
+    let direct = direct_address(ir, pc);
+    if ir & 0o400 == 0 {
+        return Some(direct);
+    }
+    let pointer = memory.read(direct);
+    Some(if is_autoindex(direct) {
+        (pointer + 1) & WORD_MASK
+    } else {
+        pointer
+    })
+}
+
+impl Cpu {
+    /// Runs the instruction at PC to its end: fetch, decode, address, execute, and adds its
+    /// time to `now`. Interrupts and events are the machine's business.
+    #[inline(always)]
+    pub fn execute(
+        &mut self,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        f: Features,
+        now: &mut Nanos,
+    ) -> Flow {
+        let pc = self.pc & WORD_MASK;
+        let ir = mem[pc as usize];
+        self.pc = (pc + 1) & WORD_MASK;
+        let op = ir >> 9;
+        if op < 6 {
+            let mut ea = direct_address(ir, pc);
+            let mut time = t.fetch;
+            if ir & 0o400 != 0 {
+                let pointer = &mut mem[ea as usize];
+                if is_autoindex(ea) {
+                    *pointer = (*pointer + 1) & WORD_MASK;
+                    time += t.defer_autoindex;
+                } else {
+                    time += t.defer;
+                }
+                ea = *pointer;
+            }
+            if op == 5 {
+                self.pc = ea;
+            } else {
+                time += t.execute;
+                self.memory_execute(op, ea, mem);
+            }
+            *now += time;
+            Flow::Next
+        } else if op == 6 {
+            *now += t.iot;
+            Flow::Iot(ir)
+        } else {
+            self.operate(ir, pc, mem, t, f, now)
+        }
+    }
+
+    /// The EXECUTE cycle of AND (0), TAD (1), ISZ (2), DCA (3) or JMS (4) on address `ea`.
+    #[inline(always)]
+    fn memory_execute(&mut self, op: u16, ea: u16, mem: &mut [u16; FIELD_WORDS]) {
+        let ea = (ea & WORD_MASK) as usize;
+        match op {
+            0 => self.ac &= mem[ea],
+            1 => {
+                let sum = self.ac + mem[ea];
+                // A carry out of bit 0 complements the link (it does not set it).
+                self.link ^= sum > WORD_MASK;
+                self.ac = sum & WORD_MASK;
+            }
+            2 => {
+                let v = (mem[ea] + 1) & WORD_MASK;
+                mem[ea] = v;
+                if v == 0 {
+                    self.pc = (self.pc + 1) & WORD_MASK;
+                }
+            }
+            3 => {
+                mem[ea] = self.ac;
+                self.ac = 0;
+            }
+            _ => {
+                mem[ea] = self.pc;
+                self.pc = (ea as u16 + 1) & WORD_MASK;
+            }
+        }
+    }
+
+    /// An operate instruction (7xxx), one fetch cycle (group 3 with the EAE may take longer).
+    /// `pc` is the address the instruction was fetched from.
+    #[inline(always)]
+    fn operate(
+        &mut self,
+        ir: u16,
+        pc: u16,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        f: Features,
+        now: &mut Nanos,
+    ) -> Flow {
+        if ir & 0o400 == 0 {
+            *now += t.fetch;
+            self.group1(ir, pc, f.model);
+            Flow::Next
+        } else if ir & 1 == 0 {
+            *now += t.fetch;
+            self.group2(ir)
+        } else {
+            self.group3(ir, mem, t, f, now);
+            Flow::Next
+        }
+    }
+
+    /// Group 1, in the order of its event times: CLA/CLL; CMA/CML; IAC; rotate.
+    #[inline(always)]
+    pub fn group1(&mut self, ir: u16, pc: u16, model: Model) {
+        if ir & 0o200 != 0 {
+            self.ac = 0;
+        }
+        if ir & 0o100 != 0 {
+            self.link = false;
+        }
+        if ir & 0o040 != 0 {
+            self.ac ^= WORD_MASK;
+        }
+        if ir & 0o020 != 0 {
+            self.link = !self.link;
+        }
+        if ir & 0o001 != 0 {
+            let v = self.ac + 1;
+            self.link ^= v > WORD_MASK;
+            self.ac = v & WORD_MASK;
+        }
+        if ir & 0o016 != 0 {
+            self.rotate(ir, pc, model);
+        }
+    }
+
+    /// The rotate field (bits 8–10) of group 1.
+    ///
+    /// The defined codes rotate L'AC: RAL 0004, RTL 0006, RAR 0010, RTR 0012. The other codes:
+    ///
+    /// - `0002` alone (the "twice" bit with no direction): BSW on the 8/E; on the 8/I the bit
+    ///   only doubles a rotate, so alone it does nothing.
+    /// - `0014` (RAL+RAR) and `0016` (RTL+RTR) on the **8/I**: no DEC document found here
+    ///   settles them. The one data point is a classiccmp test table reporting that on the
+    ///   8/I and 8/L `7354` (CLA CLL CMA RAL RAR) leaves AC = 3776. Of the simple models only
+    ///   "both shift paths gated onto the bus at once", which on the 8/I's negative-logic data
+    ///   paths ANDs them, gives that: RAL of 0'7777 is 1'7776, RAR is 1'3777, and their AND is
+    ///   1'3776. We therefore compute the AND of the left and right rotations of L'AC (for
+    ///   0016, of the double rotations), link included. AC = 3776 for 7354 matches the report;
+    ///   the link (1 there) follows from the model and is **unverified**.
+    /// - `0014`/`0016` on the **8/E**: the data-path side effects that SIMH reproduces:
+    ///   0014 ANDs AC with the instruction word, 0016 loads AC with the instruction's page
+    ///   bits and its low 7 bits; L is kept.
+    #[inline(always)]
+    fn rotate(&mut self, ir: u16, pc: u16, model: Model) {
+        let lac = (u16::from(self.link) << 12) | self.ac;
+        let lac = match ir & 0o016 {
+            0o002 => match model {
+                Model::Pdp8I => lac,
+                Model::Pdp8E => (lac & 0o10000) | ((self.ac >> 6) & 0o77) | ((self.ac & 0o77) << 6),
+            },
+            0o004 => rotl(lac, 1),
+            0o006 => rotl(lac, 2),
+            0o010 => rotr(lac, 1),
+            0o012 => rotr(lac, 2),
+            0o014 => match model {
+                Model::Pdp8I => rotl(lac, 1) & rotr(lac, 1),
+                Model::Pdp8E => (lac & 0o10000) | (self.ac & ir),
+            },
+            _ => match model {
+                Model::Pdp8I => rotl(lac, 2) & rotr(lac, 2),
+                Model::Pdp8E => (lac & 0o10000) | (pc & 0o7600) | (ir & 0o177),
+            },
+        };
+        self.link = lac & 0o10000 != 0;
+        self.ac = lac & WORD_MASK;
+    }
+
+    /// Group 2: the skip test on AC and L as they were, then CLA, then OSR, then HLT.
+    #[inline(always)]
+    pub fn group2(&mut self, ir: u16) -> Flow {
+        let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
+            || (ir & 0o040 != 0 && self.ac == 0)
+            || (ir & 0o020 != 0 && self.link);
+        // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
+        // SMA/SZA/SNL holds"; with no condition selected that is SKP.
+        let skip = any != (ir & 0o010 != 0);
+        if skip {
+            self.pc = (self.pc + 1) & WORD_MASK;
+        }
+        if ir & 0o200 != 0 {
+            self.ac = 0;
+        }
+        if ir & 0o004 != 0 {
+            self.ac |= self.sr & WORD_MASK;
+        }
+        if ir & 0o002 != 0 {
+            self.run = false;
+            Flow::Halt
+        } else {
+            Flow::Next
+        }
+    }
+
+    /// Group 3 (MQ and EAE). Without an MQ only CLA acts (**unverified**: what an 8/I without
+    /// the KE8/I does with the other bits; we take them as absent logic that does nothing).
+    ///
+    /// Order: CLA; then MQA/MQL/SCA together (MQA ORs the MQ as it was before this
+    /// instruction, so MQA MQL swaps AC and MQ); then the EAE operation in bits 8–10.
+    fn group3(
+        &mut self,
+        ir: u16,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        f: Features,
+        now: &mut Nanos,
+    ) {
+        *now += t.group3;
+        if ir & 0o200 != 0 {
+            self.ac = 0;
+        }
+        if !f.mq {
+            return;
+        }
+        let old_mq = self.mq;
+        if ir & 0o020 != 0 {
+            self.mq = self.ac;
+            self.ac = 0;
+        }
+        if ir & 0o100 != 0 {
+            self.ac |= old_mq;
+        }
+        if f.eae {
+            if ir & 0o040 != 0 {
+                self.ac |= u16::from(self.sc);
+            }
+            eae::operate(self, ir, mem, t, now);
+        }
+    }
+
+    /// Runs one memory cycle of the instruction in progress (or fetches a new one), following
+    /// the hardware's major states. Returns what the machine must do and adds the cycle's time
+    /// to `now`. Interrupt cycles are started by the machine (see [`Cpu::interrupt_cycle`]).
+    pub fn cycle(
+        &mut self,
+        state: &mut CycleState,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        f: Features,
+        now: &mut Nanos,
+    ) -> Flow {
+        match state.next {
+            MajorState::Fetch | MajorState::Interrupt => {
+                let pc = self.pc & WORD_MASK;
+                let ir = mem[pc as usize];
+                state.ma = pc;
+                state.mb = ir;
+                state.ir = ir;
+                self.pc = (pc + 1) & WORD_MASK;
+                let op = ir >> 9;
+                if op >= 6 {
+                    state.next = MajorState::Fetch;
+                    if op == 6 {
+                        *now += t.iot;
+                        return Flow::Iot(ir);
+                    }
+                    return self.operate(ir, pc, mem, t, f, now);
+                }
+                *now += t.fetch;
+                let direct = direct_address(ir, pc);
+                state.ma = direct;
+                if ir & 0o400 != 0 {
+                    state.next = MajorState::Defer;
+                } else if op == 5 {
+                    self.pc = direct;
+                    state.next = MajorState::Fetch;
+                } else {
+                    state.next = MajorState::Execute;
+                }
+                Flow::Next
+            }
+            MajorState::Defer => {
+                let auto = is_autoindex(state.ma);
+                let mut pointer = mem[state.ma as usize];
+                if auto {
+                    pointer = (pointer + 1) & WORD_MASK;
+                    mem[state.ma as usize] = pointer;
+                }
+                state.mb = pointer;
+                *now += t.defer_time(true, auto);
+                if state.ir >> 9 == 5 {
+                    self.pc = pointer;
+                    state.next = MajorState::Fetch;
+                } else {
+                    state.ma = pointer;
+                    state.next = MajorState::Execute;
+                }
+                Flow::Next
+            }
+            MajorState::Execute => {
+                *now += t.execute;
+                self.memory_execute(state.ir >> 9, state.ma, mem);
+                state.mb = mem[state.ma as usize];
+                state.next = MajorState::Fetch;
+                Flow::Next
+            }
+        }
+    }
+
+    /// The interrupt cycle: the execute cycle of a `JMS 0`. PC goes to 0000, PC := 0001,
+    /// interrupts off.
+    pub fn interrupt_cycle(&mut self, mem: &mut [u16; FIELD_WORDS], t: &Timing, now: &mut Nanos) {
+        mem[0] = self.pc & WORD_MASK;
+        self.pc = 1;
+        self.ion = false;
+        self.ion_delay = false;
+        *now += t.interrupt;
+    }
+}
+
+/// Rotates the 13-bit L'AC left by `n` (1 or 2).
+#[inline(always)]
+fn rotl(lac: u16, n: u32) -> u16 {
+    ((lac << n) | (lac >> (13 - n))) & 0o17777
+}
+
+/// Rotates the 13-bit L'AC right by `n` (1 or 2).
+#[inline(always)]
+fn rotr(lac: u16, n: u32) -> u16 {
+    ((lac >> n) | (lac << (13 - n))) & 0o17777
+}

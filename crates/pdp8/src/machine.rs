@@ -1,1 +1,658 @@
-//! Placeholder: filled in by its own branch.
+//! The whole machine: processor, memory, devices, event queue, interrupts and emulated time.
+//!
+//! [`Machine::run`] is the run loop. Its order at every instruction boundary is fixed:
+//! 1. every device event with `at <= now` is delivered, each with `bus.now() == event.at`;
+//! 2. limits are checked (time, instruction count, a device's stop request);
+//! 3. if the interrupt enable is on (and its one-instruction delay over) and any device
+//!    requests, the interrupt cycle runs;
+//! 4. one instruction runs.
+//!
+//! The hot loop keeps the registers in locals, compares the time with one cached "next stop"
+//! (the earliest of the next event and the time limit) per instruction, and only leaves the
+//! loop on an IOT that may have changed something, a HLT, or the stop time. While the CPU is
+//! halted, `run` with a time limit moves time forward from event to event, so devices finish
+//! what they were doing (a printer completing a character) as they would on the real machine.
+
+mod io;
+
+use std::any::Any;
+use std::marker::PhantomData;
+
+use thiserror::Error;
+
+use crate::cpu::{Cpu, CycleState, FIELD_WORDS, Features, Flow, Memory, WORD_MASK};
+use crate::device::{Bus, Device, DeviceId, InterruptRequests, MAX_DEVICES};
+use crate::model::{MajorState, Model, Timing};
+use crate::scheduler::Scheduler;
+use crate::time::Nanos;
+use crate::trace::{History, TraceEntry};
+use io::Io;
+
+/// How a machine is built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MachineOptions {
+    /// The processor model.
+    pub model: Model,
+    /// Whether the KE8/I extended arithmetic element (with the MQ) is fitted. Off by default.
+    pub eae: bool,
+}
+
+/// A typed reference to a device added to a machine, for getting it back by its own type.
+pub struct DeviceHandle<D> {
+    id: DeviceId,
+    _type: PhantomData<fn() -> D>,
+}
+
+impl<D> DeviceHandle<D> {
+    /// The device's index in the machine (its interrupt request bit).
+    pub fn id(&self) -> DeviceId {
+        self.id
+    }
+}
+
+impl<D> Clone for DeviceHandle<D> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<D> Copy for DeviceHandle<D> {}
+
+impl<D> std::fmt::Debug for DeviceHandle<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "DeviceHandle({})", self.id.0)
+    }
+}
+
+/// Why a device could not be added.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum MachineError {
+    /// Two devices claim the same device code.
+    #[error("device code {code:02o}: claimed by {new} but already used by {existing}")]
+    DeviceCodeClash {
+        /// The code (octal in the message).
+        code: u8,
+        /// The device already on the code.
+        existing: &'static str,
+        /// The device being added.
+        new: &'static str,
+    },
+    /// A device code outside 01–77, or 00 which the processor decodes itself.
+    #[error("device code {code:o} of {device}: must be 01-77 (00 is the processor's)")]
+    BadDeviceCode {
+        /// The code.
+        code: u8,
+        /// The device being added.
+        device: &'static str,
+    },
+    /// The machine already holds [`MAX_DEVICES`] devices.
+    #[error("cannot add {device}: the machine already has {MAX_DEVICES} devices")]
+    TooManyDevices {
+        /// The device being added.
+        device: &'static str,
+    },
+}
+
+/// When [`Machine::run`] must return even if nothing else stops it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunLimit {
+    /// Return once emulated time has reached this absolute time (at the first instruction
+    /// boundary at or after it).
+    pub until: Option<Nanos>,
+    /// Return after this many more instructions (interrupt entries do not count).
+    pub max_instructions: Option<u64>,
+}
+
+impl RunLimit {
+    /// No limit: run until HLT or a device's stop request.
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Run until absolute emulated time `t`.
+    pub fn until(t: Nanos) -> Self {
+        Self {
+            until: Some(t),
+            max_instructions: None,
+        }
+    }
+
+    /// Run at most `n` instructions.
+    pub fn instructions(n: u64) -> Self {
+        Self {
+            until: None,
+            max_instructions: Some(n),
+        }
+    }
+
+    /// This limit with a time limit added.
+    pub fn and_until(self, t: Nanos) -> Self {
+        Self {
+            until: Some(t),
+            ..self
+        }
+    }
+
+    /// This limit with an instruction limit added.
+    pub fn and_instructions(self, n: u64) -> Self {
+        Self {
+            max_instructions: Some(n),
+            ..self
+        }
+    }
+}
+
+/// Why [`Machine::run`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StopReason {
+    /// The processor halted (HLT, or it was not running and there was no time limit).
+    Halted,
+    /// The time limit was reached.
+    TimeLimit,
+    /// The instruction limit was reached.
+    InstructionLimit,
+    /// A device asked the run loop to return (output ready, input wanted).
+    DeviceRequest(DeviceId),
+    /// The next instruction is at a breakpoint address (it has not run).
+    Breakpoint(u16),
+}
+
+/// The machine: processor, memory, devices, time.
+pub struct Machine {
+    pub(crate) cpu: Cpu,
+    pub(crate) memory: Memory,
+    pub(crate) features: Features,
+    pub(crate) timing: Timing,
+    pub(crate) io: Io,
+    pub(crate) now: Nanos,
+    pub(crate) instructions: u64,
+    /// Single-cycle stepping state; also the MA/MB/major-state lights.
+    pub(crate) cycle: CycleState,
+    history: Option<History>,
+    /// One bit per address.
+    breakpoints: Box<[u64; FIELD_WORDS / 64]>,
+    breakpoint_count: usize,
+}
+
+impl std::fmt::Debug for Machine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Machine")
+            .field("model", &self.features.model)
+            .field("cpu", &self.cpu)
+            .field("now", &self.now)
+            .field("instructions", &self.instructions)
+            .field("devices", &self.io.devices.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// The earliest of an optional event time and an optional limit.
+#[inline]
+fn next_stop(due: Option<Nanos>, until: Option<Nanos>) -> Nanos {
+    due.unwrap_or(Nanos::MAX).min(until.unwrap_or(Nanos::MAX))
+}
+
+impl Machine {
+    /// A machine of `model` without options, halted at time 0 with memory cleared.
+    pub fn new(model: Model) -> Machine {
+        Self::with_options(MachineOptions { model, eae: false })
+    }
+
+    /// A machine built with `options`.
+    pub fn with_options(options: MachineOptions) -> Machine {
+        Machine {
+            cpu: Cpu::default(),
+            memory: Memory::new(),
+            features: Features::new(options.model, options.eae),
+            timing: options.model.timing(),
+            io: Io::new(),
+            now: 0,
+            instructions: 0,
+            cycle: CycleState::default(),
+            history: None,
+            breakpoints: Box::new([0; FIELD_WORDS / 64]),
+            breakpoint_count: 0,
+        }
+    }
+
+    /// The processor model.
+    pub fn model(&self) -> Model {
+        self.features.model
+    }
+
+    /// The features (model, MQ, EAE).
+    pub fn features(&self) -> Features {
+        self.features
+    }
+
+    /// The timing table in use.
+    pub fn timing(&self) -> &Timing {
+        &self.timing
+    }
+
+    // --- devices --------------------------------------------------------------------------------
+
+    /// Adds a device on the codes it declares. Fails if a code is 00 or above 77, is already
+    /// taken, or the machine is full.
+    pub fn add_device<D: Device>(&mut self, device: D) -> Result<DeviceHandle<D>, MachineError> {
+        let name = device.name();
+        if self.io.devices.len() >= MAX_DEVICES {
+            return Err(MachineError::TooManyDevices { device: name });
+        }
+        for &code in device.device_codes() {
+            if code == 0 || code > 0o77 {
+                return Err(MachineError::BadDeviceCode { code, device: name });
+            }
+            if let Some(other) = self.io.device_for_code(code) {
+                return Err(MachineError::DeviceCodeClash {
+                    code,
+                    existing: self.io.devices[other.0].name(),
+                    new: name,
+                });
+            }
+        }
+        let id = DeviceId(self.io.devices.len());
+        for &code in device.device_codes() {
+            self.io.claim(code, id);
+        }
+        self.io.devices.push(Box::new(device));
+        Ok(DeviceHandle {
+            id,
+            _type: PhantomData,
+        })
+    }
+
+    /// The device behind `handle`.
+    pub fn device<D: Device>(&self, handle: DeviceHandle<D>) -> &D {
+        let any: &dyn Any = self.io.devices[handle.id.0].as_ref();
+        any.downcast_ref::<D>()
+            .expect("a DeviceHandle always names a device of its own type")
+    }
+
+    /// The device behind `handle`, writable.
+    pub fn device_mut<D: Device>(&mut self, handle: DeviceHandle<D>) -> &mut D {
+        let any: &mut dyn Any = self.io.devices[handle.id.0].as_mut();
+        any.downcast_mut::<D>()
+            .expect("a DeviceHandle always names a device of its own type")
+    }
+
+    /// Calls `f` with the device and a bus at the current time, for host operations that must
+    /// schedule events or change the interrupt request (queueing a typed character, loading a
+    /// tape). A stop request made inside `f` is kept and ends the next [`Machine::run`] at once.
+    pub fn with_device<D: Device, R>(
+        &mut self,
+        handle: DeviceHandle<D>,
+        f: impl FnOnce(&mut D, &mut Bus<'_>) -> R,
+    ) -> R {
+        let now = self.now;
+        self.io.with_bus(handle.id, now, |d, bus| {
+            let any: &mut dyn Any = d;
+            let d = any
+                .downcast_mut::<D>()
+                .expect("a DeviceHandle always names a device of its own type");
+            f(d, bus)
+        })
+    }
+
+    /// How many devices are attached.
+    pub fn device_count(&self) -> usize {
+        self.io.devices.len()
+    }
+
+    /// The name of device `id`, if there is one.
+    pub fn device_name(&self, id: DeviceId) -> Option<&'static str> {
+        self.io.devices.get(id.0).map(|d| d.name())
+    }
+
+    /// The device answering 6-bit `code`, if any.
+    pub fn device_on_code(&self, code: u8) -> Option<DeviceId> {
+        self.io.device_for_code(code)
+    }
+
+    /// The pending device events.
+    pub fn scheduler(&self) -> &Scheduler {
+        &self.io.scheduler
+    }
+
+    /// The interrupt request lines.
+    pub fn interrupt_requests(&self) -> InterruptRequests {
+        self.io.requests
+    }
+
+    // --- state ----------------------------------------------------------------------------------
+
+    /// Emulated time since power-on.
+    pub fn now(&self) -> Nanos {
+        self.now
+    }
+
+    /// Instructions executed since power-on.
+    pub fn instructions(&self) -> u64 {
+        self.instructions
+    }
+
+    /// The processor registers.
+    pub fn cpu(&self) -> &Cpu {
+        &self.cpu
+    }
+
+    /// The processor registers, writable (for tests and debuggers; values are masked when used).
+    pub fn cpu_mut(&mut self) -> &mut Cpu {
+        &mut self.cpu
+    }
+
+    /// Memory.
+    pub fn memory(&self) -> &Memory {
+        &self.memory
+    }
+
+    /// Memory, writable.
+    pub fn memory_mut(&mut self) -> &mut Memory {
+        &mut self.memory
+    }
+
+    /// The word at `address`.
+    pub fn read(&self, address: u16) -> u16 {
+        self.memory.read(address)
+    }
+
+    /// Stores `word` at `address`.
+    pub fn write(&mut self, address: u16, word: u16) {
+        self.memory.write(address, word);
+    }
+
+    /// Sets the front-panel switch register.
+    pub fn set_switches(&mut self, sr: u16) {
+        self.cpu.sr = sr & WORD_MASK;
+    }
+
+    /// Stores `(address, word)` pairs.
+    pub fn load_image(&mut self, image: &[(u16, u16)]) {
+        for &(address, word) in image {
+            self.memory.write(address, word);
+        }
+    }
+
+    /// Stores `words` at consecutive addresses from `origin` (wrapping at 7777).
+    pub fn load_words(&mut self, origin: u16, words: &[u16]) {
+        for (i, &w) in words.iter().enumerate() {
+            self.memory.write(origin.wrapping_add(i as u16), w);
+        }
+    }
+
+    /// Whether the processor is running (its RUN flip-flop).
+    pub fn is_running(&self) -> bool {
+        self.cpu.run
+    }
+
+    // --- history and breakpoints ------------------------------------------------------------------
+
+    /// Starts recording the last `capacity` instructions (replacing any history).
+    pub fn enable_history(&mut self, capacity: usize) {
+        self.history = Some(History::new(capacity));
+    }
+
+    /// Stops recording and drops the history.
+    pub fn disable_history(&mut self) {
+        self.history = None;
+    }
+
+    /// The instruction history, if recording.
+    pub fn history(&self) -> Option<&History> {
+        self.history.as_ref()
+    }
+
+    /// Stops `run` before the instruction at `address` runs.
+    pub fn set_breakpoint(&mut self, address: u16) {
+        let a = usize::from(address & WORD_MASK);
+        if self.breakpoints[a / 64] & (1 << (a % 64)) == 0 {
+            self.breakpoints[a / 64] |= 1 << (a % 64);
+            self.breakpoint_count += 1;
+        }
+    }
+
+    /// Removes the breakpoint at `address`.
+    pub fn clear_breakpoint(&mut self, address: u16) {
+        let a = usize::from(address & WORD_MASK);
+        if self.breakpoints[a / 64] & (1 << (a % 64)) != 0 {
+            self.breakpoints[a / 64] &= !(1 << (a % 64));
+            self.breakpoint_count -= 1;
+        }
+    }
+
+    /// Whether there is a breakpoint at `address`.
+    pub fn is_breakpoint(&self, address: u16) -> bool {
+        let a = usize::from(address & WORD_MASK);
+        self.breakpoints[a / 64] & (1 << (a % 64)) != 0
+    }
+
+    // --- running --------------------------------------------------------------------------------
+
+    /// Whether an interrupt would be taken at this boundary.
+    #[inline]
+    fn interrupt_takeable(&self) -> bool {
+        self.cpu.ion && !self.cpu.ion_delay && self.io.requests.any()
+    }
+
+    /// The interrupt cycle (the machine's part: also the lights).
+    fn take_interrupt(&mut self) {
+        self.cycle.ma = 0;
+        self.cycle.mb = self.cpu.pc;
+        self.cycle.ir = 0o4000;
+        self.cpu
+            .interrupt_cycle(self.memory.words_mut(), &self.timing, &mut self.now);
+    }
+
+    /// One whole instruction by the slow path (history, breakpoints, ION delay, SING INST).
+    /// Events and interrupts are the caller's business.
+    pub(crate) fn step_instruction(&mut self) -> Flow {
+        let pc = self.cpu.pc & WORD_MASK;
+        let ir = self.memory.read(pc);
+        if let Some(h) = self.history.as_mut() {
+            h.push(TraceEntry {
+                time: self.now,
+                pc,
+                ir,
+                ac: self.cpu.ac,
+                link: self.cpu.link,
+                mq: self.cpu.mq,
+                ea: crate::cpu::effective_address(ir, pc, &self.memory),
+            });
+        }
+        // The delay after ION ends with the fetch of the next instruction.
+        self.cpu.ion_delay = false;
+        let start = self.now;
+        let flow = self.cpu.execute(
+            self.memory.words_mut(),
+            &self.timing,
+            self.features,
+            &mut self.now,
+        );
+        self.instructions += 1;
+        if let Flow::Iot(ir) = flow {
+            self.io
+                .iot(&mut self.cpu, ir, start + self.timing.fetch, self.features);
+        }
+        self.cycle.ma = self.cpu.pc;
+        self.cycle.mb = self.memory.read(self.cpu.pc);
+        self.cycle.ir = ir;
+        flow
+    }
+
+    /// One memory cycle (SING STEP): at an instruction boundary this delivers due events and
+    /// starts the interrupt cycle or a fetch; otherwise it runs the next DEFER or EXECUTE.
+    pub(crate) fn step_cycle(&mut self) -> Flow {
+        if !self.cycle.mid_instruction() {
+            self.io.deliver_due(self.now);
+            if self.interrupt_takeable() {
+                self.take_interrupt();
+                self.cycle.next = MajorState::Fetch;
+                return Flow::Next;
+            }
+            self.cpu.ion_delay = false;
+            self.instructions += 1;
+        }
+        let start = self.now;
+        let flow = self.cpu.cycle(
+            &mut self.cycle,
+            self.memory.words_mut(),
+            &self.timing,
+            self.features,
+            &mut self.now,
+        );
+        if let Flow::Iot(ir) = flow {
+            self.io
+                .iot(&mut self.cpu, ir, start + self.timing.fetch, self.features);
+        }
+        flow
+    }
+
+    /// The major state the next cycle will be in (the panel's FETCH/DEFER/EXECUTE lights).
+    pub fn next_major_state(&self) -> MajorState {
+        self.cycle.next
+    }
+
+    /// The memory address register as of the last panel operation or cycle.
+    pub fn ma(&self) -> u16 {
+        self.cycle.ma
+    }
+
+    /// The memory buffer register as of the last panel operation or cycle.
+    pub fn mb(&self) -> u16 {
+        self.cycle.mb
+    }
+
+    /// The instruction register as of the last instruction run by the slow paths.
+    pub fn ir(&self) -> u16 {
+        self.cycle.ir
+    }
+
+    /// Runs the processor until `limit`, a HLT, a breakpoint or a device's stop request.
+    ///
+    /// If the processor is not running, a time limit still lets time pass: events are delivered
+    /// until the limit (devices keep working while the processor is halted), and the result is
+    /// [`StopReason::TimeLimit`] (or a device's stop request). Without a time limit a halted
+    /// machine returns [`StopReason::Halted`] at once.
+    pub fn run(&mut self, limit: RunLimit) -> StopReason {
+        let until = limit.until;
+        let count_limit = limit
+            .max_instructions
+            .map(|n| self.instructions.saturating_add(n));
+        // Finish an instruction left half-done by single-cycle stepping.
+        while self.cycle.mid_instruction() {
+            self.step_cycle();
+        }
+        if let Some(id) = self.io.take_stop() {
+            return StopReason::DeviceRequest(id);
+        }
+        let mut first = true;
+        loop {
+            self.io.deliver_due(self.now);
+            if let Some(id) = self.io.take_stop() {
+                return StopReason::DeviceRequest(id);
+            }
+            if !self.cpu.run {
+                let Some(u) = until else {
+                    return StopReason::Halted;
+                };
+                if self.now >= u {
+                    return StopReason::TimeLimit;
+                }
+                match self.io.scheduler.next_due() {
+                    Some(t) if t < u => self.now = self.now.max(t),
+                    _ => {
+                        self.now = u;
+                        return StopReason::TimeLimit;
+                    }
+                }
+                continue;
+            }
+            if count_limit.is_some_and(|c| self.instructions >= c) {
+                return StopReason::InstructionLimit;
+            }
+            if until.is_some_and(|u| self.now >= u) {
+                return StopReason::TimeLimit;
+            }
+            if self.interrupt_takeable() {
+                self.take_interrupt();
+                first = false;
+                continue;
+            }
+            if self.breakpoint_count > 0 && !first && self.is_breakpoint(self.cpu.pc) {
+                return StopReason::Breakpoint(self.cpu.pc & WORD_MASK);
+            }
+            first = false;
+            if self.history.is_some() || self.breakpoint_count > 0 || self.cpu.ion_delay {
+                let flow = self.step_instruction();
+                if let Some(id) = self.io.take_stop() {
+                    return StopReason::DeviceRequest(id);
+                }
+                if flow == Flow::Halt {
+                    return StopReason::Halted;
+                }
+                continue;
+            }
+            let stop_at = next_stop(self.io.scheduler.next_due(), until);
+            match count_limit {
+                Some(c) => self.fast::<true>(stop_at, until, c),
+                None => self.fast::<false>(stop_at, until, u64::MAX),
+            }
+            if let Some(id) = self.io.take_stop() {
+                return StopReason::DeviceRequest(id);
+            }
+            if !self.cpu.run {
+                return StopReason::Halted;
+            }
+        }
+    }
+
+    /// The hot loop: instructions until `stop_at`, the count limit (when `COUNTED`), a HLT, or
+    /// an IOT after which an interrupt, a stop request or the ION delay needs the slow path.
+    /// Entered only when no interrupt is takeable and the ION delay is over.
+    #[inline(never)]
+    fn fast<const COUNTED: bool>(
+        &mut self,
+        mut stop_at: Nanos,
+        until: Option<Nanos>,
+        count_limit: u64,
+    ) {
+        let t = self.timing;
+        let f = self.features;
+        let mut cpu = self.cpu;
+        let mut now = self.now;
+        let mut count = self.instructions;
+        let mem = self.memory.words_mut();
+        let io = &mut self.io;
+        loop {
+            if now >= stop_at {
+                break;
+            }
+            if COUNTED && count >= count_limit {
+                break;
+            }
+            let start = now;
+            let flow = cpu.execute(mem, &t, f, &mut now);
+            count += 1;
+            match flow {
+                Flow::Next => {}
+                Flow::Halt => break,
+                Flow::Iot(ir) => {
+                    io.iot(&mut cpu, ir, start + t.fetch, f);
+                    if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
+                        break;
+                    }
+                    stop_at = next_stop(io.scheduler.next_due(), until);
+                }
+            }
+        }
+        self.cpu = cpu;
+        self.now = now;
+        self.instructions = count;
+    }
+
+    /// The I/O bus initialize pulse (START key, 8/E CAF): drops every interrupt request,
+    /// cancels every device event and calls each device's `initialize`.
+    pub fn initialize_io(&mut self) {
+        self.io.initialize(self.now);
+    }
+}

@@ -1,0 +1,68 @@
+//! Host-speed benchmark of the run loop: emulated instructions per host second.
+//!
+//! Run with `cargo bench -p pdp8 --bench throughput`. Programs are hand-assembled octal.
+#![allow(clippy::print_stdout)]
+
+use std::time::Instant;
+
+use pdp8::machine::{Machine, RunLimit, StopReason};
+use pdp8::model::Model;
+use pdp8::time::SECOND;
+
+/// Triple-nested ISZ/JMP counter loop at 0200, looping forever.
+const ISZ_JMP: &[(u16, u16)] = &[
+    (0o200, 0o2220), // ISZ 220
+    (0o201, 0o5200), // JMP 200
+    (0o202, 0o2221), // ISZ 221
+    (0o203, 0o5200), // JMP 200
+    (0o204, 0o2222), // ISZ 222
+    (0o205, 0o5200), // JMP 200
+    (0o206, 0o5200), // JMP 200
+];
+
+/// CLA CLL; TAD I 10 (auto-index); AND; DCA I; TAD I; TAD; DCA; JMS I to a RAL/JMP I
+/// subroutine; ISZ/JMP.
+const MIX: &[(u16, u16)] = &[
+    (0o010, 0o0377), // auto-index pointer
+    (0o020, 0o0500), // pointer for DCA I / TAD I
+    (0o021, 0o0017), // mask
+    (0o024, 0o0300), // subroutine pointer
+    (0o200, 0o7300), // CLA CLL
+    (0o201, 0o1410), // TAD I 10
+    (0o202, 0o0021), // AND 21
+    (0o203, 0o3420), // DCA I 20
+    (0o204, 0o1420), // TAD I 20
+    (0o205, 0o1022), // TAD 22
+    (0o206, 0o3022), // DCA 22
+    (0o207, 0o4424), // JMS I 24
+    (0o210, 0o2023), // ISZ 23
+    (0o211, 0o5200), // JMP 200
+    (0o212, 0o5200), // JMP 200
+    (0o300, 0o0000), // return address
+    (0o301, 0o7004), // RAL
+    (0o302, 0o5700), // JMP I 300
+];
+
+fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
+    let mut m = Machine::new(Model::Pdp8I);
+    m.load_image(image);
+    m.load_address(0o200);
+    m.start();
+    let t0 = Instant::now();
+    let r = m.run(RunLimit::until(emulated_seconds * SECOND));
+    let host = t0.elapsed().as_secs_f64();
+    assert_eq!(r, StopReason::TimeLimit);
+    let n = m.instructions();
+    println!(
+        "{name:8}: {n:>11} instructions, {emulated_seconds} s emulated, {host:.3} s host: {:.1} M instr/s ({:.0}x real time)",
+        n as f64 / host / 1e6,
+        emulated_seconds as f64 / host
+    );
+}
+
+fn main() {
+    for _ in 0..3 {
+        measure("isz/jmp", ISZ_JMP, 2_000);
+        measure("mix", MIX, 2_000);
+    }
+}

@@ -1,0 +1,188 @@
+//! The I/O side of the machine: the device table, the event queue, the interrupt requests and
+//! the IOT dispatch (device 00, the interrupt system, is decoded here too).
+
+use crate::cpu::{Cpu, Features};
+use crate::device::{Bus, Device, DeviceId, InterruptRequests, Pulses};
+use crate::model::Model;
+use crate::scheduler::Scheduler;
+use crate::time::Nanos;
+
+/// No device on this code.
+const NO_DEVICE: u8 = u8::MAX;
+
+/// Devices, their codes, events and requests, kept apart from the CPU and memory so the hot
+/// loop can borrow both at once.
+pub(crate) struct Io {
+    pub(crate) devices: Vec<Box<dyn Device>>,
+    /// Device index for each 6-bit device code, or [`NO_DEVICE`].
+    codes: [u8; 64],
+    pub(crate) scheduler: Scheduler,
+    pub(crate) requests: InterruptRequests,
+    /// Set by a device through [`Bus::request_stop`].
+    pub(crate) stop_requested: bool,
+    /// The first device that asked to stop since the flag was last taken.
+    pub(crate) stop_device: Option<DeviceId>,
+}
+
+impl Io {
+    pub(crate) fn new() -> Self {
+        Self {
+            devices: Vec::new(),
+            codes: [NO_DEVICE; 64],
+            scheduler: Scheduler::new(),
+            requests: InterruptRequests::default(),
+            stop_requested: false,
+            stop_device: None,
+        }
+    }
+
+    /// The device answering `code`, if any.
+    pub(crate) fn device_for_code(&self, code: u8) -> Option<DeviceId> {
+        match self.codes.get(usize::from(code)) {
+            Some(&i) if i != NO_DEVICE => Some(DeviceId(usize::from(i))),
+            _ => None,
+        }
+    }
+
+    /// Claims `code` for device `id` (the caller has checked it is free and in range).
+    pub(crate) fn claim(&mut self, code: u8, id: DeviceId) {
+        self.codes[usize::from(code)] = id.0 as u8;
+    }
+
+    /// Runs `f` on device `id` with a bus at time `now`, noting a stop request.
+    pub(crate) fn with_bus<R>(
+        &mut self,
+        id: DeviceId,
+        now: Nanos,
+        f: impl FnOnce(&mut dyn Device, &mut Bus<'_>) -> R,
+    ) -> R {
+        let device = &mut self.devices[id.0];
+        let mut bus = Bus::new(
+            now,
+            id,
+            &mut self.scheduler,
+            &mut self.requests,
+            &mut self.stop_requested,
+        );
+        let r = f(device.as_mut(), &mut bus);
+        if self.stop_requested && self.stop_device.is_none() {
+            self.stop_device = Some(id);
+        }
+        r
+    }
+
+    /// Delivers every event due at or before `now`, each at its own scheduled time.
+    pub(crate) fn deliver_due(&mut self, now: Nanos) {
+        while let Some(event) = self.scheduler.pop_due(now) {
+            self.with_bus(event.device, event.at, |d, bus| d.event(event.token, bus));
+        }
+    }
+
+    /// The I/O bus initialize pulse: drops every request, cancels every event, and calls each
+    /// device's `initialize`.
+    pub(crate) fn initialize(&mut self, now: Nanos) {
+        self.requests.clear_all();
+        for i in 0..self.devices.len() {
+            let id = DeviceId(i);
+            self.scheduler.cancel_all(id);
+            self.with_bus(id, now, |d, bus| d.initialize(bus));
+        }
+    }
+
+    /// Takes the pending stop request, if any.
+    pub(crate) fn take_stop(&mut self) -> Option<DeviceId> {
+        if !self.stop_requested {
+            return None;
+        }
+        self.stop_requested = false;
+        self.stop_device.take()
+    }
+
+    /// Executes IOT `ir` whose pulses start at `at`.
+    pub(crate) fn iot(&mut self, cpu: &mut Cpu, ir: u16, at: Nanos, f: Features) {
+        let code = ((ir >> 3) & 0o77) as u8;
+        let pulses = Pulses((ir & 7) as u8);
+        if code == 0 {
+            self.interrupt_iot(cpu, pulses, at, f.model);
+            return;
+        }
+        let Some(id) = self.device_for_code(code) else {
+            // An IOT to an absent device: no pulse is answered, AC kept, no skip.
+            return;
+        };
+        let ac = cpu.ac;
+        let result = self.with_bus(id, at, |d, bus| d.iot(code, pulses, ac, bus));
+        cpu.ac = result.ac & crate::cpu::WORD_MASK;
+        if result.skip {
+            cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+        }
+    }
+
+    /// Device 00. On the 8/I only IOP1 = ION and IOP2 = IOF exist, applied in pulse order (so
+    /// 6003 ends with interrupts off); IOP4 does nothing. The 8/E decodes the whole
+    /// instruction: SKON, ION, IOF, SRQ, GTF, RTF, SGT, CAF.
+    fn interrupt_iot(&mut self, cpu: &mut Cpu, pulses: Pulses, at: Nanos, model: Model) {
+        match model {
+            Model::Pdp8I => {
+                if pulses.iop1() {
+                    cpu.ion = true;
+                    cpu.ion_delay = true;
+                }
+                if pulses.iop2() {
+                    cpu.ion = false;
+                    cpu.ion_delay = false;
+                }
+            }
+            Model::Pdp8E => match pulses.0 {
+                0 => {
+                    // SKON: skip if interrupts are on, and turn them off.
+                    if cpu.ion {
+                        cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+                    }
+                    cpu.ion = false;
+                    cpu.ion_delay = false;
+                }
+                1 => {
+                    cpu.ion = true;
+                    cpu.ion_delay = true;
+                }
+                2 => {
+                    cpu.ion = false;
+                    cpu.ion_delay = false;
+                }
+                3 => {
+                    // SRQ: skip if any request is pending.
+                    if self.requests.any() {
+                        cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+                    }
+                }
+                4 => {
+                    // GTF: L to bit 0, request to bit 2, ION to bit 4; GT and the save field
+                    // are 0 (no EAE mode B, no memory extension).
+                    cpu.ac = (u16::from(cpu.link) << 11)
+                        | (u16::from(self.requests.any()) << 9)
+                        | (u16::from(cpu.ion) << 7);
+                }
+                5 => {
+                    // RTF: L from AC bit 0, interrupts on after the next instruction (the
+                    // CIF inhibit of the real 8/E ends at the next JMP; with one field the
+                    // return `JMP I 0` is that instruction).
+                    cpu.link = cpu.ac & 0o4000 != 0;
+                    cpu.ion = true;
+                    cpu.ion_delay = true;
+                }
+                6 => {
+                    // SGT: the GT flag only exists with the EAE in mode B; never set here.
+                }
+                _ => {
+                    // CAF: clear AC, L, the interrupt system, and initialize the I/O bus.
+                    cpu.ac = 0;
+                    cpu.link = false;
+                    cpu.ion = false;
+                    cpu.ion_delay = false;
+                    self.initialize(at);
+                }
+            },
+        }
+    }
+}
