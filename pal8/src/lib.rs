@@ -1,1 +1,342 @@
-//! pal8: a PAL-8 assembler for the PDP-8 (work in progress, see issue 3).
+//! pal8: a PAL-8 assembler for the PDP-8.
+//!
+//! It reads DEC PAL8 sources (the OS/8 assembler's language) and produces the same memory
+//! image as palbart 2.13, together with the tape records (origins, data and field settings in
+//! palbart's order), a symbol table, a listing and diagnostics. Several sources assemble as one
+//! program, as PAL8 does with `PAL8 BIN<PARAM,PROG`.
+//!
+//! ```
+//! let src = pal8::Source::new("hello.pa", "*200\nCLA CLL\nTAD (5)\nHLT\n$\n");
+//! let asm = pal8::assemble(&[src], &pal8::Options::default());
+//! assert!(!asm.has_errors());
+//! assert_eq!(asm.image.get(0, 0o200), Some(0o7300));
+//! assert_eq!(asm.image.get(0, 0o201), Some(0o1377)); // TAD via the literal at 0377
+//! assert_eq!(asm.image.get(0, 0o377), Some(0o0005));
+//! ```
+//!
+//! Module map: [`permanent`](crate) symbols, `pack` (TEXT/DEVICE/FILENAME/DUBL/FLTG words),
+//! `literals` (page pools), `engine` (the two passes, statements and pseudo-ops), `expr`
+//! (expressions), `listing` (listing text), `tape` (BIN and RIM frames).
+//!
+//! The library never prints and never reads files; the `pal8` binary does that.
+
+mod engine;
+mod expr;
+mod listing;
+mod literals;
+mod pack;
+mod permanent;
+mod tape;
+
+pub use tape::{bin_frames, rim_frames};
+
+/// One input file, already read into memory.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Source {
+    /// The name used in diagnostics and the listing (normally the file path).
+    pub name: String,
+    /// The whole text of the file.
+    pub text: String,
+}
+
+impl Source {
+    /// A source from a name and its text.
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        Source {
+            name: name.into(),
+            text: text.into(),
+        }
+    }
+}
+
+/// Assembly options.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Options {
+    /// Copy palbart 2.13 where it differs from DEC PAL8: no literal dump at RELOC, TEXT needs
+    /// its closing delimiter and expands tabs to blanks, `PAUSE` is ignored, no `IZ`/`RD`
+    /// checks, a missing `$` is an error.
+    pub palbart: bool,
+    /// Generate links for off-page references (default). When false, each is error `LG`.
+    pub links: bool,
+    /// Tab stops for listing columns and palbart's TEXT tab expansion.
+    pub tab_width: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            palbart: false,
+            links: true,
+            tab_width: 8,
+        }
+    }
+}
+
+/// How serious a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// Informational (a generated link is a warning-free note only if asked).
+    Note,
+    /// The output is produced and probably what was meant, but look.
+    Warning,
+    /// The output is wrong or incomplete.
+    Error,
+}
+
+impl Severity {
+    /// "note", "warning" or "error".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Note => "note",
+            Severity::Warning => "warning",
+            Severity::Error => "error",
+        }
+    }
+}
+
+/// One problem found in the source.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// PAL8's two-letter code (US, IC, ...) or one of pal8's own (OC, OV, ...); see docs/pal8.md.
+    pub code: &'static str,
+    /// How serious it is.
+    pub severity: Severity,
+    /// The source's name.
+    pub file: String,
+    /// 1-based line number within that source.
+    pub line: usize,
+    /// 1-based character column (a tab counts as one character).
+    pub column: usize,
+    /// What is wrong, in words.
+    pub message: String,
+    /// The whole source line, for showing a caret.
+    pub source_line: String,
+}
+
+impl Diagnostic {
+    /// `file:line:col: error[US]: message`, then the line, then a caret under the column.
+    pub fn render(&self) -> String {
+        let mut caret: String = self
+            .source_line
+            .chars()
+            .take(self.column.saturating_sub(1))
+            .map(|c| if c == '\t' { '\t' } else { ' ' })
+            .collect();
+        caret.push('^');
+        format!(
+            "{}:{}:{}: {}[{}]: {}\n    {}\n    {}",
+            self.file,
+            self.line,
+            self.column,
+            self.severity.as_str(),
+            self.code,
+            self.message,
+            self.source_line,
+            caret
+        )
+    }
+}
+
+/// One tape record in output order, as palbart would punch it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Record {
+    /// Set the loading address (12 bits) in the current field.
+    Origin(u16),
+    /// A 12-bit word at the loading address, which then goes up by one.
+    Data(u16),
+    /// Set the field (0–7) for the words that follow.
+    Field(u8),
+}
+
+/// A sparse image of up to eight 4K fields.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MemoryImage {
+    words: Vec<Option<u16>>,
+}
+
+impl Default for MemoryImage {
+    fn default() -> Self {
+        MemoryImage {
+            words: vec![None; 8 * 4096],
+        }
+    }
+}
+
+impl MemoryImage {
+    /// The word at `field`:`address`, if the program loads one there.
+    pub fn get(&self, field: u8, address: u16) -> Option<u16> {
+        self.words
+            .get(usize::from(field & 7) * 4096 + usize::from(address & 0o7777))
+            .copied()
+            .flatten()
+    }
+
+    /// Store a word (masked to 12 bits).
+    pub fn set(&mut self, field: u8, address: u16, word: u16) {
+        let i = usize::from(field & 7) * 4096 + usize::from(address & 0o7777);
+        self.words[i] = Some(word & 0o7777);
+    }
+
+    /// Every loaded word as (field, address, word), in address order.
+    pub fn iter(&self) -> impl Iterator<Item = (u8, u16, u16)> + '_ {
+        self.words
+            .iter()
+            .enumerate()
+            .filter_map(|(i, w)| w.map(|w| ((i / 4096) as u8, (i % 4096) as u16, w)))
+    }
+
+    /// How many words are loaded.
+    pub fn len(&self) -> usize {
+        self.words.iter().filter(|w| w.is_some()).count()
+    }
+
+    /// True if nothing is loaded.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Field 0 as a flat 4096-word array (unloaded words are 0), for loading into a machine.
+    pub fn field_words(&self, field: u8) -> Vec<u16> {
+        (0..4096u16)
+            .map(|a| self.get(field, a).unwrap_or(0))
+            .collect()
+    }
+}
+
+/// What kind of symbol a table entry is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SymbolKind {
+    /// Defined by `TAG,`.
+    Label,
+    /// Defined by `NAME=expr`.
+    Equate,
+    /// A permanent (built-in or FIXTAB'ed) symbol.
+    Permanent,
+    /// A memory-reference instruction (built-in or FIXMRI).
+    Mri,
+}
+
+/// One entry of the final symbol table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Symbol {
+    /// Upper-case name, at most six characters.
+    pub name: String,
+    /// 12-bit value.
+    pub value: u16,
+    /// The field a label was defined in (0 for everything else).
+    pub field: u8,
+    /// How it was defined.
+    pub kind: SymbolKind,
+    /// True if it was referenced but never defined.
+    pub undefined: bool,
+}
+
+/// A word shown on a listing line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ListedWord {
+    /// Field of the word.
+    pub field: u8,
+    /// Address as the program sees it (relocated under RELOC).
+    pub address: u16,
+    /// Physical address where the word is loaded.
+    pub physical: u16,
+    /// The word.
+    pub word: u16,
+    /// True when assembled under RELOC.
+    pub relocated: bool,
+    /// True when the instruction goes through a generated link.
+    pub link: bool,
+}
+
+/// One line of the listing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ListingLine {
+    /// Index into the sources (`None` for generated lines such as literal dumps).
+    pub source: Option<usize>,
+    /// 1-based line number in that source (0 for generated lines).
+    pub line: usize,
+    /// The source text (empty for generated lines).
+    pub text: String,
+    /// A value printed without an address (for `=`, `*`, PAGE, ...).
+    pub value: Option<u16>,
+    /// Words assembled by this line.
+    pub words: Vec<ListedWord>,
+}
+
+/// Everything one assembly produces.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Assembly {
+    /// The source names, in the order given.
+    pub sources: Vec<String>,
+    /// The memory image the tape loads.
+    pub image: MemoryImage,
+    /// Tape records in palbart's order.
+    pub records: Vec<Record>,
+    /// User symbols sorted by name, with permanent ones only if FIXTAB'ed or redefined.
+    pub symbols: Vec<Symbol>,
+    /// The listing, line by line, including literal dumps.
+    pub listing: Vec<ListingLine>,
+    /// Every problem found, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Number of links generated for off-page references.
+    pub links: usize,
+}
+
+impl Assembly {
+    /// True if any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error)
+    }
+
+    /// Number of error diagnostics.
+    pub fn error_count(&self) -> usize {
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count()
+    }
+
+    /// A symbol's entry by name (case-insensitive, six significant characters).
+    pub fn symbol(&self, name: &str) -> Option<&Symbol> {
+        let key = engine::fold_name(name);
+        self.symbols.iter().find(|s| s.name == key)
+    }
+
+    /// The listing as text (palbart's column layout, with errors inline and the symbol table at
+    /// the end). `pal8_marks` uses PAL8's `'` for links instead of palbart's `@`.
+    pub fn listing_text(&self, pal8_marks: bool) -> String {
+        listing::render(self, pal8_marks)
+    }
+
+    /// Source map: (field, physical address, source index, line) for every assembled word.
+    pub fn source_map(&self) -> Vec<(u8, u16, usize, usize)> {
+        self.listing
+            .iter()
+            .filter_map(|l| l.source.map(|s| (s, l)))
+            .flat_map(|(s, l)| {
+                l.words
+                    .iter()
+                    .map(move |w| (w.field, w.physical, s, l.line))
+            })
+            .collect()
+    }
+
+    /// The BIN tape: palbart's 240-frame leader, the records, checksum, 8-frame trailer.
+    pub fn bin(&self) -> Vec<u8> {
+        bin_frames(&self.records)
+    }
+
+    /// The RIM tape for field 0 (field settings are not representable and are skipped).
+    pub fn rim(&self) -> Vec<u8> {
+        rim_frames(&self.records)
+    }
+}
+
+/// Assemble `sources` as one program (two passes).
+///
+/// Never panics; every problem is a [`Diagnostic`] in the result.
+pub fn assemble(sources: &[Source], options: &Options) -> Assembly {
+    engine::run(sources, options)
+}

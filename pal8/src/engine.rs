@@ -1,0 +1,1194 @@
+//! The two-pass assembler: statements, labels, origins, pseudo-ops and output.
+//!
+//! Pass 1 defines labels; pass 2 repeats everything with the full symbol table and keeps the
+//! output and the diagnostics. Both passes run the same code so that locations agree.
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use crate::literals::Pool;
+use crate::pack;
+use crate::permanent::{self, PermKind, Pseudo};
+use crate::{
+    Assembly, Diagnostic, ListedWord, ListingLine, MemoryImage, Options, Record, Severity, Source,
+    Symbol, SymbolKind,
+};
+
+/// Upper-case a name and keep its six significant characters.
+pub(crate) fn fold_name(name: &str) -> String {
+    name.chars()
+        .take(6)
+        .map(|c| c.to_ascii_uppercase())
+        .collect()
+}
+
+/// A symbol table entry during assembly.
+#[derive(Debug, Clone)]
+pub(crate) struct Sym {
+    pub(crate) value: u16,
+    pub(crate) kind: SymbolKind,
+    pub(crate) field: u8,
+    /// Built in, or made permanent by FIXTAB.
+    pub(crate) perm: bool,
+    /// The pass in which it was last defined (0 for built-ins).
+    pub(crate) pass_seen: u8,
+}
+
+/// DUBL/FLTG mode: lines that start with a number are constants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DataMode {
+    Dubl,
+    Fltg,
+}
+
+/// Where an unclosed conditional began.
+#[derive(Debug, Clone)]
+struct SkipStart {
+    file: usize,
+    line: usize,
+    col: usize,
+    text: String,
+}
+
+/// The assembler's whole state.
+pub(crate) struct Engine<'a> {
+    pub(crate) opts: &'a Options,
+    sources: &'a [Source],
+    pub(crate) pass: u8,
+    pub(crate) syms: HashMap<String, Sym>,
+    undefined_refs: HashSet<String>,
+    labels_seen: HashSet<String>,
+    pub(crate) field: u8,
+    /// Physical location counter (12 bits).
+    pub(crate) loc: u16,
+    /// RELOC offset: logical = physical + offset (mod 4096), when relocating.
+    reloc: Option<u16>,
+    pub(crate) radix: u32,
+    pub(crate) pools: Vec<Pool>,
+    pub(crate) code_high: [u16; 32],
+    punch: bool,
+    wrapped: bool,
+    loader: Option<u16>,
+    records: Vec<Record>,
+    image: MemoryImage,
+    listing: Vec<ListingLine>,
+    diags: Vec<Diagnostic>,
+    pub(crate) links: usize,
+    uo_lines: HashSet<(usize, usize)>,
+    // The line being assembled.
+    pub(crate) file: usize,
+    pub(crate) line_no: usize,
+    pub(crate) chars: Vec<char>,
+    pub(crate) pos: usize,
+    cur: Option<ListingLine>,
+    // Multi-line state.
+    skip_depth: u32,
+    skip_start: Option<SkipStart>,
+    ended: bool,
+    file_ended: bool,
+    data_mode: Option<DataMode>,
+    listing_off: bool,
+    /// Set by a true conditional: statements continue after its `<`.
+    resume: bool,
+}
+
+/// Run both passes and collect the result.
+pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
+    let mut e = Engine::new(sources, opts);
+    e.run_pass(1);
+    e.run_pass(2);
+    e.finish()
+}
+
+fn is_blank(c: char) -> bool {
+    matches!(c, ' ' | '\t' | '\x0c' | '\r' | '\0' | '\x0b' | '\x7f')
+}
+
+pub(crate) fn is_letter(c: char) -> bool {
+    c.is_ascii_alphabetic()
+}
+
+impl<'a> Engine<'a> {
+    fn new(sources: &'a [Source], opts: &'a Options) -> Self {
+        let mut syms = HashMap::new();
+        for &(name, value, kind) in permanent::PERMANENT {
+            syms.insert(
+                name.to_string(),
+                Sym {
+                    value,
+                    kind: match kind {
+                        PermKind::Mri => SymbolKind::Mri,
+                        PermKind::Plain => SymbolKind::Permanent,
+                    },
+                    field: 0,
+                    perm: true,
+                    pass_seen: 0,
+                },
+            );
+        }
+        Engine {
+            opts,
+            sources,
+            pass: 1,
+            syms,
+            undefined_refs: HashSet::new(),
+            labels_seen: HashSet::new(),
+            field: 0,
+            loc: 0o200,
+            reloc: None,
+            radix: 8,
+            pools: vec![Pool::default(); 32],
+            code_high: [0; 32],
+            punch: true,
+            wrapped: false,
+            loader: None,
+            records: Vec::new(),
+            image: MemoryImage::default(),
+            listing: Vec::new(),
+            diags: Vec::new(),
+            links: 0,
+            uo_lines: HashSet::new(),
+            file: 0,
+            line_no: 0,
+            chars: Vec::new(),
+            pos: 0,
+            cur: None,
+            skip_depth: 0,
+            skip_start: None,
+            ended: false,
+            file_ended: false,
+            data_mode: None,
+            listing_off: false,
+            resume: false,
+        }
+    }
+
+    // ----- diagnostics -------------------------------------------------------------------
+
+    /// Record a diagnostic whatever the pass (for things only pass 1 can see).
+    pub(crate) fn diag_now(
+        &mut self,
+        severity: Severity,
+        code: &'static str,
+        col: usize,
+        message: impl Into<String>,
+    ) {
+        let file = self
+            .sources
+            .get(self.file)
+            .map(|s| s.name.clone())
+            .unwrap_or_default();
+        self.diags.push(Diagnostic {
+            code,
+            severity,
+            file,
+            line: self.line_no,
+            column: col + 1,
+            message: message.into(),
+            source_line: self.chars.iter().collect(),
+        });
+    }
+
+    /// An error, reported in pass 2 only.
+    pub(crate) fn err(&mut self, code: &'static str, col: usize, message: impl Into<String>) {
+        if self.pass == 2 {
+            self.diag_now(Severity::Error, code, col, message);
+        }
+    }
+
+    /// A warning, reported in pass 2 only.
+    pub(crate) fn warn(&mut self, code: &'static str, col: usize, message: impl Into<String>) {
+        if self.pass == 2 {
+            self.diag_now(Severity::Warning, code, col, message);
+        }
+    }
+
+    // ----- small cursor helpers -----------------------------------------------------------
+
+    pub(crate) fn peek(&self) -> Option<char> {
+        self.chars.get(self.pos).copied()
+    }
+
+    pub(crate) fn peek_at(&self, i: usize) -> Option<char> {
+        self.chars.get(i).copied()
+    }
+
+    /// Skip blanks; `>` counts as a blank while assembling.
+    pub(crate) fn skip_blanks(&mut self) {
+        while let Some(c) = self.peek() {
+            if is_blank(c) || c == '>' {
+                self.pos += 1;
+            } else {
+                break;
+            }
+        }
+    }
+
+    pub(crate) fn at_blank(&self) -> bool {
+        self.peek().is_some_and(is_blank)
+    }
+
+    /// Read a symbol at the cursor (which must be on a letter); returns the folded name.
+    pub(crate) fn read_symbol(&mut self) -> String {
+        let start = self.pos;
+        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
+            self.pos += 1;
+        }
+        let raw: String = self.chars[start..self.pos].iter().collect();
+        fold_name(&raw)
+    }
+
+    /// True at end of statement: end of line, comment or `;`.
+    fn at_statement_end(&self) -> bool {
+        matches!(self.peek(), None | Some('/') | Some(';'))
+    }
+
+    /// The logical location counter (what `.` and labels see).
+    pub(crate) fn here(&self) -> u16 {
+        (self.loc + self.reloc.unwrap_or(0)) & 0o7777
+    }
+
+    /// Is `name` defined at this point of the current pass (IFDEF's view)?
+    fn defined_now(&self, name: &str) -> bool {
+        self.syms
+            .get(name)
+            .is_some_and(|s| s.perm || s.pass_seen == self.pass)
+    }
+
+    /// Note a reference to an undefined symbol.
+    pub(crate) fn note_undefined(&mut self, name: &str) {
+        if self.pass == 2 {
+            self.undefined_refs.insert(name.to_string());
+        }
+    }
+
+    // ----- passes ------------------------------------------------------------------------
+
+    fn run_pass(&mut self, pass: u8) {
+        self.pass = pass;
+        self.field = 0;
+        self.loc = 0o200;
+        self.reloc = None;
+        self.radix = 8;
+        self.pools = vec![Pool::default(); 32];
+        self.code_high = [0; 32];
+        self.punch = true;
+        self.wrapped = false;
+        self.skip_depth = 0;
+        self.skip_start = None;
+        self.ended = false;
+        self.data_mode = None;
+        self.listing_off = false;
+        self.labels_seen.clear();
+        self.record(Record::Origin(0o200));
+        self.loader = Some(0o200);
+        let sources = self.sources;
+        for (fi, src) in sources.iter().enumerate() {
+            self.file = fi;
+            self.file_ended = false;
+            let mut lines: Vec<&str> = src.text.split('\n').collect();
+            if lines.last().is_some_and(|l| l.is_empty()) {
+                lines.pop();
+            }
+            for (li, raw) in lines.iter().enumerate() {
+                let raw = raw.strip_suffix('\r').unwrap_or(raw);
+                self.line_no = li + 1;
+                self.chars = raw.chars().collect();
+                self.pos = 0;
+                if self.pass == 2 {
+                    self.cur = Some(ListingLine {
+                        source: Some(fi),
+                        line: li + 1,
+                        text: raw.to_string(),
+                        value: None,
+                        words: Vec::new(),
+                    });
+                }
+                let listed_before = !self.listing_off;
+                self.process_line();
+                if let Some(l) = self.cur.take()
+                    && (listed_before || !self.listing_off)
+                {
+                    self.listing.push(l);
+                }
+                if self.ended || self.file_ended {
+                    break;
+                }
+            }
+            if self.ended {
+                break;
+            }
+        }
+        if !self.ended {
+            if let Some(s) = self.skip_start.clone() {
+                self.file = s.file;
+                self.line_no = s.line;
+                self.chars = s.text.chars().collect();
+                self.err("PH", s.col, "conditional `<` is never closed by `>`");
+            }
+            if self.opts.palbart {
+                self.err("ND", 0, "no `$` at the end of the program");
+            } else {
+                self.warn("ND", 0, "no `$` at the end of the program");
+            }
+            self.dump_pools(true);
+        }
+    }
+
+    fn finish(mut self) -> Assembly {
+        let mut symbols: Vec<Symbol> = self
+            .syms
+            .iter()
+            .filter(|(_, s)| !s.perm)
+            .map(|(n, s)| Symbol {
+                name: n.clone(),
+                value: s.value,
+                field: s.field,
+                kind: s.kind,
+                undefined: false,
+            })
+            .collect();
+        for n in &self.undefined_refs {
+            if !self.syms.contains_key(n) {
+                symbols.push(Symbol {
+                    name: n.clone(),
+                    value: 0,
+                    field: 0,
+                    kind: SymbolKind::Equate,
+                    undefined: true,
+                });
+            }
+        }
+        symbols.sort_by(|a, b| a.name.cmp(&b.name));
+        let order: BTreeMap<&str, usize> = self
+            .sources
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.name.as_str(), i))
+            .collect();
+        self.diags.sort_by_key(|d| {
+            (
+                order.get(d.file.as_str()).copied().unwrap_or(usize::MAX),
+                d.line,
+                d.column,
+            )
+        });
+        Assembly {
+            sources: self.sources.iter().map(|s| s.name.clone()).collect(),
+            image: self.image,
+            records: self.records,
+            symbols,
+            listing: self.listing,
+            diagnostics: self.diags,
+            links: self.links,
+        }
+    }
+
+    // ----- output ------------------------------------------------------------------------
+
+    fn record(&mut self, r: Record) {
+        if self.pass == 2 && self.punch {
+            self.records.push(r);
+        }
+    }
+
+    /// Write an origin record and tell the loader model.
+    fn origin_record(&mut self, addr: u16) {
+        self.record(Record::Origin(addr));
+        if self.punch {
+            self.loader = Some(addr);
+        }
+    }
+
+    /// Put a word at the current location and advance it.
+    pub(crate) fn emit(&mut self, word: u16, link: bool, col: usize) {
+        let word = word & 0o7777;
+        if self.wrapped {
+            self.err(
+                "OV",
+                col,
+                "location counter passed 7777 and wrapped to 0000",
+            );
+            self.wrapped = false;
+        }
+        let phys = self.loc;
+        let page = usize::from(phys >> 7);
+        let off = phys & 0o177;
+        if self.pools[page].low() <= off {
+            let (code, what) = if page == 0 {
+                ("ZE", "page zero")
+            } else {
+                ("PE", "current page")
+            };
+            self.err(
+                code,
+                col,
+                format!(
+                    "{what} exceeded: code at {phys:04o} runs into the literals at {:04o}",
+                    (phys & 0o7600) | self.pools[page].low()
+                ),
+            );
+        }
+        self.code_high[page] = self.code_high[page].max(off + 1);
+        if self.pass == 2 {
+            if self.punch {
+                if self.loader != Some(phys) {
+                    self.records.push(Record::Origin(phys));
+                }
+                self.records.push(Record::Data(word));
+                self.image.set(self.field, phys, word);
+                self.loader = Some((phys + 1) & 0o7777);
+            }
+            if let Some(cur) = self.cur.as_mut() {
+                cur.words.push(ListedWord {
+                    field: self.field,
+                    address: (phys + self.reloc.unwrap_or(0)) & 0o7777,
+                    physical: phys,
+                    word,
+                    relocated: self.reloc.is_some(),
+                    link,
+                });
+            }
+        }
+        if phys == 0o7777 {
+            self.wrapped = true;
+        }
+        self.loc = (phys + 1) & 0o7777;
+    }
+
+    /// Show a value (for `=`, `*`, PAGE...) on the listing line.
+    fn list_value(&mut self, v: u16) {
+        if let Some(cur) = self.cur.as_mut() {
+            cur.value = Some(v & 0o7777);
+        }
+    }
+
+    /// Write out literal pools that have new entries: pages 31 down to 1, then page 0 when
+    /// `with_zero` (palbart's order).
+    pub(crate) fn dump_pools(&mut self, with_zero: bool) {
+        let lowest = if with_zero { 0 } else { 1 };
+        for p in (lowest..32).rev() {
+            let Some((off, words)) = self.pools[p].take_undumped() else {
+                continue;
+            };
+            let base = ((p as u16) << 7) | off;
+            if self.pass != 2 {
+                continue;
+            }
+            if self.punch {
+                self.records.push(Record::Origin(base));
+                for &w in &words {
+                    self.records.push(Record::Data(w));
+                }
+                for (i, &w) in words.iter().enumerate() {
+                    self.image.set(self.field, base + i as u16, w);
+                }
+                self.loader = Some((base + words.len() as u16) & 0o7777);
+            }
+            let listed = words
+                .iter()
+                .enumerate()
+                .map(|(i, &w)| ListedWord {
+                    field: self.field,
+                    address: base + i as u16,
+                    physical: base + i as u16,
+                    word: w,
+                    relocated: false,
+                    link: false,
+                })
+                .collect();
+            if !self.listing_off {
+                self.listing.push(ListingLine {
+                    source: None,
+                    line: 0,
+                    text: String::new(),
+                    value: None,
+                    words: listed,
+                });
+            }
+        }
+    }
+
+    /// Add a literal to the current page's pool (or page 0's) and return its logical address.
+    pub(crate) fn insert_literal(&mut self, page_zero: bool, value: u16, col: usize) -> u16 {
+        let page = if page_zero {
+            0
+        } else {
+            usize::from(self.loc >> 7)
+        };
+        let logical_page = if page_zero { 0 } else { self.here() & 0o7600 };
+        let (code, what) = if page == 0 {
+            ("ZE", "page zero")
+        } else {
+            ("PE", "current page")
+        };
+        match self.pools[page].insert(value & 0o7777) {
+            Some(off) => {
+                if off < self.code_high[page] {
+                    self.err(
+                        code,
+                        col,
+                        format!(
+                            "{what} exceeded: literal at {:04o} overlaps code",
+                            ((page as u16) << 7) | off
+                        ),
+                    );
+                }
+                logical_page | off
+            }
+            None => {
+                self.err(
+                    code,
+                    col,
+                    format!("{what} exceeded: the literal pool is full"),
+                );
+                logical_page
+            }
+        }
+    }
+
+    /// Move to a new logical location (for `*` and PAGE): dump literals if the page changes,
+    /// then write an origin.
+    fn set_location(&mut self, logical: u16) {
+        let phys = (logical.wrapping_sub(self.reloc.unwrap_or(0))) & 0o7777;
+        if phys >> 7 != self.loc >> 7 {
+            self.dump_pools(false);
+        }
+        self.loc = phys;
+        self.wrapped = false;
+        self.origin_record(phys);
+    }
+
+    // ----- lines and statements ----------------------------------------------------------
+
+    fn process_line(&mut self) {
+        if let Some(mode) = self.data_mode {
+            let mut i = 0;
+            while self.peek_at(i).is_some_and(is_blank) {
+                i += 1;
+            }
+            match self.peek_at(i) {
+                Some(c) if c.is_ascii_digit() || matches!(c, '-' | '+' | '.') => {
+                    self.pos = i;
+                    self.data_constants(mode);
+                    return;
+                }
+                _ => self.data_mode = None,
+            }
+        }
+        loop {
+            if self.skip_depth > 0 {
+                self.skip_text();
+                if self.skip_depth > 0 {
+                    return;
+                }
+            }
+            self.skip_blanks();
+            match self.peek() {
+                None | Some('/') => return,
+                Some(';') => {
+                    self.pos += 1;
+                    continue;
+                }
+                Some('$') => {
+                    self.end_program();
+                    return;
+                }
+                Some('*') => {
+                    self.pos += 1;
+                    self.origin_statement();
+                }
+                Some(c) if is_letter(c) => {
+                    if self.symbol_statement() {
+                        continue;
+                    }
+                    if self.ended || self.file_ended {
+                        return;
+                    }
+                }
+                Some(_) => self.data_statement(),
+            }
+            if self.ended || self.file_ended {
+                return;
+            }
+            if self.skip_depth > 0 || std::mem::take(&mut self.resume) {
+                continue;
+            }
+            self.end_statement();
+        }
+    }
+
+    /// After a statement: only blanks, a comment, `;` or end of line may follow.
+    fn end_statement(&mut self) {
+        self.skip_blanks();
+        if self.at_statement_end() {
+            return;
+        }
+        let col = self.pos;
+        let c = self.peek().unwrap_or(' ');
+        let msg = match c {
+            ')' | ']' => format!("`{c}` without a matching opening bracket"),
+            '=' => "illegal `=`".to_string(),
+            ',' => "illegal `,` (labels must be symbols)".to_string(),
+            _ => format!("unexpected `{c}`"),
+        };
+        self.err(if c == '=' { "IE" } else { "IC" }, col, msg);
+        while !self.at_statement_end() {
+            self.pos += 1;
+        }
+    }
+
+    /// Skip conditional text up to the matching `>`.
+    fn skip_text(&mut self) {
+        while let Some(c) = self.peek() {
+            self.pos += 1;
+            match c {
+                '<' => self.skip_depth += 1,
+                '>' => {
+                    self.skip_depth -= 1;
+                    if self.skip_depth == 0 {
+                        self.skip_start = None;
+                        return;
+                    }
+                }
+                '$' if self.opts.palbart => {
+                    self.pos -= 1;
+                    self.skip_depth = 0;
+                    self.skip_start = None;
+                    return;
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn end_program(&mut self) {
+        if self.skip_depth > 0 {
+            self.skip_depth = 0;
+        }
+        self.dump_pools(true);
+        self.ended = true;
+    }
+
+    /// A statement that starts with a symbol. Returns true if it was a label (so another
+    /// statement may follow directly).
+    fn symbol_statement(&mut self) -> bool {
+        let start = self.pos;
+        let name = self.read_symbol();
+        let after = self.pos;
+        self.skip_blanks();
+        match self.peek() {
+            Some(',') => {
+                self.pos += 1;
+                self.define_label(&name, start);
+                true
+            }
+            Some('=') => {
+                self.pos += 1;
+                self.assignment(&name, start);
+                false
+            }
+            _ => {
+                if let Some(p) = permanent::pseudo(&name) {
+                    self.pos = after;
+                    self.pseudo_op(p, start);
+                } else {
+                    self.pos = start;
+                    self.data_statement();
+                }
+                false
+            }
+        }
+    }
+
+    fn define_label(&mut self, name: &str, col: usize) {
+        let value = self.here();
+        let field = self.field;
+        if self.labels_seen.contains(name) {
+            if let Some(s) = self.syms.get(name)
+                && s.value != value
+            {
+                let old = s.value;
+                self.err(
+                    "ID",
+                    col,
+                    format!("label {name} is already defined as {old:04o} (here {value:04o})"),
+                );
+            }
+            return;
+        }
+        if let Some(s) = self.syms.get(name).cloned() {
+            if !s.perm && s.pass_seen == self.pass && s.value != value {
+                self.err(
+                    "ID",
+                    col,
+                    format!(
+                        "{name} is already defined as {:04o}; a label cannot redefine it to {value:04o}",
+                        s.value
+                    ),
+                );
+                return;
+            }
+            if self.pass == 2 && !s.perm && s.kind == SymbolKind::Label && s.value != value {
+                self.err(
+                    "PH",
+                    col,
+                    format!(
+                        "phase error: label {name} was {:04o} in pass 1 and is {value:04o} in pass 2",
+                        s.value
+                    ),
+                );
+            }
+        }
+        self.labels_seen.insert(name.to_string());
+        self.syms.insert(
+            name.to_string(),
+            Sym {
+                value,
+                kind: SymbolKind::Label,
+                field,
+                perm: false,
+                pass_seen: self.pass,
+            },
+        );
+    }
+
+    fn assignment(&mut self, name: &str, col: usize) {
+        let v = self.eval_list();
+        let Some(v) = v else {
+            self.err("IE", col, format!("nothing after `{name}=`"));
+            return;
+        };
+        self.list_value(v.value);
+        if !v.defined {
+            // PAL8 leaves the symbol undefined; the undefined part is reported where it is used.
+            return;
+        }
+        if let Some(s) = self.syms.get(name).cloned() {
+            if s.kind == SymbolKind::Label && !s.perm && s.value != v.value {
+                self.err(
+                    "ID",
+                    col,
+                    format!(
+                        "label {name} ({:04o}) cannot be given a new value with `=`",
+                        s.value
+                    ),
+                );
+                return;
+            }
+            if s.perm && s.value != v.value && !self.opts.palbart && self.pass == 1 {
+                self.diag_now(
+                    Severity::Warning,
+                    "RD",
+                    col,
+                    format!(
+                        "permanent symbol {name} redefined from {:04o} to {:04o}",
+                        s.value, v.value
+                    ),
+                );
+            }
+        }
+        self.syms.insert(
+            name.to_string(),
+            Sym {
+                value: v.value,
+                kind: SymbolKind::Equate,
+                field: 0,
+                perm: false,
+                pass_seen: self.pass,
+            },
+        );
+    }
+
+    fn origin_statement(&mut self) {
+        let col = self.pos;
+        let Some(v) = self.eval_list() else {
+            self.err("UO", col, "`*` needs an address");
+            return;
+        };
+        if !v.defined {
+            self.uo_lines.insert((self.file, self.line_no));
+            self.err("UO", col, "undefined symbol in origin");
+        } else if self.pass == 2 && self.uo_lines.contains(&(self.file, self.line_no)) {
+            self.err(
+                "UO",
+                col,
+                "origin uses a symbol defined later in the program (it was undefined in pass 1)",
+            );
+        }
+        self.list_value(v.value);
+        self.set_location(v.value);
+    }
+
+    fn data_statement(&mut self) {
+        let col = self.pos;
+        match self.eval_list() {
+            Some(v) => self.emit(v.value, v.link, col),
+            None => {
+                let c = self.peek().unwrap_or(' ');
+                if !self.at_statement_end() {
+                    self.err(
+                        if c == '=' { "IE" } else { "IC" },
+                        col,
+                        format!("unexpected `{c}`"),
+                    );
+                    self.pos += 1;
+                }
+            }
+        }
+    }
+
+    /// An optional argument: `None` if the statement ends here.
+    fn optional_arg(&mut self) -> Option<(u16, bool)> {
+        self.skip_blanks();
+        if self.at_statement_end() {
+            return None;
+        }
+        self.eval_list().map(|v| (v.value, v.defined))
+    }
+
+    // ----- pseudo-ops --------------------------------------------------------------------
+
+    fn pseudo_op(&mut self, p: Pseudo, col: usize) {
+        match p {
+            Pseudo::Decimal => self.radix = 10,
+            Pseudo::Octal => self.radix = 8,
+            Pseudo::Page => {
+                let target = match self.optional_arg() {
+                    Some((n, _)) => {
+                        if n > 0o37 {
+                            self.err("IP", col, format!("PAGE {n:o}: pages are 0 to 37"));
+                        }
+                        Some((n & 0o37) << 7)
+                    }
+                    None => {
+                        let h = self.here();
+                        (h & 0o177 != 0).then(|| (h + 0o200) & 0o7600)
+                    }
+                };
+                if let Some(t) = target {
+                    self.list_value(t);
+                    self.set_location(t);
+                }
+            }
+            Pseudo::Field => {
+                let n = match self.optional_arg() {
+                    Some((n, _)) => {
+                        if n > 7 {
+                            self.err("IP", col, format!("FIELD {n:o}: fields are 0 to 7"));
+                        }
+                        (n & 7) as u8
+                    }
+                    None => (self.field + 1) & 7,
+                };
+                self.dump_pools(true);
+                self.pools = vec![Pool::default(); 32];
+                self.code_high = [0; 32];
+                self.record(Record::Field(n));
+                self.field = n;
+                self.loc = 0o200;
+                self.wrapped = false;
+                self.origin_record(0o200);
+                self.list_value(u16::from(n));
+            }
+            Pseudo::Reloc => {
+                let arg = self.optional_arg();
+                if !self.opts.palbart {
+                    self.dump_pools(false);
+                }
+                self.reloc = arg.map(|(n, _)| n.wrapping_sub(self.loc) & 0o7777);
+            }
+            Pseudo::Zblock => {
+                let Some((n, _)) = self.optional_arg() else {
+                    self.err("IP", col, "ZBLOCK needs a count");
+                    return;
+                };
+                if u32::from(self.loc) + u32::from(n) > 0o10000 {
+                    self.err(
+                        "OV",
+                        col,
+                        format!("ZBLOCK {n:o} at {:04o} runs past 7777", self.loc),
+                    );
+                    return;
+                }
+                for _ in 0..n {
+                    self.emit(0, false, col);
+                }
+            }
+            Pseudo::Text | Pseudo::Ascii => self.text(p == Pseudo::Ascii, col),
+            Pseudo::Device | Pseudo::Filename => self.device_name(p == Pseudo::Filename, col),
+            Pseudo::Expunge => {
+                if self.pass == 1 {
+                    self.syms.retain(|n, s| !s.perm || n == "I" || n == "Z");
+                }
+            }
+            Pseudo::Fixtab => {
+                if self.pass == 1 {
+                    for s in self.syms.values_mut() {
+                        if !s.perm {
+                            s.perm = true;
+                            if s.kind != SymbolKind::Mri {
+                                s.kind = SymbolKind::Permanent;
+                            }
+                        }
+                    }
+                }
+            }
+            Pseudo::Fixmri => self.fixmri(col),
+            Pseudo::Ifdef | Pseudo::Ifndef => {
+                self.skip_blanks();
+                if !self.peek().is_some_and(is_letter) {
+                    self.err("IC", self.pos, "IFDEF/IFNDEF needs a symbol");
+                    return;
+                }
+                let name = self.read_symbol();
+                let d = self.defined_now(&name);
+                self.conditional(if p == Pseudo::Ifdef { d } else { !d }, col);
+            }
+            Pseudo::Ifzero | Pseudo::Ifnzro => {
+                let v = self.eval_list().map(|v| v.value).unwrap_or(0);
+                self.conditional(if p == Pseudo::Ifzero { v == 0 } else { v != 0 }, col);
+            }
+            Pseudo::Nopunch => self.punch = false,
+            Pseudo::Enpunch => self.punch = true,
+            Pseudo::Xlist => {
+                let arg = self.optional_arg();
+                self.listing_off = match arg {
+                    Some((v, _)) => v != 0,
+                    None => !self.listing_off,
+                };
+                if self.listing_off || !self.opts.palbart {
+                    self.cur = None;
+                }
+            }
+            Pseudo::Eject => self.pos = self.chars.len(),
+            Pseudo::Pause => {
+                if !self.opts.palbart {
+                    self.file_ended = true;
+                }
+            }
+            Pseudo::Dubl | Pseudo::Fltg => {
+                let mode = if p == Pseudo::Dubl {
+                    DataMode::Dubl
+                } else {
+                    DataMode::Fltg
+                };
+                self.data_mode = Some(mode);
+                self.data_constants(mode);
+            }
+            Pseudo::Ignored => self.pos = self.chars.len(),
+            Pseudo::Unsupported => {
+                let name: String = self.chars[col..self.pos].iter().collect();
+                self.err(
+                    "IP",
+                    col,
+                    format!("{} is not supported", name.to_uppercase()),
+                );
+                self.pos = self.chars.len();
+            }
+        }
+    }
+
+    fn conditional(&mut self, cond: bool, col: usize) {
+        self.skip_blanks_only();
+        if self.peek() != Some('<') {
+            self.err("IC", self.pos, "`<` expected after the condition");
+            return;
+        }
+        self.pos += 1;
+        self.resume = true;
+        if !cond {
+            self.skip_depth = 1;
+            self.skip_start = Some(SkipStart {
+                file: self.file,
+                line: self.line_no,
+                col,
+                text: self.chars.iter().collect(),
+            });
+            self.skip_text();
+        }
+    }
+
+    /// Skip blanks but not `>`.
+    fn skip_blanks_only(&mut self) {
+        while self.peek().is_some_and(is_blank) {
+            self.pos += 1;
+        }
+    }
+
+    fn text(&mut self, ascii: bool, col: usize) {
+        self.skip_blanks_only();
+        let Some(delim) = self.peek() else {
+            self.err("IC", col, "TEXT needs a delimiter and a string");
+            return;
+        };
+        self.pos += 1;
+        let mut chars = Vec::new();
+        let mut closed = false;
+        while let Some(c) = self.peek() {
+            self.pos += 1;
+            if c == delim {
+                closed = true;
+                break;
+            }
+            if c == '\t' {
+                if self.opts.palbart {
+                    let column = self.display_column(self.pos - 1);
+                    let n = self.opts.tab_width.max(1) - column % self.opts.tab_width.max(1);
+                    chars.extend(std::iter::repeat_n(' ', n));
+                } else {
+                    self.err("IC", self.pos - 1, "tab inside TEXT is skipped");
+                }
+                continue;
+            }
+            chars.push(c);
+        }
+        if !closed {
+            if self.opts.palbart {
+                self.err("IC", col, format!("TEXT has no closing `{delim}`"));
+            } else {
+                self.warn(
+                    "IC",
+                    col,
+                    format!("TEXT has no closing `{delim}`; ends at end of line"),
+                );
+            }
+        }
+        let words: Vec<u16> = if ascii {
+            chars.iter().map(|&c| (c as u16 & 0o177) | 0o200).collect()
+        } else {
+            pack::text_words(&chars)
+        };
+        for w in words {
+            self.emit(w, false, col);
+        }
+    }
+
+    /// The 0-based display column of character `i` with tabs expanded.
+    fn display_column(&self, i: usize) -> usize {
+        let tw = self.opts.tab_width.max(1);
+        let mut col = 0;
+        for &c in &self.chars[..i.min(self.chars.len())] {
+            col = if c == '\t' {
+                (col / tw + 1) * tw
+            } else {
+                col + 1
+            };
+        }
+        col
+    }
+
+    fn device_name(&mut self, filename: bool, col: usize) {
+        self.skip_blanks_only();
+        let name = self.read_alnum();
+        let words = if filename {
+            let mut w = pack::sixbit_words(&name.chars().take(6).collect::<String>(), 3);
+            let ext = if self.peek() == Some('.') {
+                self.pos += 1;
+                self.read_alnum()
+            } else {
+                String::new()
+            };
+            w.extend(pack::sixbit_words(
+                &ext.chars().take(2).collect::<String>(),
+                1,
+            ));
+            w
+        } else {
+            pack::sixbit_words(&name.chars().take(4).collect::<String>(), 2)
+        };
+        if name.is_empty() {
+            self.err("IP", col, "DEVICE/FILENAME needs a name");
+        }
+        for w in words {
+            self.emit(w, false, col);
+        }
+    }
+
+    fn read_alnum(&mut self) -> String {
+        let start = self.pos;
+        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
+            self.pos += 1;
+        }
+        self.chars[start..self.pos]
+            .iter()
+            .map(|c| c.to_ascii_uppercase())
+            .collect()
+    }
+
+    fn fixmri(&mut self, col: usize) {
+        self.skip_blanks_only();
+        if !self.peek().is_some_and(is_letter) {
+            self.err("IP", col, "FIXMRI needs NAME=value");
+            return;
+        }
+        let name = self.read_symbol();
+        self.skip_blanks_only();
+        if self.peek() != Some('=') {
+            self.err("IP", col, "FIXMRI needs NAME=value");
+            return;
+        }
+        self.pos += 1;
+        let Some(v) = self.eval_list() else {
+            self.err("IP", col, "FIXMRI needs NAME=value");
+            return;
+        };
+        self.list_value(v.value);
+        self.syms.insert(
+            name,
+            Sym {
+                value: v.value,
+                kind: SymbolKind::Mri,
+                field: 0,
+                perm: false,
+                pass_seen: self.pass,
+            },
+        );
+    }
+
+    /// DUBL/FLTG constants on the rest of the line, separated by blanks or `;`.
+    fn data_constants(&mut self, mode: DataMode) {
+        loop {
+            while self.peek().is_some_and(|c| is_blank(c) || c == ';') {
+                self.pos += 1;
+            }
+            if matches!(self.peek(), None | Some('/')) {
+                return;
+            }
+            let start = self.pos;
+            while self
+                .peek()
+                .is_some_and(|c| !is_blank(c) && c != ';' && c != '/')
+            {
+                self.pos += 1;
+            }
+            let tok: String = self.chars[start..self.pos].iter().collect();
+            let words: Vec<u16> = match mode {
+                DataMode::Dubl => match pack::dubl_words(&tok) {
+                    Ok(w) => w.to_vec(),
+                    Err(e) => {
+                        self.const_error(&e, &tok, start);
+                        vec![0, 0]
+                    }
+                },
+                DataMode::Fltg => match pack::fltg_words(&tok) {
+                    Ok(w) => w.to_vec(),
+                    Err(e) => {
+                        self.const_error(&e, &tok, start);
+                        vec![0, 0, 0]
+                    }
+                },
+            };
+            for w in words {
+                self.emit(w, false, start);
+            }
+        }
+    }
+
+    fn const_error(&mut self, e: &pack::ConstError, tok: &str, col: usize) {
+        let what = match e {
+            pack::ConstError::Syntax => "is not a valid constant",
+            pack::ConstError::Overflow => "does not fit",
+        };
+        self.err("IC", col, format!("`{tok}` {what}"));
+    }
+}

@@ -1,0 +1,391 @@
+//! Expressions: operands, left-to-right operators, blank-separated lists, the MRI operand rule
+//! with page and link resolution, and the operate-group check (pal8's own `OC` error).
+
+use crate::SymbolKind;
+use crate::engine::{Engine, is_letter};
+use crate::permanent;
+
+/// Operate/IOT classes of the permanent symbols in a term, for the combination check.
+const G1: u8 = 1;
+const G2: u8 = 2;
+const G3: u8 = 4;
+const GIOT: u8 = 8;
+
+/// One blank-free expression.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Term {
+    value: u16,
+    defined: bool,
+    /// A lone symbol of MRI type (`TAD`, `I`, `Z`, a FIXMRI symbol).
+    mri: bool,
+    /// The lone symbol was `Z`.
+    zero: bool,
+    /// Operate/IOT classes of the permanent symbols used.
+    groups: u8,
+    /// Column of the first character.
+    col: usize,
+}
+
+/// The value of an expression list.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ListValue {
+    pub(crate) value: u16,
+    pub(crate) defined: bool,
+    /// A link was generated for an off-page reference.
+    pub(crate) link: bool,
+}
+
+/// The operate class of a permanent symbol's value (0 for neutral ones: NOP/OPR and CLA,
+/// which are legal in every group).
+fn group_of(v: u16) -> u8 {
+    match v & 0o7000 {
+        0o7000 => {
+            if v == 0o7000 || v == 0o7200 {
+                0
+            } else if v & 0o400 == 0 {
+                G1
+            } else if v & 1 == 0 {
+                G2
+            } else {
+                G3
+            }
+        }
+        0o6000 => GIOT,
+        _ => 0,
+    }
+}
+
+fn group_name(g: u8) -> &'static str {
+    match g {
+        G1 => "group 1 operate",
+        G2 => "group 2 operate",
+        G3 => "group 3 operate",
+        _ => "IOT",
+    }
+}
+
+fn apply(op: char, a: u16, b: u16) -> u16 {
+    (match op {
+        '+' => a.wrapping_add(b),
+        '-' => a.wrapping_sub(b),
+        '!' => a | b,
+        '&' => a & b,
+        '^' => ((u32::from(a) * u32::from(b)) & 0o7777) as u16,
+        '%' => a.checked_div(b).unwrap_or(0),
+        _ => a,
+    }) & 0o7777
+}
+
+fn starts_operand(c: char) -> bool {
+    is_letter(c) || c.is_ascii_digit() || matches!(c, '.' | '"' | '(' | '[')
+}
+
+impl Engine<'_> {
+    /// Evaluate a blank-separated list of expressions up to a terminator (end of line, `/`,
+    /// `;`, `)`, `]`, `<`, `=`). `None` when there is nothing to evaluate.
+    pub(crate) fn eval_list(&mut self) -> Option<ListValue> {
+        let mut terms: Vec<Term> = Vec::new();
+        loop {
+            self.skip_blanks();
+            match self.peek() {
+                None | Some('/' | ';' | ')' | ']' | '<' | '=' | ',') => break,
+                Some(c) if starts_operand(c) || c == '-' || c == '+' => {
+                    let t = self.eval_expr();
+                    terms.push(t);
+                }
+                Some(c) if matches!(c, '!' | '&' | '^' | '%') && !terms.is_empty() => {
+                    let last = terms.pop().unwrap_or_else(|| self.zero_term());
+                    let t = self.continue_expr(last);
+                    terms.push(t);
+                }
+                Some(c) => {
+                    self.err(
+                        "IC",
+                        self.pos,
+                        format!("illegal character `{c}` in expression"),
+                    );
+                    self.pos += 1;
+                }
+            }
+        }
+        let first = *terms.first()?;
+        let defined = terms.iter().all(|t| t.defined);
+        if first.mri {
+            let mut op = first.value;
+            let mut addr = 0u16;
+            let mut has_addr = false;
+            let mut zero = first.zero;
+            for t in &terms[1..] {
+                if t.mri {
+                    op |= t.value;
+                    zero |= t.zero;
+                } else {
+                    addr |= t.value;
+                    has_addr = true;
+                }
+            }
+            if let Some(bad) = terms.iter().find(|t| t.groups != 0) {
+                self.err(
+                    "OC",
+                    bad.col,
+                    format!(
+                        "a memory reference instruction cannot be combined with an {} instruction",
+                        group_name(bad.groups & bad.groups.wrapping_neg())
+                    ),
+                );
+            }
+            if !has_addr {
+                return Some(ListValue {
+                    value: op & 0o7777,
+                    defined,
+                    link: false,
+                });
+            }
+            let addr_col = terms.iter().find(|t| !t.mri).map_or(first.col, |t| t.col);
+            let (value, link) = self.resolve_mri(op, addr, zero, addr_col);
+            return Some(ListValue {
+                value,
+                defined,
+                link,
+            });
+        }
+        let mut value = 0;
+        let mut seen = 0u8;
+        for t in &terms {
+            value |= t.value;
+            let clash = seen != 0 && t.groups != 0 && (seen | t.groups).count_ones() > 1;
+            if clash || t.groups.count_ones() > 1 {
+                let mine = if t.groups.count_ones() > 1 {
+                    t.groups & t.groups.wrapping_neg()
+                } else {
+                    t.groups
+                };
+                let other = if t.groups.count_ones() > 1 {
+                    t.groups & !mine
+                } else {
+                    seen & !mine
+                };
+                let other = other & other.wrapping_neg();
+                self.err(
+                    "OC",
+                    t.col,
+                    format!(
+                        "illegal combination: {} and {} microinstructions in one word",
+                        group_name(other),
+                        group_name(mine)
+                    ),
+                );
+            }
+            seen |= t.groups;
+        }
+        Some(ListValue {
+            value: value & 0o7777,
+            defined,
+            link: false,
+        })
+    }
+
+    fn zero_term(&self) -> Term {
+        Term {
+            value: 0,
+            defined: true,
+            mri: false,
+            zero: false,
+            groups: 0,
+            col: self.pos,
+        }
+    }
+
+    /// Page-zero, current-page or linked addressing for an MRI.
+    fn resolve_mri(&mut self, op: u16, addr: u16, zero: bool, col: usize) -> (u16, bool) {
+        let addr = addr & 0o7777;
+        let page = self.here() & 0o7600;
+        if zero && addr >= 0o200 && !self.opts.palbart {
+            self.err(
+                "IZ",
+                col,
+                format!("`Z` with address {addr:04o}, which is not on page zero"),
+            );
+        }
+        if addr < 0o200 {
+            return (op | addr, false);
+        }
+        if addr & 0o7600 == page {
+            return (op | 0o200 | (addr & 0o177), false);
+        }
+        if op & 0o400 != 0 {
+            self.err(
+                "II",
+                col,
+                format!(
+                    "indirect reference to {addr:04o} is off page {page:04o}; no link can be made"
+                ),
+            );
+            return (op, false);
+        }
+        if !self.opts.links {
+            self.err(
+                "LG",
+                col,
+                format!("reference to {addr:04o} is off page {page:04o} and links are disabled"),
+            );
+            return (op | (addr & 0o177), false);
+        }
+        let link = self.insert_literal(false, addr, col);
+        if self.pass == 2 {
+            self.links += 1;
+        }
+        self.warn(
+            "LG",
+            col,
+            format!("link generated at {link:04o} for off-page reference to {addr:04o}"),
+        );
+        let word = if link < 0o200 {
+            op | 0o400 | link
+        } else {
+            op | 0o600 | (link & 0o177)
+        };
+        (word, true)
+    }
+
+    /// One expression: optional unary sign, then operands joined by operators.
+    fn eval_expr(&mut self) -> Term {
+        let col = self.pos;
+        let neg = match self.peek() {
+            Some('-') => {
+                self.pos += 1;
+                true
+            }
+            Some('+') => {
+                self.pos += 1;
+                false
+            }
+            _ => {
+                let t = self.operand();
+                return self.continue_expr(t);
+            }
+        };
+        if self.at_blank() {
+            self.err("IC", self.pos, "illegal blank after a sign");
+            self.skip_blanks();
+        }
+        let mut t = self.operand();
+        t.col = col;
+        if neg {
+            t.value = 0u16.wrapping_sub(t.value) & 0o7777;
+        }
+        t.mri = false;
+        t.zero = false;
+        self.continue_expr(t)
+    }
+
+    /// Apply any operators that follow `t`.
+    fn continue_expr(&mut self, mut t: Term) -> Term {
+        while let Some(op) = self.peek() {
+            if !matches!(op, '+' | '-' | '!' | '&' | '^' | '%') {
+                break;
+            }
+            self.pos += 1;
+            if self.at_blank() {
+                self.err("IC", self.pos, format!("illegal blank after `{op}`"));
+                self.skip_blanks();
+            }
+            let r = self.operand();
+            t.value = apply(op, t.value, r.value);
+            t.defined &= r.defined;
+            t.groups |= r.groups;
+            t.mri = false;
+            t.zero = false;
+        }
+        t
+    }
+
+    /// A symbol, number, `.`, `"c` or literal.
+    fn operand(&mut self) -> Term {
+        let col = self.pos;
+        let mut t = Term {
+            value: 0,
+            defined: true,
+            mri: false,
+            zero: false,
+            groups: 0,
+            col,
+        };
+        match self.peek() {
+            Some(c) if is_letter(c) => {
+                let name = self.read_symbol();
+                match self.syms.get(&name) {
+                    Some(s) => {
+                        t.value = s.value & 0o7777;
+                        t.mri = s.kind == SymbolKind::Mri;
+                        t.zero = name == "Z" && s.perm;
+                        if s.perm && s.kind == SymbolKind::Permanent {
+                            t.groups = group_of(s.value);
+                        }
+                    }
+                    None if permanent::pseudo(&name).is_some() => {
+                        self.err("IP", col, format!("pseudo-op {name} used in an expression"));
+                    }
+                    None => {
+                        t.defined = false;
+                        self.note_undefined(&name);
+                        self.err("US", col, format!("undefined symbol {name}"));
+                    }
+                }
+            }
+            Some(c) if c.is_ascii_digit() => t.value = self.number(),
+            Some('.') => {
+                self.pos += 1;
+                t.value = self.here();
+            }
+            Some('"') => {
+                self.pos += 1;
+                match self.peek() {
+                    Some(c) => {
+                        self.pos += 1;
+                        t.value = 0o200 | (c as u16 & 0o177);
+                    }
+                    None => self.err("IC", col, "`\"` at end of line has no character"),
+                }
+            }
+            Some(open @ ('(' | '[')) => {
+                self.pos += 1;
+                let body = self.eval_list();
+                if matches!(self.peek(), Some(')' | ']')) {
+                    self.pos += 1;
+                }
+                let v = body.map_or(0, |b| b.value);
+                t.value = self.insert_literal(open == '[', v, col);
+            }
+            Some(c) => {
+                self.err("IC", col, format!("operand expected, found `{c}`"));
+            }
+            None => {
+                self.err("IC", col, "operand expected at end of line");
+            }
+        }
+        t
+    }
+
+    /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates
+    /// as palbart's does).
+    fn number(&mut self) -> u16 {
+        let col = self.pos;
+        let mut v: u32 = 0;
+        let mut bad = false;
+        while let Some(d) = self.peek().and_then(|c| c.to_digit(10)) {
+            if d >= self.radix {
+                bad = true;
+            }
+            v = (v * self.radix + d) & 0xffff;
+            self.pos += 1;
+        }
+        if bad {
+            self.err("IC", col, "digit 8 or 9 in an octal number");
+        }
+        if self.peek().is_some_and(is_letter) {
+            self.err("IC", self.pos, "a number cannot run into letters");
+        }
+        (v & 0o7777) as u16
+    }
+}

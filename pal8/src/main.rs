@@ -1,0 +1,135 @@
+//! The `pal8` command: assemble PAL-8 sources to BIN or RIM tape, with listing, symbols and a
+//! JSON description for the emulator's debugger.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use serde_json::json;
+
+/// Assemble PAL-8 sources (several files assemble as one program, as PAL8 does).
+#[derive(Parser, Debug)]
+#[command(name = "pal8", version, about)]
+struct Cli {
+    /// Source files, assembled in order as one program.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output tape (default: the first source with .bin, or .rim with --rim).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Punch RIM format instead of BIN.
+    #[arg(long)]
+    rim: bool,
+    /// Write a listing.
+    #[arg(long, value_name = "OUT.lst")]
+    list: Option<PathBuf>,
+    /// Print the symbol table on standard output.
+    #[arg(long)]
+    symbols: bool,
+    /// Write image, symbols and source map as JSON.
+    #[arg(long, value_name = "OUT.json")]
+    json: Option<PathBuf>,
+    /// Make off-page references errors instead of generating links.
+    #[arg(long)]
+    no_links: bool,
+    /// Copy palbart 2.13's behaviour where it differs from DEC PAL8.
+    #[arg(long)]
+    palbart: bool,
+}
+
+#[allow(clippy::print_stdout, clippy::print_stderr)]
+fn main() -> ExitCode {
+    match run() {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("pal8: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+#[allow(clippy::print_stdout, clippy::print_stderr)]
+fn run() -> Result<bool> {
+    let cli = Cli::parse();
+    let mut sources = Vec::new();
+    for f in &cli.files {
+        let bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
+        // PAL sources are 7-bit; strip the parity bit some tapes carry.
+        let text: String = bytes.iter().map(|&b| char::from(b & 0x7f)).collect();
+        sources.push(pal8::Source::new(f.display().to_string(), text));
+    }
+    let options = pal8::Options {
+        palbart: cli.palbart,
+        links: !cli.no_links,
+        ..pal8::Options::default()
+    };
+    let asm = pal8::assemble(&sources, &options);
+    for d in &asm.diagnostics {
+        eprintln!("{}", d.render());
+    }
+    let out = cli
+        .output
+        .clone()
+        .unwrap_or_else(|| cli.files[0].with_extension(if cli.rim { "rim" } else { "bin" }));
+    let tape = if cli.rim { asm.rim() } else { asm.bin() };
+    std::fs::write(&out, tape).with_context(|| format!("cannot write {}", out.display()))?;
+    if let Some(l) = &cli.list {
+        std::fs::write(l, asm.listing_text(!cli.palbart))
+            .with_context(|| format!("cannot write {}", l.display()))?;
+    }
+    if cli.symbols {
+        for s in &asm.symbols {
+            let v = if s.kind == pal8::SymbolKind::Label {
+                format!("{:05o}", u32::from(s.field) << 12 | u32::from(s.value))
+            } else {
+                format!(" {:04o}", s.value)
+            };
+            println!(
+                "{:<6} {v}{}",
+                s.name,
+                if s.undefined { " undefined" } else { "" }
+            );
+        }
+    }
+    if let Some(j) = &cli.json {
+        let image: Vec<_> = asm
+            .image
+            .iter()
+            .map(|(f, a, w)| json!({"field": f, "address": a, "word": w}))
+            .collect();
+        let symbols: Vec<_> = asm
+            .symbols
+            .iter()
+            .map(|s| {
+                json!({"name": s.name, "value": s.value, "field": s.field,
+                       "kind": format!("{:?}", s.kind).to_lowercase(), "undefined": s.undefined})
+            })
+            .collect();
+        let map: Vec<_> = asm
+            .source_map()
+            .into_iter()
+            .map(
+                |(f, a, s, l)| json!({"field": f, "address": a, "file": asm.sources[s], "line": l}),
+            )
+            .collect();
+        let diags: Vec<_> = asm
+            .diagnostics
+            .iter()
+            .map(|d| {
+                json!({"code": d.code, "severity": d.severity.as_str(), "file": d.file,
+                       "line": d.line, "column": d.column, "message": d.message})
+            })
+            .collect();
+        let doc = json!({"sources": asm.sources, "image": image, "symbols": symbols,
+                         "source_map": map, "diagnostics": diags, "links": asm.links});
+        std::fs::write(j, serde_json::to_string_pretty(&doc)?)
+            .with_context(|| format!("cannot write {}", j.display()))?;
+    }
+    let errors = asm.error_count();
+    if errors > 0 {
+        eprintln!("pal8: {errors} error(s)");
+    }
+    Ok(errors == 0)
+}
