@@ -9,7 +9,7 @@ use crate::literals::Pool;
 use crate::pack;
 use crate::permanent::{self, PermKind, Pseudo};
 use crate::{
-    Assembly, Diagnostic, ListedWord, ListingLine, MemoryImage, Options, Record, Severity, Source,
+    Assembly, Diagnostic, Image, ListedWord, ListingLine, Options, Record, Severity, Source,
     Symbol, SymbolKind,
 };
 
@@ -69,7 +69,6 @@ pub(crate) struct Engine<'a> {
     wrapped: bool,
     loader: Option<u16>,
     records: Vec<Record>,
-    image: MemoryImage,
     listing: Vec<ListingLine>,
     diags: Vec<Diagnostic>,
     pub(crate) links: usize,
@@ -142,7 +141,6 @@ impl<'a> Engine<'a> {
             wrapped: false,
             loader: None,
             records: Vec::new(),
-            image: MemoryImage::default(),
             listing: Vec::new(),
             diags: Vec::new(),
             links: 0,
@@ -374,7 +372,8 @@ impl<'a> Engine<'a> {
         });
         Assembly {
             sources: self.sources.iter().map(|s| s.name.clone()).collect(),
-            image: self.image,
+            // The image is what the tape loads, so it can never disagree with the records.
+            image: Image::from_records(&self.records),
             records: self.records,
             symbols,
             listing: self.listing,
@@ -435,7 +434,6 @@ impl<'a> Engine<'a> {
                     self.records.push(Record::Origin(phys));
                 }
                 self.records.push(Record::Data(word));
-                self.image.set(self.field, phys, word);
                 self.loader = Some((phys + 1) & 0o7777);
             }
             if let Some(cur) = self.cur.as_mut() {
@@ -478,9 +476,6 @@ impl<'a> Engine<'a> {
                 self.records.push(Record::Origin(base));
                 for &w in &words {
                     self.records.push(Record::Data(w));
-                }
-                for (i, &w) in words.iter().enumerate() {
-                    self.image.set(self.field, base + i as u16, w);
                 }
                 self.loader = Some((base + words.len() as u16) & 0o7777);
             }

@@ -16,7 +16,8 @@
 //!
 //! Module map: [`permanent`](crate) symbols, `pack` (TEXT/DEVICE/FILENAME/DUBL/FLTG words),
 //! `literals` (page pools), `engine` (the two passes, statements and pseudo-ops), `expr`
-//! (expressions), `listing` (listing text), `tape` (BIN and RIM frames).
+//! (expressions), `listing` (listing text). Tape records, images and the BIN/RIM writers are
+//! [`pdp8::tape`]'s.
 //!
 //! The library never prints and never reads files; the `pal8` binary does that.
 
@@ -26,9 +27,8 @@ mod listing;
 mod literals;
 mod pack;
 mod permanent;
-mod tape;
 
-pub use tape::{bin_frames, rim_frames};
+pub use pdp8::tape::{Image, Location, Record};
 
 /// One input file, already read into memory.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -137,72 +137,6 @@ impl Diagnostic {
     }
 }
 
-/// One tape record in output order, as palbart would punch it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Record {
-    /// Set the loading address (12 bits) in the current field.
-    Origin(u16),
-    /// A 12-bit word at the loading address, which then goes up by one.
-    Data(u16),
-    /// Set the field (0–7) for the words that follow.
-    Field(u8),
-}
-
-/// A sparse image of up to eight 4K fields.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct MemoryImage {
-    words: Vec<Option<u16>>,
-}
-
-impl Default for MemoryImage {
-    fn default() -> Self {
-        MemoryImage {
-            words: vec![None; 8 * 4096],
-        }
-    }
-}
-
-impl MemoryImage {
-    /// The word at `field`:`address`, if the program loads one there.
-    pub fn get(&self, field: u8, address: u16) -> Option<u16> {
-        self.words
-            .get(usize::from(field & 7) * 4096 + usize::from(address & 0o7777))
-            .copied()
-            .flatten()
-    }
-
-    /// Store a word (masked to 12 bits).
-    pub fn set(&mut self, field: u8, address: u16, word: u16) {
-        let i = usize::from(field & 7) * 4096 + usize::from(address & 0o7777);
-        self.words[i] = Some(word & 0o7777);
-    }
-
-    /// Every loaded word as (field, address, word), in address order.
-    pub fn iter(&self) -> impl Iterator<Item = (u8, u16, u16)> + '_ {
-        self.words
-            .iter()
-            .enumerate()
-            .filter_map(|(i, w)| w.map(|w| ((i / 4096) as u8, (i % 4096) as u16, w)))
-    }
-
-    /// How many words are loaded.
-    pub fn len(&self) -> usize {
-        self.words.iter().filter(|w| w.is_some()).count()
-    }
-
-    /// True if nothing is loaded.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Field 0 as a flat 4096-word array (unloaded words are 0), for loading into a machine.
-    pub fn field_words(&self, field: u8) -> Vec<u16> {
-        (0..4096u16)
-            .map(|a| self.get(field, a).unwrap_or(0))
-            .collect()
-    }
-}
-
 /// What kind of symbol a table entry is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SymbolKind {
@@ -269,7 +203,7 @@ pub struct Assembly {
     /// The source names, in the order given.
     pub sources: Vec<String>,
     /// The memory image the tape loads.
-    pub image: MemoryImage,
+    pub image: Image,
     /// Tape records in palbart's order.
     pub records: Vec<Record>,
     /// User symbols sorted by name, with permanent ones only if FIXTAB'ed or redefined.
@@ -325,12 +259,13 @@ impl Assembly {
 
     /// The BIN tape: palbart's 240-frame leader, the records, checksum, 8-frame trailer.
     pub fn bin(&self) -> Vec<u8> {
-        bin_frames(&self.records)
+        pdp8::tape::bin::encode(&self.records, &pdp8::tape::bin::BinOptions::default())
     }
 
-    /// The RIM tape for field 0 (field settings are not representable and are skipped).
-    pub fn rim(&self) -> Vec<u8> {
-        rim_frames(&self.records)
+    /// The RIM tape (palbart's leader and trailer). Fails if the program sets a field, which
+    /// RIM cannot express.
+    pub fn rim(&self) -> Result<Vec<u8>, pdp8::tape::TapeError> {
+        pdp8::tape::rim::encode(&self.records, &pdp8::tape::rim::RimOptions::default())
     }
 }
 

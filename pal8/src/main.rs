@@ -73,7 +73,11 @@ fn run() -> Result<bool> {
         .output
         .clone()
         .unwrap_or_else(|| cli.files[0].with_extension(if cli.rim { "rim" } else { "bin" }));
-    let tape = if cli.rim { asm.rim() } else { asm.bin() };
+    let tape = if cli.rim {
+        asm.rim().context("cannot punch RIM")?
+    } else {
+        asm.bin()
+    };
     std::fs::write(&out, tape).with_context(|| format!("cannot write {}", out.display()))?;
     if let Some(l) = &cli.list {
         std::fs::write(l, asm.listing_text(!cli.palbart))
@@ -97,7 +101,7 @@ fn run() -> Result<bool> {
         let image: Vec<_> = asm
             .image
             .iter()
-            .map(|(f, a, w)| json!({"field": f, "address": a, "word": w}))
+            .map(|(l, w)| json!({"field": l.field, "address": l.address, "word": w}))
             .collect();
         let symbols: Vec<_> = asm
             .symbols
