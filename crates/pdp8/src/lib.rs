@@ -12,6 +12,7 @@
 //!   [`panel`]: front-panel operations; [`trace`]: instruction history.
 //! - [`devices`]: KL8/I console teletype with its ASR-33 reader, PR8/I reader, PP8/I punch,
 //!   KW8/I line clock.
+//! - [`system`]: the standard configuration (console, reader, punch, clock) with handles.
 //! - [`tape`]: BIN and RIM paper-tape formats; [`loaders`]: the RIM loader and the boot path;
 //!   [`disasm`]: the disassembler.
 
@@ -24,6 +25,7 @@ pub mod machine;
 pub mod model;
 pub mod panel;
 pub mod scheduler;
+pub mod system;
 pub mod tape;
 pub mod time;
 pub mod trace;
