@@ -11,6 +11,18 @@ use crate::time::Nanos;
 
 const CYCLE: Nanos = 1_500;
 
+/// DEC's low-speed (ASR-33) RIM loader, 7756–7776, as printed on the 8/I front panel.
+pub(crate) const RIM_LOW_SPEED: [u16; 17] = [
+    0o6032, 0o6031, 0o5357, 0o6036, 0o7106, 0o7006, 0o7510, 0o5357, 0o7006, 0o6031, 0o5367, 0o6034,
+    0o7420, 0o3776, 0o3376, 0o5356, 0o0000,
+];
+
+/// DEC's high-speed (PR8/I) RIM loader, 7756–7776.
+pub(crate) const RIM_HIGH_SPEED: [u16; 17] = [
+    0o6014, 0o6011, 0o5357, 0o6016, 0o7106, 0o7006, 0o7510, 0o5374, 0o7006, 0o6011, 0o5367, 0o6016,
+    0o7420, 0o3776, 0o3376, 0o5357, 0o0000,
+];
+
 /// A tiny 4K PDP-8/I for device tests.
 pub(crate) struct MiniCpu {
     pub mem: Vec<u16>,
@@ -18,6 +30,8 @@ pub(crate) struct MiniCpu {
     pub ac: u16,
     pub link: bool,
     pub halted: bool,
+    /// The switch register, for OSR.
+    pub sr: u16,
 }
 
 impl MiniCpu {
@@ -28,6 +42,7 @@ impl MiniCpu {
             ac: 0,
             link: false,
             halted: false,
+            sr: 0,
         }
     }
 
@@ -148,6 +163,9 @@ impl MiniCpu {
             }
             if op & 0o200 != 0 {
                 self.ac = 0;
+            }
+            if op & 0o4 != 0 {
+                self.ac |= self.sr;
             }
             if op & 2 != 0 {
                 self.halted = true;

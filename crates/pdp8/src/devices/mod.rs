@@ -18,6 +18,9 @@ pub mod teletype;
 #[cfg(test)]
 mod minicpu;
 
+#[cfg(test)]
+mod dec_tapes;
+
 pub use bench::Bench;
 pub use clock::LineClock;
 pub use papertape::{HighSpeedPunch, HighSpeedReader};

@@ -1,6 +1,6 @@
 use super::*;
 use crate::devices::bench::{Bench, PDP8I_MEMORY_CYCLE};
-use crate::devices::minicpu::MiniCpu;
+use crate::devices::minicpu::{MiniCpu, RIM_HIGH_SPEED};
 use proptest::prelude::*;
 
 const PULSE: Nanos = PDP8I_MEMORY_CYCLE;
@@ -104,12 +104,6 @@ fn a_fast_program_reads_300_frames_in_one_second_plus_its_own_time() {
     let last = b.delivered().last().expect("frames").at;
     assert_eq!(last - first_pulse, SECOND + 299 * PULSE);
 }
-
-/// DEC's high-speed RIM loader at 7756–7776.
-const RIM_HIGH_SPEED: [u16; 17] = [
-    0o6014, 0o6011, 0o5357, 0o6016, 0o7106, 0o7006, 0o7510, 0o5374, 0o7006, 0o6011, 0o5367, 0o6016,
-    0o7420, 0o3776, 0o3376, 0o5357, 0o0000,
-];
 
 #[test]
 fn high_speed_rim_loader_reads_every_frame_once() {

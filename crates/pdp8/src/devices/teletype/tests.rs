@@ -1,6 +1,6 @@
 use super::*;
 use crate::devices::bench::{Bench, PDP8I_IOT_TIME, PDP8I_MEMORY_CYCLE};
-use crate::devices::minicpu::MiniCpu;
+use crate::devices::minicpu::{MiniCpu, RIM_LOW_SPEED};
 use proptest::prelude::*;
 
 const MS: Nanos = MILLISECOND;
@@ -439,12 +439,6 @@ fn rim_tape() -> Vec<u8> {
         0o200, 0o200, // trailer
     ]
 }
-
-/// DEC's low-speed RIM loader at 7756–7776.
-const RIM_LOW_SPEED: [u16; 17] = [
-    0o6032, 0o6031, 0o5357, 0o6036, 0o7106, 0o7006, 0o7510, 0o5357, 0o7006, 0o6031, 0o5367, 0o6034,
-    0o7420, 0o3776, 0o3376, 0o5356, 0o0000,
-];
 
 struct LoaderRun {
     cpu: MiniCpu,
