@@ -79,6 +79,34 @@ fn rfc_fetches_rsf_skips_rrb_reads_and_clears() {
 }
 
 #[test]
+fn code_6017_skips_reads_and_fetches() {
+    let mut b = reader_with(vec![0o11, 0o22]);
+    b.iot_op(0o6014, 0);
+    b.advance_to(PULSE + 3_333_333);
+    let pulse = b.next_pulse_time();
+    assert_eq!(
+        b.iot_op(0o6017, 0o100),
+        IotResult {
+            ac: 0o111,
+            skip: true
+        }
+    );
+    assert!(!b.device().flag() && !b.interrupt_requested());
+    assert_eq!(b.due_time(TOKEN_FRAME), Some(pulse + 3_333_333));
+    // With the flag clear, 6017 does not skip but still reads and fetches.
+    b.advance_to(pulse + 3_333_333);
+    b.iot_op(0o6012, 0);
+    assert_eq!(
+        b.iot_op(0o6017, 0),
+        IotResult {
+            ac: 0o22,
+            skip: false
+        }
+    );
+    assert!(b.device().fetch_pending());
+}
+
+#[test]
 fn a_second_rfc_during_a_fetch_is_absorbed() {
     let mut b = reader_with(vec![1, 2, 3]);
     b.iot_op(0o6014, 0);
@@ -184,7 +212,14 @@ fn pls_punches_and_raises_the_flag_20_ms_after_its_pulse() {
     assert!(!b.device().flag());
     assert!(!b.iot_op(0o6027, 0o377).skip);
     b.advance_to(2 * SECOND);
-    assert_eq!(b.device_mut().take_punched(), vec![0o301, 0o12, 0o377]);
+    // 6025: skip (flag set) and punch, flag left set.
+    assert!(b.iot_op(0o6025, 0o52).skip);
+    assert!(b.device().flag() && b.interrupt_requested());
+    b.advance_to(3 * SECOND);
+    assert_eq!(
+        b.device_mut().take_punched(),
+        vec![0o301, 0o12, 0o377, 0o52]
+    );
     assert_eq!(b.device().overruns(), 0);
 }
 
