@@ -1,6 +1,6 @@
 use super::*;
 use crate::devices::bench::{Bench, PDP8I_MEMORY_CYCLE};
-use crate::devices::minicpu::MiniCpu;
+use crate::devices::minicpu::{MiniCpu, RIM_HIGH_SPEED};
 use proptest::prelude::*;
 
 const PULSE: Nanos = PDP8I_MEMORY_CYCLE;
@@ -79,6 +79,34 @@ fn rfc_fetches_rsf_skips_rrb_reads_and_clears() {
 }
 
 #[test]
+fn code_6017_skips_reads_and_fetches() {
+    let mut b = reader_with(vec![0o11, 0o22]);
+    b.iot_op(0o6014, 0);
+    b.advance_to(PULSE + 3_333_333);
+    let pulse = b.next_pulse_time();
+    assert_eq!(
+        b.iot_op(0o6017, 0o100),
+        IotResult {
+            ac: 0o111,
+            skip: true
+        }
+    );
+    assert!(!b.device().flag() && !b.interrupt_requested());
+    assert_eq!(b.due_time(TOKEN_FRAME), Some(pulse + 3_333_333));
+    // With the flag clear, 6017 does not skip but still reads and fetches.
+    b.advance_to(pulse + 3_333_333);
+    b.iot_op(0o6012, 0);
+    assert_eq!(
+        b.iot_op(0o6017, 0),
+        IotResult {
+            ac: 0o22,
+            skip: false
+        }
+    );
+    assert!(b.device().fetch_pending());
+}
+
+#[test]
 fn a_second_rfc_during_a_fetch_is_absorbed() {
     let mut b = reader_with(vec![1, 2, 3]);
     b.iot_op(0o6014, 0);
@@ -104,12 +132,6 @@ fn a_fast_program_reads_300_frames_in_one_second_plus_its_own_time() {
     let last = b.delivered().last().expect("frames").at;
     assert_eq!(last - first_pulse, SECOND + 299 * PULSE);
 }
-
-/// DEC's high-speed RIM loader at 7756–7776.
-const RIM_HIGH_SPEED: [u16; 17] = [
-    0o6014, 0o6011, 0o5357, 0o6016, 0o7106, 0o7006, 0o7510, 0o5374, 0o7006, 0o6011, 0o5367, 0o6016,
-    0o7420, 0o3776, 0o3376, 0o5357, 0o0000,
-];
 
 #[test]
 fn high_speed_rim_loader_reads_every_frame_once() {
@@ -190,7 +212,14 @@ fn pls_punches_and_raises_the_flag_20_ms_after_its_pulse() {
     assert!(!b.device().flag());
     assert!(!b.iot_op(0o6027, 0o377).skip);
     b.advance_to(2 * SECOND);
-    assert_eq!(b.device_mut().take_punched(), vec![0o301, 0o12, 0o377]);
+    // 6025: skip (flag set) and punch, flag left set.
+    assert!(b.iot_op(0o6025, 0o52).skip);
+    assert!(b.device().flag() && b.interrupt_requested());
+    b.advance_to(3 * SECOND);
+    assert_eq!(
+        b.device_mut().take_punched(),
+        vec![0o301, 0o12, 0o377, 0o52]
+    );
     assert_eq!(b.device().overruns(), 0);
 }
 
