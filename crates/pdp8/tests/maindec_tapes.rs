@@ -1,23 +1,14 @@
 //! The tape readers against DEC's own tapes (read from `MAINDEC_DIR`, never copied into the
-//! repository). Ignored by default; the CI script runs them with `MAINDEC_DIR` set.
+//! repository). Ignored when the build script finds no tapes.
 
 use std::path::PathBuf;
 
 use pdp8::tape::{self, Format, Record, bin, rim};
 
-/// The corpus directory: `MAINDEC_DIR`, else `../../../shared/maindec` from this crate.
-/// Panics (the test fails, loudly) if it is missing, since these tests only run on request.
+/// The corpus directory the build script found (`MAINDEC_DIR`, else `shared/maindec` beside
+/// the checkout). The tests are ignored when it found none.
 fn maindec_dir() -> PathBuf {
-    let dir = std::env::var_os("MAINDEC_DIR").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maindec"),
-        PathBuf::from,
-    );
-    assert!(
-        dir.is_dir(),
-        "MAINDEC tape directory {} not found: set MAINDEC_DIR to the folder holding the DEC tapes",
-        dir.display()
-    );
-    dir
+    PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"))
 }
 
 fn read(name: &str) -> Vec<u8> {
@@ -44,7 +35,7 @@ const BIN_TAPES: &[(&str, u16)] = &[
 ];
 
 #[test]
-#[ignore = "needs MAINDEC_DIR"]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn every_maindec_bin_tape_decodes_with_a_good_checksum() {
     let dir = maindec_dir();
     let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
@@ -107,7 +98,7 @@ fn every_maindec_bin_tape_decodes_with_a_good_checksum() {
 }
 
 #[test]
-#[ignore = "needs MAINDEC_DIR"]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn the_bin_loader_tape_is_rim_and_fills_the_last_page() {
     let bytes = read("dec-08-lbaa-pm");
     assert_eq!(tape::detect(&bytes), Format::Rim);

@@ -5,7 +5,8 @@
 //! with AC = 0 only if its checksum matched, which fails if any frame is lost or read twice.
 //!
 //! The tapes are DEC's and stay outside the repository: the tests look in `$MAINDEC_DIR`, or in
-//! `shared/maindec` beside the project root, and skip with a message when neither exists.
+//! `shared/maindec` beside the project root, and are ignored (reported as such) when the
+//! build script found neither.
 
 use std::path::PathBuf;
 
@@ -16,22 +17,12 @@ use super::teletype::Teletype;
 use crate::device::Device;
 use crate::time::{Nanos, SECOND};
 
+/// Reads one of DEC's tapes from the folder the build script found (`cfg(maindec)`); the tests
+/// that call this are ignored when there is no such folder, so a missing tape is a failure.
 fn tape(name: &str) -> Option<Vec<u8>> {
-    let dir = std::env::var_os("MAINDEC_DIR").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maindec"),
-        PathBuf::from,
-    );
-    let bytes = std::fs::read(dir.join(name)).ok();
-    if bytes.is_none() {
-        #[allow(clippy::print_stderr)]
-        {
-            eprintln!(
-                "SKIPPED: DEC tape {name} not found in {} (set MAINDEC_DIR)",
-                dir.display()
-            );
-        }
-    }
-    bytes
+    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set when cfg(maindec)"));
+    let path = dir.join(name);
+    Some(std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())))
 }
 
 /// Runs `cpu` until it halts or `limit` of emulated time has passed.
@@ -61,6 +52,7 @@ fn run_rim<D: Device>(
 }
 
 #[test]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn low_speed_bootstrap_with_dec_tapes() {
     let (Some(bin_loader), Some(program)) =
         (tape("dec-08-lbaa-pm"), tape("maindec-08-d04b-pb.bin"))
@@ -101,6 +93,7 @@ fn low_speed_bootstrap_with_dec_tapes() {
 }
 
 #[test]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn high_speed_bootstrap_with_dec_tapes() {
     let (Some(bin_loader), Some(program)) =
         (tape("dec-08-lbaa-pm"), tape("maindec-8i-d01c-pb.bin"))
@@ -133,6 +126,7 @@ fn high_speed_bootstrap_with_dec_tapes() {
 }
 
 #[test]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn both_readers_load_the_same_image() {
     let (Some(bin_loader), Some(program)) =
         (tape("dec-08-lbaa-pm"), tape("maindec-08-d04b-pb.bin"))
