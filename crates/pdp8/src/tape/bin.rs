@@ -145,7 +145,8 @@ impl BinTape {
         self.first.image()
     }
 
-    /// The memory all sections load, one after the other (each starting in field 0).
+    /// The memory all sections load, one after the other (each starting in field 0), whatever
+    /// their checksums: a later section overwrites what an earlier one loaded.
     pub fn image_all(&self) -> Image {
         let mut image = Image::new();
         for section in self.sections() {

@@ -18,7 +18,8 @@ pub enum TapeError {
         /// Byte offset of the checksum word's first frame.
         at: usize,
     },
-    /// The tape (or its trailer) begins after the first frame of a two-frame word.
+    /// A two-frame word is cut short: the tape ends, or the trailer starts, after its first
+    /// frame.
     #[error("truncated {what} at byte {at}")]
     Truncated {
         /// "origin", "data word" or "address".
@@ -47,16 +48,6 @@ pub enum TapeError {
         index: usize,
         /// The field it asked for.
         field: u8,
-    },
-    /// A frame that has no meaning where it stands.
-    #[error("unexpected frame {frame:03o} at byte {at}: {why}")]
-    UnexpectedFrame {
-        /// The frame's value.
-        frame: u8,
-        /// Its byte offset.
-        at: usize,
-        /// What was expected instead.
-        why: &'static str,
     },
 }
 
