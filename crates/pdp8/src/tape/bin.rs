@@ -63,6 +63,11 @@ pub fn field_frame(field: u8) -> u8 {
 /// Punch `records` as a BIN tape: leader, the records in order, the checksum word, trailer.
 ///
 /// Origins and data are masked to 12 bits and fields to 3 bits.
+///
+/// Readers (DEC's, SIMH's and [`decode`]) skip 0000 frames in the leader, so the records should
+/// start with an origin (or field settings and then an origin), as assemblers punch them: a
+/// tape whose first word is data 0000 loses its first frames to the leader, and a tape with
+/// no word at all (checksum 0000 alone) reads back as blank tape.
 pub fn encode(records: &[Record], options: &PunchOptions) -> Vec<u8> {
     let mut out = Vec::with_capacity(options.leader + options.trailer + 2 * records.len() + 2);
     push_leader(&mut out, options.leader);
@@ -418,6 +423,11 @@ fn commit(
     }
     *sum = sum.wrapping_add(word.frame_sum);
     records.push(word.record());
+}
+
+/// Punch an image as a BIN tape ([`Image::to_records`], then [`encode`]).
+pub fn encode_image(image: &Image, options: &PunchOptions) -> Vec<u8> {
+    encode(&image.to_records(), options)
 }
 
 #[cfg(test)]

@@ -189,6 +189,12 @@ fn decode_from(bytes: &[u8], from: usize) -> Result<RimTape, TapeError> {
     })
 }
 
+/// Punch a field-0 image as a RIM tape. An image with words in another field is an error
+/// ([`TapeError::FieldInRim`]).
+pub fn encode_image(image: &Image, options: &PunchOptions) -> Result<Vec<u8>, TapeError> {
+    encode(&image.to_records(), options)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -231,6 +237,28 @@ mod tests {
         assert_eq!(
             err.to_string(),
             "RIM tapes cannot set a field (record 1: field 1)"
+        );
+    }
+
+    #[test]
+    fn images_outside_field_0_cannot_be_punched() {
+        let mut image = Image::new();
+        image.set(0, 0o200, 1);
+        assert_eq!(
+            encode_image(
+                &image,
+                &RimOptions {
+                    leader: 0,
+                    trailer: 0
+                }
+            )
+            .unwrap(),
+            vec![0o102, 0o000, 0o000, 0o001]
+        );
+        image.set(1, 0o200, 1);
+        assert_eq!(
+            encode_image(&image, &RimOptions::default()).unwrap_err(),
+            TapeError::FieldInRim { index: 2, field: 1 } // Origin, Data, Field
         );
     }
 
