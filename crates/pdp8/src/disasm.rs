@@ -266,7 +266,7 @@ fn pulse_names(device: u16, set: InstructionSet) -> Option<DeviceNames> {
     let e = set == InstructionSet::Pdp8E;
     Some(match device {
         0o01 => &[(1, "RSF"), (2, "RRB"), (4, "RFC")],
-        0o02 => &[(1, "PSF"), (2, "PCF"), (4, "PPC")],
+        0o02 => &[(6, "PLS"), (1, "PSF"), (2, "PCF"), (4, "PPC")],
         0o03 if e => &[(6, "KRB"), (5, "KIE"), (1, "KSF"), (2, "KCC"), (4, "KRS")],
         0o03 => &[(6, "KRB"), (1, "KSF"), (2, "KCC"), (4, "KRS")],
         0o04 if e => &[(6, "TLS"), (5, "TSK"), (1, "TSF"), (2, "TCF"), (4, "TPC")],
@@ -472,7 +472,9 @@ mod tests {
         assert_eq!(d(0o6021, 0), "PSF");
         assert_eq!(d(0o6022, 0), "PCF");
         assert_eq!(d(0o6024, 0), "PPC");
-        assert_eq!(d(0o6026, 0), "PCF PPC");
+        assert_eq!(d(0o6026, 0), "PLS");
+        assert_eq!(d(0o6027, 0), "PSF PLS");
+        assert_eq!(d(0o6025, 0), "PSF PPC");
         assert_eq!(d(0o6133, 0), "CSCF");
         assert_eq!(d(0o6137, 0), "CECI");
         assert_eq!(d(0o6131, 0), "IOT 6131");

@@ -68,6 +68,16 @@ pub enum Format {
     Unknown,
 }
 
+impl std::fmt::Display for Format {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Format::Bin => "BIN",
+            Format::Rim => "RIM",
+            Format::Unknown => "unknown",
+        })
+    }
+}
+
 /// Tell BIN from RIM.
 ///
 /// A tape that decodes as BIN with a good checksum is BIN, whatever else it looks like (so a
