@@ -191,17 +191,9 @@ fn both_loaders_load_a_punched_rim_tape() {
 }
 
 #[test]
-#[ignore = "needs MAINDEC_DIR"]
+#[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn both_loaders_load_decs_bin_loader_tape_as_the_decoder_does() {
-    let dir = std::env::var_os("MAINDEC_DIR").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maindec"),
-        PathBuf::from,
-    );
-    assert!(
-        dir.is_dir(),
-        "MAINDEC tape directory {} not found: set MAINDEC_DIR",
-        dir.display()
-    );
+    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"));
     let bytes = std::fs::read(dir.join("dec-08-lbaa-pm")).unwrap();
     let decoded = rim::decode(&bytes).unwrap().image();
     for reader in [Reader::LowSpeed, Reader::HighSpeed] {
