@@ -196,6 +196,17 @@ pub fn effective_address(ir: u16, pc: u16, memory: &Memory) -> Option<u16> {
 }
 
 impl Cpu {
+    /// Masks every register to its width. The fields are public, so a host may have stored
+    /// anything; the engines call this before running so that no value can overflow.
+    #[inline]
+    pub fn normalize(&mut self) {
+        self.ac &= WORD_MASK;
+        self.pc &= WORD_MASK;
+        self.mq &= WORD_MASK;
+        self.sr &= WORD_MASK;
+        self.sc &= 0o37;
+    }
+
     /// Runs the instruction at PC to its end: fetch, decode, address, execute, and adds its
     /// time to `now`. Interrupts and events are the machine's business.
     #[inline(always)]

@@ -446,6 +446,7 @@ impl Machine {
     /// One whole instruction by the slow path (history, breakpoints, ION delay, SING INST).
     /// Events and interrupts are the caller's business.
     pub(crate) fn step_instruction(&mut self) -> Flow {
+        self.cpu.normalize();
         let pc = self.cpu.pc & WORD_MASK;
         let ir = self.memory.read(pc);
         if let Some(h) = self.history.as_mut() {
@@ -482,6 +483,7 @@ impl Machine {
     /// One memory cycle (SING STEP): at an instruction boundary this delivers due events and
     /// starts the interrupt cycle or a fetch; otherwise it runs the next DEFER or EXECUTE.
     pub(crate) fn step_cycle(&mut self) -> Flow {
+        self.cpu.normalize();
         if !self.cycle.mid_instruction() {
             self.io.deliver_due(self.now);
             if self.interrupt_takeable() {
@@ -534,6 +536,7 @@ impl Machine {
     /// [`StopReason::TimeLimit`] (or a device's stop request). Without a time limit a halted
     /// machine returns [`StopReason::Halted`] at once.
     pub fn run(&mut self, limit: RunLimit) -> StopReason {
+        self.cpu.normalize();
         let until = limit.until;
         let count_limit = limit
             .max_instructions
@@ -648,6 +651,9 @@ impl Machine {
         self.cpu = cpu;
         self.now = now;
         self.instructions = count;
+        // The lights as they would stand at the next fetch.
+        self.cycle.ma = cpu.pc;
+        self.cycle.mb = mem[usize::from(cpu.pc)];
     }
 
     /// The I/O bus initialize pulse (START key, 8/E CAF): drops every interrupt request,

@@ -467,3 +467,90 @@ fn the_8e_device_00_instructions() {
     let m = one(Model::Pdp8E, &[(0o200, 0o6003)], 0o200, 0, false);
     assert_eq!(m.cpu().pc, 0o201);
 }
+
+// --- KE8/I EAE --------------------------------------------------------------------------------
+
+/// Runs one EAE instruction `ir` (operand `operand` in the next word) with AC/MQ/L preset.
+fn eae(ir: u16, operand: u16, ac: u16, mq: u16, link: bool) -> Machine {
+    let mut m = eae_machine(&[(0o200, ir), (0o201, operand)], 0o200);
+    m.cpu_mut().ac = ac;
+    m.cpu_mut().mq = mq;
+    m.cpu_mut().link = link;
+    m.run(RunLimit::instructions(1));
+    m
+}
+
+#[test]
+fn eae_scl_and_sca() {
+    let mut m = eae_machine(&[(0o200, 0o7403), (0o201, 0o0005), (0o202, 0o7641)], 0o200);
+    m.run(RunLimit::instructions(1));
+    assert_eq!((m.cpu().sc, m.cpu().pc, m.now()), (0o32, 0o202, 3_000));
+    m.cpu_mut().ac = 0o7777;
+    m.run(RunLimit::instructions(1)); // CLA SCA
+    assert_eq!((m.cpu().ac, m.now()), (0o32, 4_500));
+}
+
+#[test]
+fn eae_multiply_adds_ac() {
+    // 64 * 64 + 3 = 4099 = 0001'0003.
+    let m = eae(0o7405, 0o0100, 0o0003, 0o0100, true);
+    assert_eq!(
+        (m.cpu().ac, m.cpu().mq, m.cpu().link, m.cpu().sc),
+        (1, 3, false, 12)
+    );
+    assert_eq!((m.cpu().pc, m.now()), (0o202, 6_000));
+    // 7777 * 7777 + 7777 = 7777'0000.
+    let m = eae(0o7405, 0o7777, 0o7777, 0o7777, false);
+    assert_eq!((m.cpu().ac, m.cpu().mq), (0o7777, 0));
+}
+
+#[test]
+fn eae_divide_and_overflow() {
+    // 0001'0003 = 4099 / 64 = 64 rest 3.
+    let m = eae(0o7407, 0o0100, 0o0001, 0o0003, true);
+    assert_eq!(
+        (m.cpu().ac, m.cpu().mq, m.cpu().link, m.cpu().sc),
+        (3, 0o100, false, 13)
+    );
+    assert_eq!((m.cpu().pc, m.now()), (0o202, 6_000));
+    // AC >= divisor: overflow, L set, AC and MQ kept.
+    let m = eae(0o7407, 0o0100, 0o0100, 0o0003, false);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().link), (0o100, 3, true));
+}
+
+#[test]
+fn eae_normalize() {
+    // 0001'0000 needs 10 shifts to bring the 1 to AC bit 1.
+    let m = eae(0o7411, 0o1234, 0o0001, 0, false);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().sc), (0o2000, 0, 10));
+    assert_eq!((m.cpu().pc, m.now()), (0o201, 1_500));
+    // 7777'7777 stops at 6000'0000 after 22 shifts (what MAINDEC-8I-D0AA expects).
+    let m = eae(0o7411, 0, 0o7777, 0o7777, false);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().sc), (0o6000, 0, 22));
+}
+
+#[test]
+fn eae_shifts_count_plus_one() {
+    // SHL 0 shifts once: L <- AC0, MQ0 -> AC11.
+    let m = eae(0o7413, 0, 0o4001, 0o4000, false);
+    assert_eq!(
+        (m.cpu().ac, m.cpu().mq, m.cpu().link, m.cpu().sc),
+        (0o0003, 0, true, 0)
+    );
+    assert_eq!((m.cpu().pc, m.now()), (0o202, 3_000));
+    // ASR 1 shifts twice, extending the sign into AC and L.
+    let m = eae(0o7415, 1, 0o4000, 0, false);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().link), (0o7000, 0, true));
+    let m = eae(0o7415, 1, 0o0003, 0, true);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().link), (0, 0o6000, false));
+    // LSR 1 shifts twice with zeros.
+    let m = eae(0o7417, 1, 0o4000, 0o0001, true);
+    assert_eq!((m.cpu().ac, m.cpu().mq, m.cpu().link), (0o1000, 0, false));
+}
+
+#[test]
+fn eae_operations_are_absent_without_the_option() {
+    // MUY on a plain 8/I: nothing happens and the next word is executed as an instruction.
+    let m = one_8i(0o7405, 0o0003, false);
+    assert_eq!((m.cpu().ac, m.cpu().pc, m.now()), (0o0003, 0o201, 1_500));
+}

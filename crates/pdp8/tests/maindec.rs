@@ -265,6 +265,21 @@ fn d0aa_instruction_test_3a_needs_the_eae() {
     m.start();
     assert_eq!(m.run(RunLimit::instructions(100_000)), StopReason::Halted);
     assert_eq!(m.cpu().pc, 0o5411);
+    // With it, a pass types CR LF 3A.
+    let (mut m, h) = machine(Model::Pdp8I, true, &t);
+    m.load_address(0o200);
+    m.set_switches(0o5000);
+    m.start();
+    run_until_output(&mut m, h, b"3A", 100_000_000);
+    let first = m.instructions();
+    m.device_mut(h).out.clear();
+    run_until_output(&mut m, h, b"3A", 100_000_000);
+    eprintln!(
+        "D0AA: first 3A after {first} instructions, second after {}; output {:?}, time {}",
+        m.instructions(),
+        String::from_utf8_lossy(&m.device(h).out),
+        m.now()
+    );
 }
 
 /// The 8/E tapes: SIMH's pass criterion (a HLT patched in, then the halt address).

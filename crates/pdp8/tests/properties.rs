@@ -32,9 +32,9 @@ fn setup() -> impl Strategy<Value = Setup> {
         any::<bool>(),
         prop::collection::vec(0u16..0o10000, 4096),
         0u16..0o10000,
-        0u16..0o10000,
+        any::<u16>(),
         any::<bool>(),
-        0u16..0o10000,
+        any::<u16>(),
         any::<bool>(),
         1_000u64..100_000,
     )
