@@ -271,15 +271,11 @@ fn d0aa_instruction_test_3a_needs_the_eae() {
     m.set_switches(0o5000);
     m.start();
     run_until_output(&mut m, h, b"3A", 100_000_000);
+    // SIMH (an 8/E in mode A) needs 12,739,302 instructions to the first pass marker; we
+    // check the instruction stream is the same length within the 100,000-instruction polling
+    // granularity.
     let first = m.instructions();
-    m.device_mut(h).out.clear();
-    run_until_output(&mut m, h, b"3A", 100_000_000);
-    eprintln!(
-        "D0AA: first 3A after {first} instructions, second after {}; output {:?}, time {}",
-        m.instructions(),
-        String::from_utf8_lossy(&m.device(h).out),
-        m.now()
-    );
+    assert!((12_700_000..12_900_000).contains(&first), "{first}");
 }
 
 /// The 8/E tapes: SIMH's pass criterion (a HLT patched in, then the halt address).
