@@ -5,6 +5,7 @@
 
 use std::time::Instant;
 
+use pdp8::device::{Bus, Device, IotResult, Pulses};
 use pdp8::machine::{Machine, RunLimit, StopReason};
 use pdp8::model::Model;
 use pdp8::time::SECOND;
@@ -43,8 +44,46 @@ const MIX: &[(u16, u16)] = &[
     (0o302, 0o5700), // JMP I 300
 ];
 
+/// A device on code 50 whose flag comes up 100 µs after 6502 clears it (like a fast
+/// printer): 6501 skip on flag, 6502 clear flag and start.
+struct Poller {
+    flag: bool,
+}
+
+impl Device for Poller {
+    fn name(&self) -> &'static str {
+        "POLLER"
+    }
+    fn device_codes(&self) -> &[u8] {
+        &[0o50]
+    }
+    fn iot(&mut self, _: u8, p: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
+        let skip = p.iop1() && self.flag;
+        if p.iop2() {
+            self.flag = false;
+            bus.schedule_in(100_000, 0);
+        }
+        IotResult { ac, skip }
+    }
+    fn event(&mut self, _: u32, _: &mut Bus<'_>) {
+        self.flag = true;
+    }
+}
+
+/// 6502 (start); 6501 / JMP .-1 (poll) until the flag; ISZ counter; JMP to the start.
+const POLL: &[(u16, u16)] = &[
+    (0o200, 0o6502), // clear flag, start the 100 µs operation
+    (0o201, 0o6501), // skip on flag
+    (0o202, 0o5201), // JMP .-1
+    (0o203, 0o2220), // ISZ 220
+    (0o204, 0o5200), // JMP 200
+    (0o205, 0o5200), // JMP 200
+];
+
 fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     let mut m = Machine::new(Model::Pdp8I);
+    m.add_device(Poller { flag: false })
+        .expect("code 50 is free");
     m.load_image(image);
     m.load_address(0o200);
     m.start();
@@ -64,5 +103,6 @@ fn main() {
     for _ in 0..3 {
         measure("isz/jmp", ISZ_JMP, 2_000);
         measure("mix", MIX, 2_000);
+        measure("iot poll", POLL, 1_000);
     }
 }

@@ -29,6 +29,27 @@ pub struct TraceEntry {
     pub ea: Option<u16>,
 }
 
+impl std::fmt::Display for TraceEntry {
+    /// `time PC L AC MQ IR [EA]` in octal (the time in ns). The disassembly is added by the
+    /// caller, which owns the disassembler.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:>14} {:04o} {} {:04o} {:04o} {:04o}",
+            self.time,
+            self.pc,
+            u8::from(self.link),
+            self.ac,
+            self.mq,
+            self.ir
+        )?;
+        match self.ea {
+            Some(ea) => write!(f, " {ea:04o}"),
+            None => write!(f, "     "),
+        }
+    }
+}
+
 /// A ring buffer of the most recent [`TraceEntry`]s.
 #[derive(Debug, Clone)]
 pub struct History {
@@ -107,6 +128,20 @@ mod tests {
         assert_eq!(h.len(), 3);
         h.clear();
         assert!(h.is_empty());
+    }
+
+    #[test]
+    fn entries_display_in_octal() {
+        let e = TraceEntry {
+            time: 4_500,
+            pc: 0o200,
+            ir: 0o1410,
+            ac: 0o7,
+            link: true,
+            mq: 0o1234,
+            ea: Some(0o400),
+        };
+        assert_eq!(e.to_string(), "          4500 0200 1 0007 1234 1410 0400");
     }
 
     #[test]
