@@ -98,7 +98,7 @@ impl Features {
 
 /// What an instruction (or a cycle) leaves for the machine to do.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Flow {
+pub(crate) enum Flow {
     /// Nothing: go on with the next instruction (or cycle).
     Next,
     /// An IOT with this instruction word: the machine must dispatch it. Its time has already
@@ -210,7 +210,7 @@ impl Cpu {
     /// Runs the instruction at PC to its end: fetch, decode, address, execute, and adds its
     /// time to `now`. Interrupts and events are the machine's business.
     #[inline(always)]
-    pub fn execute(
+    pub(crate) fn execute(
         &mut self,
         mem: &mut [u16; FIELD_WORDS],
         t: &Timing,
@@ -307,7 +307,7 @@ impl Cpu {
 
     /// Group 1, in the order of its event times: CLA/CLL; CMA/CML; IAC; rotate.
     #[inline(always)]
-    pub fn group1(&mut self, ir: u16, pc: u16, model: Model) {
+    pub(crate) fn group1(&mut self, ir: u16, pc: u16, model: Model) {
         if ir & 0o200 != 0 {
             self.ac = 0;
         }
@@ -374,7 +374,7 @@ impl Cpu {
 
     /// Group 2: the skip test on AC and L as they were, then CLA, then OSR, then HLT.
     #[inline(always)]
-    pub fn group2(&mut self, ir: u16) -> Flow {
+    pub(crate) fn group2(&mut self, ir: u16) -> Flow {
         let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
             || (ir & 0o040 != 0 && self.ac == 0)
             || (ir & 0o020 != 0 && self.link);
@@ -437,7 +437,7 @@ impl Cpu {
     /// Runs one memory cycle of the instruction in progress (or fetches a new one), following
     /// the hardware's major states. Returns what the machine must do and adds the cycle's time
     /// to `now`. Interrupt cycles are started by the machine (see [`Cpu::interrupt_cycle`]).
-    pub fn cycle(
+    pub(crate) fn cycle(
         &mut self,
         state: &mut CycleState,
         mem: &mut [u16; FIELD_WORDS],
@@ -505,7 +505,7 @@ impl Cpu {
 
     /// The interrupt cycle: the execute cycle of a `JMS 0`. PC goes to 0000, PC := 0001,
     /// interrupts off.
-    pub fn interrupt_cycle(&mut self, mem: &mut [u16; FIELD_WORDS], t: &Timing, now: &mut Nanos) {
+    pub(crate) fn interrupt_cycle(&mut self, mem: &mut [u16; FIELD_WORDS], t: &Timing, now: &mut Nanos) {
         mem[0] = self.pc & WORD_MASK;
         self.pc = 1;
         self.ion = false;

@@ -541,8 +541,9 @@ impl Machine {
         let count_limit = limit
             .max_instructions
             .map(|n| self.instructions.saturating_add(n));
-        // Finish an instruction left half-done by single-cycle stepping.
-        while self.cycle.mid_instruction() {
+        // Finish an instruction left half-done by single-cycle stepping (only when running:
+        // a stopped machine stays in the middle of its instruction while time passes).
+        while self.cpu.run && self.cycle.mid_instruction() {
             self.step_cycle();
         }
         if let Some(id) = self.io.take_stop() {

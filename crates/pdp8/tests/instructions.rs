@@ -323,6 +323,35 @@ fn and_group_skips() {
 }
 
 #[test]
+fn every_skip_combination() {
+    // The rule as DEC states it: with bit 8 clear skip if ANY selected condition of SMA (AC
+    // negative), SZA (AC zero), SNL (L set) holds; with bit 8 set skip if ALL selected
+    // conditions of SPA (AC positive), SNA (AC non-zero), SZL (L clear) hold (none selected:
+    // SKP, always).
+    for bits in 0..8u16 {
+        for reverse in [false, true] {
+            for ac in [0u16, 1, 0o3777, 0o4000, 0o7777] {
+                for link in [false, true] {
+                    let (a, z, l) = (bits & 4 != 0, bits & 2 != 0, bits & 1 != 0);
+                    let negative = ac & 0o4000 != 0;
+                    let expected = if reverse {
+                        (!a || !negative) && (!z || ac != 0) && (!l || !link)
+                    } else {
+                        (a && negative) || (z && ac == 0) || (l && link)
+                    };
+                    let instr = 0o7400 | (bits << 4) | if reverse { 0o010 } else { 0 };
+                    assert_eq!(
+                        skips(instr, ac, link),
+                        expected,
+                        "{instr:04o} AC {ac:04o} L {link}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn skip_is_tested_before_cla() {
     // SZA CLA with AC = 5: no skip, AC cleared. With AC = 0: skip.
     let m = one_8i(0o7640, 5, false);
