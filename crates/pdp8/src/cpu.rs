@@ -1,14 +1,15 @@
 //! The processor: registers, memory, and the PDP-8/I instruction set.
 //!
 //! Two engines run the same instruction set:
-//! - [`Cpu::execute`], one whole instruction at a time, used by the machine's hot loop;
-//! - [`Cpu::cycle`], one memory cycle (major state) at a time, used by the front panel's
+//! - `Cpu::execute`, one whole instruction at a time, used by the machine's hot loop;
+//! - `Cpu::cycle`, one memory cycle (major state) at a time, used by the front panel's
 //!   SING STEP key. It follows the FETCH → DEFER → EXECUTE sequence of the hardware and must
-//!   end every instruction in the same state and at the same time as [`Cpu::execute`] (a
+//!   end every instruction in the same state and at the same time as `Cpu::execute` (a
 //!   proptest checks this).
 //!
-//! IOTs are not handled here: both engines return [`Flow::Iot`] and the machine dispatches the
-//! instruction to device 00 (the interrupt system) or to a device.
+//! Both are crate-internal: the machine calls them. IOTs are not handled here: both engines
+//! hand the instruction back and the machine dispatches it to device 00 (the interrupt
+//! system) or to a device.
 
 mod eae;
 
@@ -505,7 +506,12 @@ impl Cpu {
 
     /// The interrupt cycle: the execute cycle of a `JMS 0`. PC goes to 0000, PC := 0001,
     /// interrupts off.
-    pub(crate) fn interrupt_cycle(&mut self, mem: &mut [u16; FIELD_WORDS], t: &Timing, now: &mut Nanos) {
+    pub(crate) fn interrupt_cycle(
+        &mut self,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        now: &mut Nanos,
+    ) {
         mem[0] = self.pc & WORD_MASK;
         self.pc = 1;
         self.ion = false;

@@ -35,33 +35,33 @@ pub enum MajorState {
 
 // --- PDP-8/I ------------------------------------------------------------------------------------
 
-/// 8/I core memory cycle: 1.5 µs ([GUNKIES-8I], [PIDP] README-throttle.md, [PDP8DE]).
+/// 8/I core memory cycle: 1.5 µs (\[GUNKIES-8I\], \[PIDP\] README-throttle.md, \[PDP8DE\]).
 pub const PDP8I_CYCLE: Nanos = 1_500;
-/// 8/I IOT: one fetch cycle stretched to 4.25 µs whatever IOP bits are set ([P12-INT] gives
-/// 4.25 µs for ION and IOF, which use one pulse each; [RIEKER-8L] runs all three IOP slots
+/// 8/I IOT: one fetch cycle stretched to 4.25 µs whatever IOP bits are set (\[P12-INT\] gives
+/// 4.25 µs for ION and IOF, which use one pulse each; \[RIEKER-8L\] runs all three IOP slots
 /// unconditionally and only gates the pulses).
 pub const PDP8I_IOT: Nanos = 4_250;
 /// 8/I auto-index defer: the increment happens inside the defer cycle's read-modify-write, so
-/// it costs nothing extra ([RIEKER-8L] `MS_DEFER`, [GB-8I] `CycleState.defer`).
+/// it costs nothing extra (\[RIEKER-8L\] `MS_DEFER`, \[GB-8I\] `CycleState.defer`).
 pub const PDP8I_DEFER_AUTOINDEX: Nanos = PDP8I_CYCLE;
-/// 8/I interrupt entry: one cycle, the execute of a forced `JMS 0` ([RIEKER-8L] `MS_INTAK`,
-/// [GB-8I]).
+/// 8/I interrupt entry: one cycle, the execute of a forced `JMS 0` (\[RIEKER-8L\] `MS_INTAK`,
+/// \[GB-8I\]).
 pub const PDP8I_INTERRUPT: Nanos = PDP8I_CYCLE;
 /// 8/I KE8/I EAE register-only group-3 microinstructions (CLA/MQA/MQL/SCA): one cycle
-/// ([P12-EAE] gives one 1.6 µs cycle on the PDP-12, whose 8 mode is an 8/I with slower core).
+/// (\[P12-EAE\] gives one 1.6 µs cycle on the PDP-12, whose 8 mode is an 8/I with slower core).
 pub const PDP8I_GROUP3: Nanos = PDP8I_CYCLE;
 
 // --- PDP-8/E ------------------------------------------------------------------------------------
 
-/// 8/E short cycle (fetch, plain defer): 1.2 µs ([CARD74] MRI 2.6 = 1.2 + 1.4;
-/// [JONES-EMU] kk8e.c `shortcycle` = 6 × 200 ns).
+/// 8/E short cycle (fetch, plain defer): 1.2 µs (\[CARD74\] MRI 2.6 = 1.2 + 1.4;
+/// \[JONES-EMU\] kk8e.c `shortcycle` = 6 × 200 ns).
 pub const PDP8E_SHORT: Nanos = 1_200;
-/// 8/E long cycle (execute, auto-index defer): 1.4 µs ([JONES-EMU] `longcycle` = 7 × 200 ns).
+/// 8/E long cycle (execute, auto-index defer): 1.4 µs (\[JONES-EMU\] `longcycle` = 7 × 200 ns).
 pub const PDP8E_LONG: Nanos = 1_400;
-/// 8/E IOT: **UNVERIFIED**. [CARD74] prints "---" (device dependent). We charge the fetch plus
+/// 8/E IOT: **UNVERIFIED**. \[CARD74\] prints "---" (device dependent). We charge the fetch plus
 /// one long cycle (2.6 µs), the usual figure for an internal 8/E IOT; no source checked here.
 pub const PDP8E_IOT: Nanos = PDP8E_SHORT + PDP8E_LONG;
-/// 8/E interrupt entry: one long cycle ([JONES-EMU] charges `longcycle`).
+/// 8/E interrupt entry: one long cycle (\[JONES-EMU\] charges `longcycle`).
 pub const PDP8E_INTERRUPT: Nanos = PDP8E_LONG;
 
 /// The length of each kind of cycle for one model, and the instruction times derived from

@@ -44,7 +44,7 @@ impl Machine {
         self.cycle.ma = self.cpu.pc;
     }
 
-    /// DEP: memory[PC] := SR (through MB), then PC := PC + 1.
+    /// DEP: memory\[PC\] := SR (through MB), then PC := PC + 1.
     pub fn deposit(&mut self) {
         let pc = self.cpu.pc & WORD_MASK;
         let sr = self.cpu.sr & WORD_MASK;
@@ -54,7 +54,7 @@ impl Machine {
         self.cpu.pc = (pc + 1) & WORD_MASK;
     }
 
-    /// EXAM: MB := memory[PC], then PC := PC + 1; returns the word shown.
+    /// EXAM: MB := memory\[PC\], then PC := PC + 1; returns the word shown.
     pub fn examine(&mut self) -> u16 {
         let pc = self.cpu.pc & WORD_MASK;
         let word = self.memory.read(pc);

@@ -30,7 +30,7 @@ pub struct TraceEntry {
 }
 
 impl std::fmt::Display for TraceEntry {
-    /// `time PC L AC MQ IR [EA]` in octal (the time in ns). The disassembly is added by the
+    /// `time PC L AC MQ IR \[EA\]` in octal (the time in ns). The disassembly is added by the
     /// caller, which owns the disassembler.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(

@@ -119,11 +119,17 @@ fn run_finishes_a_half_stepped_instruction() {
     assert_eq!(m.next_major_state(), MajorState::Execute);
     // Stopped, time passes without finishing the instruction.
     assert_eq!(m.run(RunLimit::until(1_000_000)), StopReason::TimeLimit);
-    assert_eq!((m.next_major_state(), m.now()), (MajorState::Execute, 1_000_000));
+    assert_eq!(
+        (m.next_major_state(), m.now()),
+        (MajorState::Execute, 1_000_000)
+    );
     m.cont();
     assert_eq!(m.run(RunLimit::none()), StopReason::Halted);
     // FETCH + DEFER (3 µs), the pause, EXECUTE (1.5 µs), HLT (1.5 µs).
-    assert_eq!((m.read(0o300), m.cpu().pc, m.now()), (0o201, 0o302, 1_003_000));
+    assert_eq!(
+        (m.read(0o300), m.cpu().pc, m.now()),
+        (0o201, 0o302, 1_003_000)
+    );
 }
 
 #[test]

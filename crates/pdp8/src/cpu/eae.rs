@@ -19,14 +19,14 @@
 //! and leave AC and MQ unchanged; MAINDEC-8I-D0BA is known to expect something other than
 //! SIMH's result), the link after ASR (sign) and LSR (cleared), NMI on AC'MQ = 0 (stops at
 //! once), and all times. Times charged: every operand costs one memory cycle after the fetch;
-//! MUY and DVI take 6.0 µs in all ([GUNKIES-8I] gives 6.0 µs for a 12 × 12 multiply; the
+//! MUY and DVI take 6.0 µs in all (\[GUNKIES-8I\] gives 6.0 µs for a 12 × 12 multiply; the
 //! divide is assumed equal); the shifts and NMI take no time beyond their cycles.
 
 use super::{Cpu, FIELD_WORDS, WORD_MASK};
 use crate::model::Timing;
 use crate::time::Nanos;
 
-/// Whole-instruction time of MUY and DVI on the 8/I ([GUNKIES-8I]; DVI assumed equal).
+/// Whole-instruction time of MUY and DVI on the 8/I (\[GUNKIES-8I\]; DVI assumed equal).
 pub const KE8I_MULTIPLY_DIVIDE: Nanos = 6_000;
 
 /// Runs the EAE operation selected by bits 8–10 of `ir`; the group-3 fetch time has already
