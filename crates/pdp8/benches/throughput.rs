@@ -80,6 +80,16 @@ const POLL: &[(u16, u16)] = &[
     (0o205, 0o5200), // JMP 200
 ];
 
+/// User CPU seconds of this process from /proc (Linux; `None` elsewhere). On a shared box the
+/// CPU time is the fairer measure: wall time includes time the scheduler gave to others.
+fn user_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime is field 14 overall.
+    let rest = stat.rsplit_once(')')?.1;
+    let utime: f64 = rest.split_whitespace().nth(11)?.parse().ok()?;
+    Some(utime / 100.0)
+}
+
 fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     let mut m = Machine::new(Model::Pdp8I);
     m.add_device(Poller { flag: false })
@@ -88,12 +98,23 @@ fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     m.load_address(0o200);
     m.start();
     let t0 = Instant::now();
+    let c0 = user_cpu_seconds();
     let r = m.run(RunLimit::until(emulated_seconds * SECOND));
     let host = t0.elapsed().as_secs_f64();
+    let cpu = c0.and_then(|c0| Some(user_cpu_seconds()? - c0));
     assert_eq!(r, StopReason::TimeLimit);
     let n = m.instructions();
+    let per_cpu = cpu
+        .filter(|&c| c > 0.0)
+        .map(|c| {
+            format!(
+                ", {:.1} M instr/s of user CPU ({c:.2} s)",
+                n as f64 / c / 1e6
+            )
+        })
+        .unwrap_or_default();
     println!(
-        "{name:8}: {n:>11} instructions, {emulated_seconds} s emulated, {host:.3} s host: {:.1} M instr/s ({:.0}x real time)",
+        "{name:8}: {n:>11} instructions, {emulated_seconds} s emulated, {host:.3} s wall: {:.1} M instr/s ({:.0}x real time){per_cpu}",
         n as f64 / host / 1e6,
         emulated_seconds as f64 / host
     );

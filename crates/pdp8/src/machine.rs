@@ -529,6 +529,11 @@ impl Machine {
         self.cycle.ir
     }
 
+    /// Runs for `duration` of emulated time from now (see [`Machine::run`]).
+    pub fn run_for(&mut self, duration: Nanos) -> StopReason {
+        self.run(RunLimit::until(self.now.saturating_add(duration)))
+    }
+
     /// Runs the processor until `limit`, a HLT, a breakpoint or a device's stop request.
     ///
     /// If the processor is not running, a time limit still lets time pass: events are delivered
