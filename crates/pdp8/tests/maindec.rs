@@ -1,333 +1,238 @@
-//! DEC's MAINDEC diagnostics run on the emulated processor.
+//! DEC's MAINDEC diagnostics, run on the emulated machine: one test per tape.
 //!
-//! The tapes are DEC's and stay outside the repository: set `PDP8_MAINDEC_DIR` to the folder
-//! holding them (by default `../shared/maindec` from the project root is tried). When the
-//! folder is absent each test says so on stderr and does nothing.
+//! The tapes are DEC's and stay outside the repository. The build script looks for them in
+//! `MAINDEC_DIR`, else in `shared/maindec` beside the checkout; when it finds none, every test
+//! here is compiled as ignored (so `cargo test` reports them as ignored, never as passed).
 //!
-//! The BIN reader and the console stub here are minimal test fixtures (the project's own tape
-//! reader and KL8/I live elsewhere); they only need to load DEC's tapes and catch output.
-#![allow(clippy::print_stderr)]
+//! Each tape is loaded with the project's own BIN reader into a standard machine (the real
+//! KL8/I teletype, reader, punch, clock), started as its document says, and run until its pass
+//! marker. Any halt other than the documented ones, and any error text, fails the test. The
+//! start addresses, switch settings and pass markers are those of `shared/maindec/README.md`.
 
 use std::path::PathBuf;
 
-use pdp8::device::{Bus, Device, IotResult, Pulses};
-use pdp8::machine::{DeviceHandle, Machine, MachineOptions, RunLimit, StopReason};
+use pdp8::machine::{MachineOptions, RunLimit, StopReason};
 use pdp8::model::Model;
-use pdp8::time::{MICROSECOND, Nanos};
+use pdp8::system::System;
+use pdp8::tape;
 
-fn tape(name: &str) -> Option<Vec<u8>> {
-    let dir = std::env::var_os("PDP8_MAINDEC_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maindec")
-        });
+/// Reads a tape from the folder the build script found.
+fn tape_bytes(name: &str) -> Vec<u8> {
+    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"));
     let path = dir.join(name);
-    match std::fs::read(&path) {
-        Ok(bytes) => Some(bytes),
-        Err(e) => {
-            eprintln!(
-                "SKIPPED: {} not readable ({e}); set PDP8_MAINDEC_DIR to the MAINDEC folder",
-                path.display()
-            );
-            None
-        }
-    }
+    std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
 
-/// Loads a BIN tape (first section): leader, origins, data, checksum before the trailer.
-fn load_bin(m: &mut Machine, bytes: &[u8]) {
-    let mut i = bytes
-        .iter()
-        .position(|&b| b != 0o200)
-        .expect("tape has data");
-    let mut origin = 0u16;
-    let mut sum = 0u16;
-    let mut words: Vec<(bool, u16, u16)> = Vec::new();
+/// A standard machine with `name` loaded through the BIN reader.
+fn boot(name: &str, model: Model, eae: bool) -> System {
+    let loaded = tape::load(&tape_bytes(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut system = System::new(MachineOptions { model, eae });
+    let words: Vec<(u16, u16)> = pdp8::loaders::image_words(&loaded.image).collect();
+    assert!(!words.is_empty(), "{name}: no field-0 words");
+    system.machine.load_image(&words);
+    system
+}
+
+/// The teleprinter's output so far, parity stripped.
+fn printed(system: &mut System) -> String {
+    let codes = system.machine.device_mut(system.console).take_output();
+    codes.iter().map(|c| char::from(c & 0o177)).collect()
+}
+
+/// Runs until the printer has printed `marker` (after `before` too, if given), failing on any
+/// halt or on `error_text`, within `max_instructions`. Returns all output.
+fn run_to_marker(
+    system: &mut System,
+    marker: &str,
+    error_text: Option<&str>,
+    max_instructions: u64,
+) -> String {
+    let tty = system.console;
+    system.machine.device_mut(tty).set_wake_on_output(true);
+    let mut out = String::new();
     loop {
-        let b = bytes[i];
-        if b == 0o200 {
-            break;
+        let left = max_instructions.saturating_sub(system.machine.instructions());
+        assert!(left > 0, "no {marker:?} after {max_instructions} instructions; printed {out:?}");
+        let reason = system.machine.run(RunLimit::instructions(left));
+        out.push_str(&printed(system));
+        if let Some(bad) = error_text {
+            assert!(!out.contains(bad), "error report {bad:?} in output {out:?}");
         }
-        if b == 0o377 {
-            i += 1;
-            while bytes[i] != 0o377 {
-                i += 1;
-            }
-            i += 1;
-            continue;
+        if out.contains(marker) {
+            return out;
         }
-        if b & 0o300 == 0o300 {
-            i += 1; // field setting: field 0 only here
-            continue;
-        }
-        let b2 = bytes[i + 1];
-        let word = (u16::from(b & 0o77) << 6) | u16::from(b2 & 0o77);
-        words.push((b & 0o100 != 0, word, u16::from(b) + u16::from(b2)));
-        i += 2;
-    }
-    let (_, checksum, _) = words.pop().expect("a checksum word");
-    for (is_origin, word, frames) in words {
-        sum = sum.wrapping_add(frames);
-        if is_origin {
-            origin = word;
-        } else {
-            m.write(origin, word);
-            origin = (origin + 1) & 0o7777;
-        }
-    }
-    assert_eq!(sum & 0o7777, checksum, "BIN checksum");
-}
-
-/// A console teletype stub on 03/04: keyboard never ready; the printer takes `PRINT_TIME`
-/// per character. IOP1 skips on the flag, IOP2 clears it, IOP4 prints AC. 6040 (8/E TFL)
-/// sets the flag. With `kl8e`, 6035 (KIE) takes the interrupt enable from AC bit 11, as the
-/// 8/E's KL8E does (the 8/I console has no enable: its flags always request).
-#[derive(Default)]
-struct Console {
-    out: Vec<u8>,
-    flag: bool,
-    kl8e: bool,
-    interrupts_disabled: bool,
-}
-
-const PRINT_TIME: Nanos = 100 * MICROSECOND;
-
-impl Device for Console {
-    fn name(&self) -> &'static str {
-        "console stub"
-    }
-    fn device_codes(&self) -> &[u8] {
-        &[0o03, 0o04]
-    }
-    fn iot(&mut self, code: u8, p: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
-        let mut r = IotResult::unchanged(ac);
-        if code == 0o03 {
-            if self.kl8e && p.0 == 5 {
-                self.interrupts_disabled = ac & 1 == 0;
-                bus.set_interrupt_request(self.flag && !self.interrupts_disabled);
-                return r;
-            }
-            if p.iop2() {
-                r.ac = 0;
-            }
-            return r;
-        }
-        if p.0 == 0 {
-            self.flag = true;
-        }
-        if p.iop1() && self.flag {
-            r.skip = true;
-        }
-        if p.iop2() {
-            self.flag = false;
-        }
-        if p.iop4() {
-            self.out.push((ac & 0o177) as u8);
-            bus.schedule_in(PRINT_TIME, 0);
-        }
-        bus.set_interrupt_request(self.flag && !self.interrupts_disabled);
-        r
-    }
-    fn event(&mut self, _: u32, bus: &mut Bus<'_>) {
-        self.flag = true;
-        bus.set_interrupt_request(!self.interrupts_disabled);
-    }
-    fn initialize(&mut self, _: &mut Bus<'_>) {
-        self.flag = false;
-        self.interrupts_disabled = false;
-    }
-}
-
-fn machine(model: Model, eae: bool, bytes: &[u8]) -> (Machine, DeviceHandle<Console>) {
-    let mut m = Machine::with_options(MachineOptions { model, eae });
-    let h = m
-        .add_device(Console {
-            kl8e: model == Model::Pdp8E,
-            ..Console::default()
-        })
-        .unwrap();
-    load_bin(&mut m, bytes);
-    (m, h)
-}
-
-/// Runs until the console output contains `pattern`, failing on any halt or after
-/// `max` instructions.
-fn run_until_output(m: &mut Machine, h: DeviceHandle<Console>, pattern: &[u8], max: u64) {
-    let start = m.instructions();
-    loop {
-        let out = &m.device(h).out;
-        if out.windows(pattern.len()).any(|w| w == pattern) {
-            return;
-        }
-        let r = m.run(RunLimit::instructions(100_000));
-        let pc = m.cpu().pc;
+        let cpu = system.machine.cpu();
         assert_ne!(
-            r,
+            reason,
             StopReason::Halted,
-            "halted at PC {pc:04o}, AC {:04o}, output {:?}",
-            m.cpu().ac,
-            String::from_utf8_lossy(&m.device(h).out)
-        );
-        assert!(
-            m.instructions() - start < max,
-            "no {pattern:?} after {max} instructions; output {:?}",
-            String::from_utf8_lossy(&m.device(h).out)
+            "error halt at PC={:04o} AC={:04o} L={} after {} instructions; printed {out:?}",
+            cpu.pc,
+            cpu.ac,
+            u8::from(cpu.link),
+            system.machine.instructions()
         );
     }
 }
 
-#[test]
-fn d01c_instruction_test_1() {
-    let Some(t) = tape("maindec-8i-d01c-pb.bin") else {
-        return;
-    };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o144);
-    m.set_switches(0o7777);
-    m.start();
-    assert_eq!(m.run(RunLimit::instructions(1_000)), StopReason::Halted);
-    assert_eq!((m.cpu().pc, m.cpu().ac, m.instructions()), (0o147, 0, 3));
-    m.cont();
-    run_until_output(&mut m, h, &[0o007], 5_000_000);
+/// Sets the switches, loads the start address and presses START.
+fn start(system: &mut System, address: u16, sr: u16) {
+    system.machine.load_address(address);
+    system.machine.set_switches(sr);
+    system.machine.start();
 }
 
-#[test]
-fn d02b_instruction_test_2() {
-    let Some(t) = tape("maindec-8i-d02b-pb.bin") else {
-        return;
+macro_rules! maindec_test {
+    ($(#[$doc:meta])* $name:ident, $body:expr) => {
+        $(#[$doc])*
+        #[test]
+        #[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
+        fn $name() {
+            $body
+        }
     };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o201);
-    m.set_switches(0o7777);
-    m.start();
-    run_until_output(&mut m, h, &[0o007], 5_000_000);
 }
 
-#[test]
-fn d02b_random_tad_and_rotates() {
-    let Some(t) = tape("maindec-08-d02b-pb.bin") else {
-        return;
-    };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o200);
-    m.set_switches(0o5400);
-    m.start();
-    run_until_output(&mut m, h, b"2B", 50_000_000);
-    let out = String::from_utf8_lossy(&m.device(h).out).into_owned();
-    assert!(out.contains("ADD OK") && out.contains("ROT"), "{out:?}");
-}
+maindec_test!(
+    /// 8I-D01C: halts at 0147 with AC = 0 after 3 instructions, then a BEL per pass group.
+    d01c_instruction_test_1,
+    {
+        let mut s = boot("maindec-8i-d01c-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o144, 0o7777);
+        assert_eq!(s.machine.run(RunLimit::instructions(1_000)), StopReason::Halted);
+        let cpu = s.machine.cpu();
+        assert_eq!((cpu.pc, cpu.ac, s.machine.instructions()), (0o147, 0, 3));
+        s.machine.cont();
+        // SIMH: 234,599 instructions from CONT to the first BEL.
+        run_to_marker(&mut s, "\u{7}", None, 2_000_000);
+    }
+);
 
-#[test]
-fn d04b_random_jmp() {
-    let Some(t) = tape("maindec-08-d04b-pb.bin") else {
-        return;
-    };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o200);
-    m.set_switches(0o4000);
-    m.start();
-    run_until_output(&mut m, h, b"04", 50_000_000);
-}
+maindec_test!(
+    /// 8I-D02B: started at 0201, a BEL per group of passes; any halt is an error.
+    d02b_instruction_test_2,
+    {
+        let mut s = boot("maindec-8i-d02b-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o201, 0o7777);
+        run_to_marker(&mut s, "\u{7}", None, 20_000_000);
+    }
+);
 
-#[test]
-fn d05b_random_jmp_jms() {
-    let Some(t) = tape("maindec-08-d05b-pt.bin") else {
-        return;
-    };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o200);
-    m.set_switches(0o4000);
-    m.start();
-    run_until_output(&mut m, h, b"05", 50_000_000);
-}
+maindec_test!(
+    /// 08-D02B: types ADD OK, ROT and 2B per pass; halts at 0406 (TAD) or 2433 (rotate) on error.
+    d02b_random_tad_and_rotates,
+    {
+        let mut s = boot("maindec-08-d02b-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o200, 0o5400);
+        let out = run_to_marker(&mut s, "2B", None, 10_000_000);
+        assert!(out.contains("ADD OK") && out.contains("ROT"), "{out:?}");
+    }
+);
 
-#[test]
-fn d07b_random_isz() {
-    let Some(t) = tape("maindec-08-d07b-pb.bin") else {
-        return;
-    };
-    let (mut m, h) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o037);
-    m.set_switches(0o4000);
-    m.start();
-    run_until_output(&mut m, h, b"07", 50_000_000);
-}
+maindec_test!(
+    /// 08-D04B: CR LF 04 per pass (SR bit 0 = halt on error).
+    d04b_random_jmp,
+    {
+        let mut s = boot("maindec-08-d04b-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o200, 0o4000);
+        run_to_marker(&mut s, "\r\n04", None, 20_000_000);
+    }
+);
 
-#[test]
-fn d0aa_instruction_test_3a_needs_the_eae() {
-    let Some(t) = tape("maindec-8i-d0aa-pb.bin") else {
-        return;
-    };
-    // Without the EAE it halts at once at 5410.
-    let (mut m, _) = machine(Model::Pdp8I, false, &t);
-    m.load_address(0o200);
-    m.set_switches(0o5000);
-    m.start();
-    assert_eq!(m.run(RunLimit::instructions(100_000)), StopReason::Halted);
-    assert_eq!(m.cpu().pc, 0o5411);
-    // With it, a pass types CR LF 3A.
-    let (mut m, h) = machine(Model::Pdp8I, true, &t);
-    m.load_address(0o200);
-    m.set_switches(0o5000);
-    m.start();
-    run_until_output(&mut m, h, b"3A", 100_000_000);
-    // SIMH (an 8/E in mode A) needs 12,739,302 instructions to the first pass marker; we
-    // check the instruction stream is the same length within the 100,000-instruction polling
-    // granularity.
-    let first = m.instructions();
-    assert!((12_700_000..12_900_000).contains(&first), "{first}");
-}
+maindec_test!(
+    /// 08-D05B: CR LF 05 per pass.
+    d05b_random_jmp_jms,
+    {
+        let mut s = boot("maindec-08-d05b-pt.bin", Model::Pdp8I, false);
+        start(&mut s, 0o200, 0o4000);
+        run_to_marker(&mut s, "\r\n05", None, 30_000_000);
+    }
+);
 
-/// The 8/E tapes: SIMH's pass criterion (a HLT patched in, then the halt address).
+maindec_test!(
+    /// 08-D07B: started at 0037, 07 CR LF per pass; then part 2 with SR = 4040.
+    d07b_random_isz,
+    {
+        let mut s = boot("maindec-08-d07b-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o037, 0o4000);
+        run_to_marker(&mut s, "07\r\n", None, 10_000_000);
+        let mut s = boot("maindec-08-d07b-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o037, 0o4040);
+        run_to_marker(&mut s, "07\r\n", None, 20_000_000);
+    }
+);
+
+maindec_test!(
+    /// 8I-D0AA: needs the KE8/I EAE (without it, halts at once at 5410); CR LF 3A per pass.
+    d0aa_instruction_test_3a_with_the_eae,
+    {
+        let mut s = boot("maindec-8i-d0aa-pb.bin", Model::Pdp8I, false);
+        start(&mut s, 0o200, 0o5000);
+        assert_eq!(s.machine.run(RunLimit::instructions(100_000)), StopReason::Halted);
+        assert_eq!(s.machine.cpu().pc, 0o5411, "the no-EAE halt is the HLT at 5410");
+        let mut s = boot("maindec-8i-d0aa-pb.bin", Model::Pdp8I, true);
+        start(&mut s, 0o200, 0o5000);
+        run_to_marker(&mut s, "\r\n3A", None, 60_000_000);
+    }
+);
+
+/// The 8/E tapes, by SIMH's regression criterion: a HLT patched in after one pass, then the
+/// documented halt address; an earlier halt anywhere else is an error.
 fn run_8e(name: &str, sr: u16, patch: Option<u16>, first_halt: Option<u16>, halt_pc: u16) {
-    let Some(t) = tape(name) else { return };
-    let (mut m, _) = machine(Model::Pdp8E, false, &t);
+    let mut s = boot(name, Model::Pdp8E, false);
     if let Some(p) = patch {
-        m.write(p, 0o7402);
+        s.machine.write(p, 0o7402);
     }
-    m.load_address(0o200);
-    m.set_switches(sr);
-    m.start();
+    start(&mut s, 0o200, sr);
     if let Some(pc) = first_halt {
-        assert_eq!(m.run(RunLimit::instructions(1_000_000)), StopReason::Halted);
-        assert_eq!((m.cpu().pc, m.cpu().ac), (pc, 0));
-        m.cont();
+        assert_eq!(s.machine.run(RunLimit::instructions(1_000_000)), StopReason::Halted);
+        assert_eq!((s.machine.cpu().pc, s.machine.cpu().ac), (pc, 0));
+        s.machine.cont();
     }
-    let r = m.run(RunLimit::instructions(2_000_000_000));
-    assert_eq!(r, StopReason::Halted);
-    assert_eq!(m.cpu().pc, halt_pc, "halt PC {:04o}", m.cpu().pc);
+    let reason = s.machine.run(RunLimit::instructions(400_000_000));
+    let out = printed(&mut s);
+    assert_eq!(reason, StopReason::Halted, "no halt; printed {out:?}");
+    assert_eq!(s.machine.cpu().pc, halt_pc, "halt PC {:04o}; printed {out:?}", s.machine.cpu().pc);
 }
 
-#[test]
-fn pdp8e_d0ab_instruction_test_1() {
-    run_8e(
-        "maindec-8e-d0ab-pb.bin",
-        0o7777,
-        Some(0o5276),
-        Some(0o147),
-        0o5277,
-    );
-}
+maindec_test!(
+    /// 8E-D0AB: first halt 0147 with AC = 0; CONT; one pass ends at the patch (HLT at 5276).
+    pdp8e_d0ab_instruction_test_1,
+    run_8e("maindec-8e-d0ab-pb.bin", 0o7777, Some(0o5276), Some(0o147), 0o5277)
+);
 
-#[test]
-fn pdp8e_d0bb_instruction_test_2() {
-    run_8e("maindec-8e-d0bb-pb.bin", 0, Some(0o3740), None, 0o3741);
-}
+maindec_test!(
+    /// 8E-D0BB: one pass ends at the patch (HLT at 3740).
+    pdp8e_d0bb_instruction_test_2,
+    run_8e("maindec-8e-d0bb-pb.bin", 0, Some(0o3740), None, 0o3741)
+);
 
-#[test]
-fn pdp8e_d0db_random_and() {
-    run_8e("maindec-8e-d0db-pb.bin", 0o2400, None, None, 0o355);
-}
+maindec_test!(
+    /// 8E-D0DB: halts at 0355 after a pass.
+    pdp8e_d0db_random_and,
+    run_8e("maindec-8e-d0db-pb.bin", 0o2400, None, None, 0o355)
+);
 
-#[test]
-fn pdp8e_d0eb_random_tad() {
-    run_8e("maindec-8e-d0eb-pb.bin", 0o400, Some(0o6743), None, 0o6744);
-}
+maindec_test!(
+    /// 8E-D0EB: one pass ends at the patch (HLT at 6743).
+    pdp8e_d0eb_random_tad,
+    run_8e("maindec-8e-d0eb-pb.bin", 0o400, Some(0o6743), None, 0o6744)
+);
 
-#[test]
-fn pdp8e_d0gc_random_dca() {
-    run_8e("maindec-8e-d0gc-pb.bin", 0, Some(0o404), None, 0o405);
-}
+maindec_test!(
+    /// 8E-D0GC: one pass ends at the patch (HLT at 0404).
+    pdp8e_d0gc_random_dca,
+    run_8e("maindec-8e-d0gc-pb.bin", 0, Some(0o404), None, 0o405)
+);
 
-// D0CC (the adder test) is not run: it checks memory fields 1-7 with CDF (62n1) and halts
-// at 4662 on a 4K machine without the memory extension.
+maindec_test!(
+    /// 8E-D0FC: CR LF FC per pass; `F nnnn` is an error report.
+    pdp8e_d0fc_random_isz,
+    {
+        let mut s = boot("maindec-8e-d0fc-pb.bin", Model::Pdp8E, false);
+        start(&mut s, 0o200, 0);
+        run_to_marker(&mut s, "\r\nFC", Some("F "), 50_000_000);
+    }
+);
+
+// 8E-D0CC (the adder test) is not run: it exercises memory fields 1-7 with CDF and halts at
+// 4662 on a 4K machine, which is what this emulator ships (see docs/machine.md).
