@@ -1,11 +1,54 @@
-//! Build script for the manip8 binary and its integration tests: turns the DEC-tape tests on
-//! when the tapes are present (see crates/pdp8/build_support.rs).
+//! Build script for the manip8 binary and its integration tests.
+//!
+//! - Assembles the PAL-8 programs the binary embeds (`firmware/`) with pal8, so that
+//!   `cargo run --release` needs nothing but Rust; an assembly error fails the build with pal8's
+//!   own messages (file:line:column and a caret).
+//! - Turns the DEC-tape tests on when the tapes are present (see crates/pdp8/build_support.rs).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 include!("crates/pdp8/build_support.rs");
 
 fn main() {
-    let manifest = std::path::PathBuf::from(
+    let manifest = PathBuf::from(
         std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"),
     );
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     detect_maindec(&manifest, "MANIP8_MAINDEC_DIR");
+    embed_program(&manifest.join("firmware/demo/demo.pa"), "START", &out, "demo");
+}
+
+/// Assembles `source` and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
+/// `<name>_start.rs` (the value of the label `start_label`) into `out`.
+fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
+    println!("cargo::rerun-if-changed={}", source.display());
+    let text = std::fs::read_to_string(source)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
+    let shown = source
+        .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
+        .unwrap_or(source)
+        .display()
+        .to_string();
+    let assembly = pal8::assemble(&[pal8::Source::new(shown, text)], &pal8::Options::default());
+    if assembly.has_errors() {
+        let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
+        panic!("{} does not assemble:\n{}", source.display(), messages.join("\n"));
+    }
+    let start = assembly
+        .symbol(start_label)
+        .unwrap_or_else(|| panic!("{} has no {start_label} label", source.display()))
+        .value;
+    let mut image = String::from("&[\n");
+    for (location, word) in assembly.image.iter() {
+        assert_eq!(location.field, 0, "{}: the machine has field 0 only", source.display());
+        writeln!(image, "    (0o{:04o}, 0o{word:04o}),", location.address).expect("string write");
+    }
+    image.push(']');
+    write_file(&out.join(format!("{name}_image.rs")), &image);
+    write_file(&out.join(format!("{name}_start.rs")), &format!("0o{start:04o}"));
+}
+
+fn write_file(path: &Path, text: &str) {
+    std::fs::write(path, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
 }

@@ -1,3 +1,45 @@
-//! manip8: the command-line program (placeholder until the machine lands).
+//! manip8: run the 1968 PDP-8/I and, in time, Whitney's supervisory-controlled manipulator.
+//!
+//! The binary is the only part of the project that touches the host: files, the terminal, the
+//! wall clock. Everything it runs lives in the library crates (`pdp8`, `pal8`).
 
-fn main() {}
+mod cli;
+mod demo;
+mod input;
+mod octal;
+mod session;
+mod tape_cmd;
+mod terminal;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+
+/// Exit status for bad input (unreadable or malformed files, bad arguments).
+pub const EXIT_BAD_INPUT: u8 = 2;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Tape(args)) => tape_cmd::run(&args),
+        None => demo::run(&cli.demo),
+    };
+    match result {
+        Ok(code) => code,
+        Err(error) => {
+            report_error(&error);
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
+
+/// Prints an error and its causes the way a command-line user expects: one line per cause.
+#[allow(clippy::print_stderr)] // the binary's job is to talk to the user
+fn report_error(error: &anyhow::Error) {
+    eprintln!("manip8: error: {error}");
+    for cause in error.chain().skip(1) {
+        eprintln!("  caused by: {cause}");
+    }
+}

@@ -1,9 +1,11 @@
 //! Build script: turns the DEC-tape tests on when the tapes are present (see build_support.rs).
 
+use std::path::{Path, PathBuf};
+
 include!("build_support.rs");
 
 fn main() {
-    let manifest = std::path::PathBuf::from(
+    let manifest = PathBuf::from(
         std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"),
     );
     detect_maindec(&manifest.join("../.."), "PDP8_MAINDEC_DIR");

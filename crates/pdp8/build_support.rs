@@ -7,11 +7,11 @@
 // ignored (`#[cfg_attr(not(maindec), ignore = ...)]`), so a run without them says so instead of
 // passing.
 
-fn detect_maindec(checkout_root: &std::path::Path, env_name: &str) {
+fn detect_maindec(checkout_root: &Path, env_name: &str) {
     println!("cargo::rustc-check-cfg=cfg(maindec)");
     println!("cargo::rerun-if-env-changed=MAINDEC_DIR");
     let dir = std::env::var_os("MAINDEC_DIR")
-        .map(std::path::PathBuf::from)
+        .map(PathBuf::from)
         .unwrap_or_else(|| checkout_root.join("../shared/maindec"));
     println!("cargo::rerun-if-changed={}", dir.display());
     if dir.join("README.md").is_file() {

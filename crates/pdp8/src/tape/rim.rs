@@ -62,13 +62,16 @@ pub struct RimTape {
 }
 
 impl RimTape {
-    /// Whether every data word comes straight after an address word, as RIM punches them.
-    /// (Tapes that are not strict load differently in DEC's loader and SIMH's.)
+    /// Whether the tape is address, data, address, data… as RIM punches it: every data word
+    /// straight after an address word and every address word followed by its data word.
+    /// (Tapes that are not strict load differently in DEC's loader and SIMH's, and text or
+    /// other junk almost never is strict, which is what lets [`crate::tape::detect`] refuse it.)
     pub fn is_strict(&self) -> bool {
         let mut after_address = false;
         let mut any_data = false;
         for record in &self.records {
             match record {
+                Record::Origin(_) if after_address => return false,
                 Record::Origin(_) => after_address = true,
                 Record::Data(_) => {
                     if !after_address {
@@ -80,7 +83,7 @@ impl RimTape {
                 Record::Field(_) => return false,
             }
         }
-        any_data
+        any_data && !after_address
     }
 
     /// The memory DEC's RIM loader fills from this tape: each data word goes to the address

@@ -1,0 +1,110 @@
+//! The command line (clap 4, derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use pdp8::model::Model;
+use pdp8::time::Nanos;
+
+use crate::octal::{parse_seconds, parse_word};
+
+/// manip8: a cycle-exact PDP-8/I, and Whitney's 1968 supervisory-controlled manipulator.
+///
+/// Without a subcommand it boots the built-in demonstration program on the console teletype.
+#[derive(Debug, Parser)]
+#[command(version, about, long_about = None)]
+pub struct Cli {
+    /// What to do (default: the demonstration).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Options of the default demonstration.
+    #[command(flatten)]
+    pub demo: DemoArgs,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Load paper tapes (BIN or RIM, detected) into core and run them on the console teletype.
+    Tape(TapeArgs),
+}
+
+/// The processor model to emulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The 1968 PDP-8/I (1.5 µs core, KL8/I console).
+    Pdp8i,
+    /// The 1970 PDP-8/E (1.2/1.4 µs cycles, BSW, 8/E processor IOTs, KL8-E console).
+    Pdp8e,
+}
+
+impl From<ModelArg> for Model {
+    fn from(m: ModelArg) -> Model {
+        match m {
+            ModelArg::Pdp8i => Model::Pdp8I,
+            ModelArg::Pdp8e => Model::Pdp8E,
+        }
+    }
+}
+
+/// Options shared by everything that runs the machine on the console.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Pace emulated time to the wall clock (for interactive use); otherwise run as fast as the
+    /// host allows.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Keystrokes for the console keyboard, typed as an operator would (ASR-33 speed, upper
+    /// case). Escapes: \r RETURN, \n LINE FEED, \t, \e ALT MODE, \a, \\, \NNN octal. Without it
+    /// the keyboard is the terminal, or standard input when that is not a terminal.
+    #[arg(long, value_name = "TEXT")]
+    pub input: Option<String>,
+    /// Stop (successfully) once the teleprinter has printed TEXT (parity stripped; same escapes
+    /// as --input).
+    #[arg(long, value_name = "TEXT")]
+    pub until: Option<String>,
+    /// Stop after this many instructions (exit status 3).
+    #[arg(long, value_name = "N")]
+    pub limit_instructions: Option<u64>,
+    /// Stop after this much emulated time, in seconds (exit status 3).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub limit_time: Option<Nanos>,
+    /// Print every instruction to standard error as it runs (PC, registers before, the
+    /// instruction disassembled, the effective address, the emulated time).
+    #[arg(long)]
+    pub trace: bool,
+}
+
+/// `manip8 tape`.
+#[derive(Debug, Clone, Args)]
+pub struct TapeArgs {
+    /// The tapes to load, in order (BIN or RIM; the format is detected).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Start address (octal), as set in the switches before LOAD ADD and START.
+    #[arg(long, default_value = "0200", value_parser = parse_word, value_name = "OCTAL")]
+    pub start: u16,
+    /// Switch register (octal).
+    #[arg(long, default_value = "0000", value_parser = parse_word, value_name = "OCTAL")]
+    pub sr: u16,
+    /// Processor model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Pdp8i)]
+    pub model: ModelArg,
+    /// Fit the extended arithmetic element (KE8/I on the 8/I, KE8-E on the 8/E).
+    #[arg(long)]
+    pub eae: bool,
+    /// Press CONT this many times when the program halts before stopping for good.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub cont: u32,
+    /// Run options.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options of the default demonstration.
+#[derive(Debug, Clone, Args)]
+pub struct DemoArgs {
+    /// Run as fast as the host allows instead of at the real machine's speed.
+    #[arg(long)]
+    pub fast: bool,
+}
