@@ -67,7 +67,6 @@ pub(crate) struct Engine<'a> {
     pub(crate) code_high: [u16; 32],
     punch: bool,
     wrapped: bool,
-    loader: Option<u16>,
     records: Vec<Record>,
     listing: Vec<ListingLine>,
     diags: Vec<Diagnostic>,
@@ -88,6 +87,8 @@ pub(crate) struct Engine<'a> {
     listing_off: bool,
     /// Set by a true conditional: statements continue after its `<`.
     resume: bool,
+    /// The value of the expression evaluated last (for palbart's nested-literal quirk).
+    pub(crate) last_expr: i32,
 }
 
 /// Run both passes and collect the result.
@@ -139,7 +140,6 @@ impl<'a> Engine<'a> {
             code_high: [0; 32],
             punch: true,
             wrapped: false,
-            loader: None,
             records: Vec::new(),
             listing: Vec::new(),
             diags: Vec::new(),
@@ -157,6 +157,7 @@ impl<'a> Engine<'a> {
             data_mode: None,
             listing_off: false,
             resume: false,
+            last_expr: 0,
         }
     }
 
@@ -278,7 +279,6 @@ impl<'a> Engine<'a> {
         self.listing_off = false;
         self.labels_seen.clear();
         self.record(Record::Origin(0o200));
-        self.loader = Some(0o200);
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
@@ -328,7 +328,7 @@ impl<'a> Engine<'a> {
             } else {
                 self.warn("ND", 0, "no `$` at the end of the program");
             }
-            self.dump_pools(true);
+            let _ = self.dump_pools(true);
         }
     }
 
@@ -390,12 +390,9 @@ impl<'a> Engine<'a> {
         }
     }
 
-    /// Write an origin record and tell the loader model.
+    /// Write an origin record.
     fn origin_record(&mut self, addr: u16) {
         self.record(Record::Origin(addr));
-        if self.punch {
-            self.loader = Some(addr);
-        }
     }
 
     /// Put a word at the current location and advance it.
@@ -429,12 +426,11 @@ impl<'a> Engine<'a> {
         }
         self.code_high[page] = self.code_high[page].max(off + 1);
         if self.pass == 2 {
+            // No origin is added here even if the loader's address differs: `NOPUNCH`,
+            // `*6600`, `ENPUNCH` is the idiom for code assembled for one place and punched
+            // (loaded) at another, to be moved there at run time.
             if self.punch {
-                if self.loader != Some(phys) {
-                    self.records.push(Record::Origin(phys));
-                }
                 self.records.push(Record::Data(word));
-                self.loader = Some((phys + 1) & 0o7777);
             }
             if let Some(cur) = self.cur.as_mut() {
                 cur.words.push(ListedWord {
@@ -462,13 +458,15 @@ impl<'a> Engine<'a> {
 
     /// Write out literal pools that have new entries: pages 31 down to 1, then page 0 when
     /// `with_zero` (palbart's order).
-    pub(crate) fn dump_pools(&mut self, with_zero: bool) {
+    pub(crate) fn dump_pools(&mut self, with_zero: bool) -> bool {
         let lowest = if with_zero { 0 } else { 1 };
+        let mut dumped = false;
         for p in (lowest..32).rev() {
             let Some((off, words)) = self.pools[p].take_undumped() else {
                 continue;
             };
             let base = ((p as u16) << 7) | off;
+            dumped = true;
             if self.pass != 2 {
                 continue;
             }
@@ -477,7 +475,6 @@ impl<'a> Engine<'a> {
                 for &w in &words {
                     self.records.push(Record::Data(w));
                 }
-                self.loader = Some((base + words.len() as u16) & 0o7777);
             }
             let listed = words
                 .iter()
@@ -501,6 +498,7 @@ impl<'a> Engine<'a> {
                 });
             }
         }
+        dumped
     }
 
     /// Add a literal to the current page's pool (or page 0's) and return its logical address.
@@ -546,7 +544,7 @@ impl<'a> Engine<'a> {
     fn set_location(&mut self, logical: u16) {
         let phys = (logical.wrapping_sub(self.reloc.unwrap_or(0))) & 0o7777;
         if phys >> 7 != self.loc >> 7 {
-            self.dump_pools(false);
+            let _ = self.dump_pools(false);
         }
         self.loc = phys;
         self.wrapped = false;
@@ -660,7 +658,7 @@ impl<'a> Engine<'a> {
         if self.skip_depth > 0 {
             self.skip_depth = 0;
         }
-        self.dump_pools(true);
+        let _ = self.dump_pools(true);
         self.ended = true;
     }
 
@@ -796,10 +794,12 @@ impl<'a> Engine<'a> {
 
     fn origin_statement(&mut self) {
         let col = self.pos;
-        let Some(v) = self.eval_list() else {
+        let Some(v) = self.eval_single() else {
             self.err("UO", col, "`*` needs an address");
             return;
         };
+        // Whatever follows the address on the line is another statement.
+        self.resume = true;
         if !v.defined {
             self.uo_lines.insert((self.file, self.line_no));
             self.err("UO", col, "undefined symbol in origin");
@@ -853,13 +853,18 @@ impl<'a> Engine<'a> {
                         if n > 0o37 {
                             self.err("IP", col, format!("PAGE {n:o}: pages are 0 to 37"));
                         }
-                        Some((n & 0o37) << 7)
+                        // Like plain PAGE, nothing happens (not even an origin) if already there.
+                        let t = (n & 0o37) << 7;
+                        (t != self.here()).then_some(t)
                     }
                     None => {
                         let h = self.here();
                         (h & 0o177 != 0).then(|| (h + 0o200) & 0o7600)
                     }
                 };
+                // PAGE always writes out the pools (palbart), even when it does not move:
+                // this matters under NOPUNCH, where the dumped words are then never punched.
+                let _ = self.dump_pools(false);
                 if let Some(t) = target {
                     self.list_value(t);
                     self.set_location(t);
@@ -875,7 +880,7 @@ impl<'a> Engine<'a> {
                     }
                     None => (self.field + 1) & 7,
                 };
-                self.dump_pools(true);
+                let _ = self.dump_pools(true);
                 self.pools = vec![Pool::default(); 32];
                 self.code_high = [0; 32];
                 self.record(Record::Field(n));
@@ -887,8 +892,9 @@ impl<'a> Engine<'a> {
             }
             Pseudo::Reloc => {
                 let arg = self.optional_arg();
-                if !self.opts.palbart {
-                    self.dump_pools(false);
+                if !self.opts.palbart && self.dump_pools(false) {
+                    // PAL8 dumps the literals here, so the code needs its origin again.
+                    self.origin_record(self.loc);
                 }
                 self.reloc = arg.map(|(n, _)| n.wrapping_sub(self.loc) & 0o7777);
             }
@@ -940,7 +946,7 @@ impl<'a> Engine<'a> {
                 self.conditional(if p == Pseudo::Ifdef { d } else { !d }, col);
             }
             Pseudo::Ifzero | Pseudo::Ifnzro => {
-                let v = self.eval_list().map(|v| v.value).unwrap_or(0);
+                let v = self.eval_list().map(|v| v.raw).unwrap_or(0);
                 self.conditional(if p == Pseudo::Ifzero { v == 0 } else { v != 0 }, col);
             }
             Pseudo::Nopunch => self.punch = false,

@@ -14,7 +14,9 @@ const GIOT: u8 = 8;
 /// One blank-free expression.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Term {
-    value: u16,
+    /// The value before masking to 12 bits (palbart computes in C ints and masks late; in
+    /// PAL8 mode this is always already 12 bits).
+    value: i32,
     defined: bool,
     /// A lone symbol of MRI type (`TAD`, `I`, `Z`, a FIXMRI symbol).
     mri: bool,
@@ -24,12 +26,16 @@ pub(crate) struct Term {
     groups: u8,
     /// Column of the first character.
     col: usize,
+    /// The operand was a literal `(…)` or `[…]`.
+    literal: bool,
 }
 
 /// The value of an expression list.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ListValue {
     pub(crate) value: u16,
+    /// The unmasked value (differs from `value` only in palbart mode), which IFZERO/IFNZRO test.
+    pub(crate) raw: i32,
     pub(crate) defined: bool,
     /// A link was generated for an off-page reference.
     pub(crate) link: bool,
@@ -64,16 +70,29 @@ fn group_name(g: u8) -> &'static str {
     }
 }
 
-fn apply(op: char, a: u16, b: u16) -> u16 {
-    (match op {
+/// Apply a binary operator. PAL8 works in unsigned 12 bits throughout (division by zero gives
+/// 0); palbart works in C ints, so `%` of a negative difference is a signed division and a sum
+/// may carry past 12 bits until the value is used.
+fn apply(op: char, a: i32, b: i32, palbart: bool) -> i32 {
+    let v = match op {
         '+' => a.wrapping_add(b),
         '-' => a.wrapping_sub(b),
         '!' => a | b,
         '&' => a & b,
-        '^' => ((u32::from(a) * u32::from(b)) & 0o7777) as u16,
+        '^' => a.wrapping_mul(b),
         '%' => a.checked_div(b).unwrap_or(0),
         _ => a,
-    }) & 0o7777
+    };
+    if palbart {
+        // palbart's values are C shorts.
+        i32::from(v as i16)
+    } else {
+        v & 0o7777
+    }
+}
+
+fn mask(v: i32) -> u16 {
+    (v & 0o7777) as u16
 }
 
 fn starts_operand(c: char) -> bool {
@@ -111,20 +130,21 @@ impl Engine<'_> {
         let first = *terms.first()?;
         let defined = terms.iter().all(|t| t.defined);
         if first.mri {
-            let mut op = first.value;
+            let mut op = mask(first.value);
             let mut addr = 0u16;
             let mut has_addr = false;
             let mut zero = first.zero;
             for t in &terms[1..] {
                 if t.mri {
-                    op |= t.value;
+                    op |= mask(t.value);
                     zero |= t.zero;
                 } else {
-                    addr |= t.value;
+                    addr |= mask(t.value);
                     has_addr = true;
                 }
             }
-            if let Some(bad) = terms.iter().find(|t| t.groups != 0) {
+            // IOT names used as addresses (`*RMF` ... `JMP I RMF`) are legitimate.
+            if let Some(bad) = terms.iter().find(|t| t.groups & (G1 | G2 | G3) != 0) {
                 self.err(
                     "OC",
                     bad.col,
@@ -137,6 +157,7 @@ impl Engine<'_> {
             if !has_addr {
                 return Some(ListValue {
                     value: op & 0o7777,
+                    raw: i32::from(op & 0o7777),
                     defined,
                     link: false,
                 });
@@ -145,11 +166,12 @@ impl Engine<'_> {
             let (value, link) = self.resolve_mri(op, addr, zero, addr_col);
             return Some(ListValue {
                 value,
+                raw: i32::from(value),
                 defined,
                 link,
             });
         }
-        let mut value = 0;
+        let mut value = 0i32;
         let mut seen = 0u8;
         for t in &terms {
             value |= t.value;
@@ -179,8 +201,26 @@ impl Engine<'_> {
             seen |= t.groups;
         }
         Some(ListValue {
-            value: value & 0o7777,
+            value: mask(value),
+            raw: value,
             defined,
+            link: false,
+        })
+    }
+
+    /// Evaluate one blank-free expression (for `*`, which takes only one: palbart assembles
+    /// the rest of `*TAD FENT&177` as a word at 1000).
+    pub(crate) fn eval_single(&mut self) -> Option<ListValue> {
+        self.skip_blanks();
+        let c = self.peek()?;
+        if !(starts_operand(c) || c == '-' || c == '+') {
+            return None;
+        }
+        let t = self.eval_expr();
+        Some(ListValue {
+            value: mask(t.value),
+            raw: t.value,
+            defined: t.defined,
             link: false,
         })
     }
@@ -193,6 +233,7 @@ impl Engine<'_> {
             zero: false,
             groups: 0,
             col: self.pos,
+            literal: false,
         }
     }
 
@@ -240,12 +281,9 @@ impl Engine<'_> {
             col,
             format!("link generated at {link:04o} for off-page reference to {addr:04o}"),
         );
-        let word = if link < 0o200 {
-            op | 0o400 | link
-        } else {
-            op | 0o600 | (link & 0o177)
-        };
-        (word, true)
+        // The link is on the current page, so the page bit is set even on page zero (where
+        // either form works): palbart does this, and so does the listing of PAL8's BOOT.
+        (op | 0o600 | (link & 0o177), true)
     }
 
     /// One expression: optional unary sign, then operands joined by operators.
@@ -261,8 +299,14 @@ impl Engine<'_> {
                 false
             }
             _ => {
-                let t = self.operand();
-                return self.continue_expr(t);
+                let mut t = self.operand();
+                if self.opts.palbart {
+                    // palbart masks the first operand to 12 bits, later ones not.
+                    t.value &= 0o7777;
+                }
+                let t = self.continue_expr(t);
+                self.last_expr = t.value;
+                return t;
             }
         };
         if self.at_blank() {
@@ -272,11 +316,20 @@ impl Engine<'_> {
         let mut t = self.operand();
         t.col = col;
         if neg {
-            t.value = 0u16.wrapping_sub(t.value) & 0o7777;
+            // Even palbart masks a negated operand (`-X%2` divides the 12-bit value), while
+            // a difference stays a signed C int (`A-B%2` is a signed division).
+            t.value = apply('-', 0, t.value, false);
         }
         t.mri = false;
         t.zero = false;
-        self.continue_expr(t)
+        if neg {
+            t.groups = 0;
+        } else if self.opts.palbart {
+            t.value &= 0o7777;
+        }
+        let t = self.continue_expr(t);
+        self.last_expr = t.value;
+        t
     }
 
     /// Apply any operators that follow `t`.
@@ -291,9 +344,16 @@ impl Engine<'_> {
                 self.skip_blanks();
             }
             let r = self.operand();
-            t.value = apply(op, t.value, r.value);
+            if r.literal && self.opts.palbart {
+                // palbart keeps the running value of an expression in one global, which the
+                // literal's own expressions overwrite: `0&(1&(2` is the literal 2, not 0.
+                t.value = self.last_expr;
+            }
+            t.value = apply(op, t.value, r.value, self.opts.palbart);
             t.defined &= r.defined;
-            t.groups |= r.groups;
+            // Only an inclusive OR combines microinstructions; arithmetic such as `IAC-SKP`
+            // makes a constant, not an instruction.
+            t.groups = if op == '!' { t.groups | r.groups } else { 0 };
             t.mri = false;
             t.zero = false;
         }
@@ -310,13 +370,14 @@ impl Engine<'_> {
             zero: false,
             groups: 0,
             col,
+            literal: false,
         };
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
                 match self.syms.get(&name) {
                     Some(s) => {
-                        t.value = s.value & 0o7777;
+                        t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
                         if s.perm && s.kind == SymbolKind::Permanent {
@@ -336,14 +397,20 @@ impl Engine<'_> {
             Some(c) if c.is_ascii_digit() => t.value = self.number(),
             Some('.') => {
                 self.pos += 1;
-                t.value = self.here();
+                t.value = i32::from(self.here());
             }
             Some('"') => {
                 self.pos += 1;
                 match self.peek() {
                     Some(c) => {
                         self.pos += 1;
-                        t.value = 0o200 | (c as u16 & 0o177);
+                        // palbart has expanded a tab to blanks before it sees `"`.
+                        let c = if c == '\t' && self.opts.palbart {
+                            ' '
+                        } else {
+                            c
+                        };
+                        t.value = i32::from(0o200 | (c as u16 & 0o177));
                     }
                     None => self.err("IC", col, "`\"` at end of line has no character"),
                 }
@@ -355,7 +422,8 @@ impl Engine<'_> {
                     self.pos += 1;
                 }
                 let v = body.map_or(0, |b| b.value);
-                t.value = self.insert_literal(open == '[', v, col);
+                t.value = i32::from(self.insert_literal(open == '[', v, col));
+                t.literal = true;
             }
             Some(c) => {
                 self.err("IC", col, format!("operand expected, found `{c}`"));
@@ -369,7 +437,7 @@ impl Engine<'_> {
 
     /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates
     /// as palbart's does).
-    fn number(&mut self) -> u16 {
+    fn number(&mut self) -> i32 {
         let col = self.pos;
         let mut v: u32 = 0;
         let mut bad = false;
@@ -386,6 +454,10 @@ impl Engine<'_> {
         if self.peek().is_some_and(is_letter) {
             self.err("IC", self.pos, "a number cannot run into letters");
         }
-        (v & 0o7777) as u16
+        if self.opts.palbart {
+            v as i32
+        } else {
+            (v & 0o7777) as i32
+        }
     }
 }

@@ -28,7 +28,11 @@ impl Pool {
     /// The offset of `value` in this pool, adding it at the bottom if new. `None` when the pool
     /// already fills the whole page.
     pub(crate) fn insert(&mut self, value: u16) -> Option<u16> {
-        if let Some(i) = (self.low..128).find(|&i| self.words[usize::from(i)] == value) {
+        // Search from the top, as palbart does (the first match wins).
+        if let Some(i) = (self.low..128)
+            .rev()
+            .find(|&i| self.words[usize::from(i)] == value)
+        {
             return Some(i);
         }
         if self.low == 0 {

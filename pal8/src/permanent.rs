@@ -175,7 +175,8 @@ pub(crate) enum Pseudo {
     Dubl,
     Fltg,
     Ascii,
-    /// Accepted and ignored: TITLE, BANK, RIMPUN, BINPUN.
+    /// Accepted and ignored: RIMPUN, BINPUN. (TITLE and BANK are palbart `-a` extras, and
+    /// ordinary symbols otherwise, as sources use them as labels.)
     Ignored,
     /// Recognised but not supported: DTORG, SEGMNT.
     Unsupported,
@@ -208,7 +209,7 @@ pub(crate) fn pseudo(name: &str) -> Option<Pseudo> {
         "DUBL" => Pseudo::Dubl,
         "FLTG" => Pseudo::Fltg,
         "ASCII" => Pseudo::Ascii,
-        "TITLE" | "BANK" | "RIMPUN" | "BINPUN" => Pseudo::Ignored,
+        "RIMPUN" | "BINPUN" => Pseudo::Ignored,
         "DTORG" | "SEGMNT" => Pseudo::Unsupported,
         _ => return None,
     })
