@@ -82,7 +82,6 @@ pub(crate) struct Engine<'a> {
     skip_depth: u32,
     skip_start: Option<SkipStart>,
     ended: bool,
-    file_ended: bool,
     data_mode: Option<DataMode>,
     listing_off: bool,
     /// Set by a true conditional: statements continue after its `<`.
@@ -153,7 +152,6 @@ impl<'a> Engine<'a> {
             skip_depth: 0,
             skip_start: None,
             ended: false,
-            file_ended: false,
             data_mode: None,
             listing_off: false,
             resume: false,
@@ -282,7 +280,6 @@ impl<'a> Engine<'a> {
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
-            self.file_ended = false;
             let mut lines: Vec<&str> = src.text.split('\n').collect();
             if lines.last().is_some_and(|l| l.is_empty()) {
                 lines.pop();
@@ -308,7 +305,7 @@ impl<'a> Engine<'a> {
                 {
                     self.listing.push(l);
                 }
-                if self.ended || self.file_ended {
+                if self.ended {
                     break;
                 }
             }
@@ -323,11 +320,9 @@ impl<'a> Engine<'a> {
                 self.chars = s.text.chars().collect();
                 self.err("PH", s.col, "conditional `<` is never closed by `>`");
             }
-            if self.opts.palbart {
-                self.err("ND", 0, "no `$` at the end of the program");
-            } else {
-                self.warn("ND", 0, "no `$` at the end of the program");
-            }
+            // palbart makes this an error unless `-$`; the end of the input is a clear enough
+            // end (PAL8 ends the pass there too), so it is only a warning.
+            self.warn("ND", 0, "no `$` at the end of the program");
             let _ = self.dump_pools(true);
         }
     }
@@ -594,13 +589,13 @@ impl<'a> Engine<'a> {
                     if self.symbol_statement() {
                         continue;
                     }
-                    if self.ended || self.file_ended {
+                    if self.ended {
                         return;
                     }
                 }
                 Some(_) => self.data_statement(),
             }
-            if self.ended || self.file_ended {
+            if self.ended {
                 return;
             }
             if self.skip_depth > 0 || std::mem::take(&mut self.resume) {
@@ -962,11 +957,11 @@ impl<'a> Engine<'a> {
                 }
             }
             Pseudo::Eject => self.pos = self.chars.len(),
-            Pseudo::Pause => {
-                if !self.opts.palbart {
-                    self.file_ended = true;
-                }
-            }
+            // PAL8 documents PAUSE as the end of the current input file, but sources made
+            // from concatenated paper tapes (MAINDEC-8I-D01C) put it between the tapes and
+            // go on; DEC's own tape of that program has the code after it. So it is ignored,
+            // as palbart ignores it.
+            Pseudo::Pause => {}
             Pseudo::Dubl | Pseudo::Fltg => {
                 let mode = if p == Pseudo::Dubl {
                     DataMode::Dubl

@@ -175,6 +175,9 @@ impl Engine<'_> {
         let mut seen = 0u8;
         for t in &terms {
             value |= t.value;
+            if !defined {
+                value = 0;
+            }
             let clash = seen != 0 && t.groups != 0 && (seen | t.groups).count_ones() > 1;
             if clash || t.groups.count_ones() > 1 {
                 let mine = if t.groups.count_ones() > 1 {
@@ -351,6 +354,11 @@ impl Engine<'_> {
             }
             t.value = apply(op, t.value, r.value, self.opts.palbart);
             t.defined &= r.defined;
+            if !t.defined {
+                // An expression with an undefined part is 0 (in pass 1 this keeps literal
+                // pools the same as palbart's: `[NODATE-1` dedups with other zeros).
+                t.value = 0;
+            }
             // Only an inclusive OR combines microinstructions; arithmetic such as `IAC-SKP`
             // makes a constant, not an instruction.
             t.groups = if op == '!' { t.groups | r.groups } else { 0 };

@@ -22,6 +22,8 @@ struct Row {
     palbart_clean: bool,
     pal8_errors: usize,
     image_diffs: usize,
+    /// Image differences when assembled in pal8's default (DEC PAL8) mode.
+    pal8_mode_diffs: usize,
     records_same: bool,
     bytes_same: bool,
     first: String,
@@ -68,7 +70,7 @@ fn palbart_memory_images_match() {
             continue;
         };
         let text: String = bytes.iter().map(|&b| char::from(b & 0x7f)).collect();
-        let asm = pal8::assemble(&[pal8::Source::new(file.clone(), text)], &options);
+        let asm = pal8::assemble(&[pal8::Source::new(file.clone(), text.clone())], &options);
         let ours = Image::from_records(&asm.records);
         let self_diff = ours.diff(&asm.image);
         assert!(
@@ -84,11 +86,17 @@ fn palbart_memory_images_match() {
             }
         };
         let diffs = ours.diff(&theirs);
+        let pal8_mode = pal8::assemble(
+            &[pal8::Source::new(file.clone(), text.clone())],
+            &pal8::Options::default(),
+        );
+        let pal8_diffs = pal8_mode.image.diff(&theirs).len();
         rows.push(Row {
             name: name.clone(),
             palbart_clean: *clean,
             pal8_errors: asm.error_count(),
             image_diffs: diffs.len(),
+            pal8_mode_diffs: pal8_diffs,
             records_same: asm.records == their_records,
             bytes_same: asm.bin() == reference,
             first: diffs
@@ -100,18 +108,19 @@ fn palbart_memory_images_match() {
         });
     }
     println!(
-        "{:<28} {:>6} {:>6} {:>6} {:>5} {:>5}  first differences",
-        "source", "clean", "errors", "diffs", "recs", "bytes"
+        "{:<28} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6}  first differences",
+        "source", "clean", "errors", "diffs", "recs", "bytes", "PAL8md"
     );
     for r in &rows {
         println!(
-            "{:<28} {:>6} {:>6} {:>6} {:>5} {:>5}  {}",
+            "{:<28} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6}  {}",
             r.name,
             if r.palbart_clean { "yes" } else { "no" },
             r.pal8_errors,
             r.image_diffs,
             if r.records_same { "same" } else { "diff" },
             if r.bytes_same { "same" } else { "diff" },
+            r.pal8_mode_diffs,
             r.first
         );
     }
@@ -119,9 +128,10 @@ fn palbart_memory_images_match() {
     let matching = clean.iter().filter(|r| r.image_diffs == 0).count();
     let bytes = clean.iter().filter(|r| r.bytes_same).count();
     let no_errors = clean.iter().filter(|r| r.pal8_errors == 0).count();
+    let pal8_mode = clean.iter().filter(|r| r.pal8_mode_diffs == 0).count();
     println!(
         "\n{} sources ({} clean under palbart): {matching} same image, {bytes} same tape bytes, \
-         {no_errors} without pal8 errors",
+         {no_errors} without pal8 errors; default (PAL8) mode: {pal8_mode} same image",
         rows.len(),
         clean.len()
     );
