@@ -10,6 +10,8 @@ const G1: u8 = 1;
 const G2: u8 = 2;
 const G3: u8 = 4;
 const GIOT: u8 = 8;
+/// Any operate symbol, including the group-neutral NOP and CLA (only for the MRI check).
+const GOPR: u8 = 16;
 
 /// One blank-free expression.
 #[derive(Debug, Clone, Copy)]
@@ -144,7 +146,7 @@ impl Engine<'_> {
                 }
             }
             // IOT names used as addresses (`*RMF` ... `JMP I RMF`) are legitimate.
-            if let Some(bad) = terms.iter().find(|t| t.groups & (G1 | G2 | G3) != 0) {
+            if let Some(bad) = terms.iter().find(|t| t.groups & (G1 | G2 | G3 | GOPR) != 0) {
                 self.err(
                     "OC",
                     bad.col,
@@ -178,15 +180,16 @@ impl Engine<'_> {
             if !defined {
                 value = 0;
             }
-            let clash = seen != 0 && t.groups != 0 && (seen | t.groups).count_ones() > 1;
-            if clash || t.groups.count_ones() > 1 {
-                let mine = if t.groups.count_ones() > 1 {
-                    t.groups & t.groups.wrapping_neg()
+            let groups = t.groups & !GOPR;
+            let clash = seen != 0 && groups != 0 && (seen | groups).count_ones() > 1;
+            if clash || groups.count_ones() > 1 {
+                let mine = if groups.count_ones() > 1 {
+                    groups & groups.wrapping_neg()
                 } else {
-                    t.groups
+                    groups
                 };
-                let other = if t.groups.count_ones() > 1 {
-                    t.groups & !mine
+                let other = if groups.count_ones() > 1 {
+                    groups & !mine
                 } else {
                     seen & !mine
                 };
@@ -201,7 +204,7 @@ impl Engine<'_> {
                     ),
                 );
             }
-            seen |= t.groups;
+            seen |= groups;
         }
         Some(ListValue {
             value: mask(value),
@@ -390,6 +393,9 @@ impl Engine<'_> {
                         t.zero = name == "Z" && s.perm;
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
+                            if s.value & 0o7000 == 0o7000 {
+                                t.groups |= GOPR;
+                            }
                         }
                     }
                     None if permanent::pseudo(&name).is_some() => {

@@ -1,0 +1,516 @@
+//! One test per construct. Every expected word is worked out by hand from the PAL-8 rules
+//! (octal throughout), not taken from pal8's own output.
+
+use pal8::{Assembly, Options, Record, Severity, Source, assemble};
+
+fn asm_with(text: &str, options: &Options) -> Assembly {
+    assemble(&[Source::new("t.pa", text)], options)
+}
+
+fn asm(text: &str) -> Assembly {
+    asm_with(text, &Options::default())
+}
+
+/// Assemble and insist on no errors.
+fn clean(text: &str) -> Assembly {
+    let a = asm(text);
+    let errs: Vec<String> = a
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .map(|d| d.render())
+        .collect();
+    assert!(errs.is_empty(), "unexpected errors:\n{}", errs.join("\n"));
+    a
+}
+
+fn word(a: &Assembly, addr: u16) -> Option<u16> {
+    a.image.get(0, addr)
+}
+
+/// Words from 0200 upward, for programs that start at the default origin.
+fn from_200(text: &str, n: u16) -> Vec<u16> {
+    let a = clean(text);
+    (0..n)
+        .map(|i| word(&a, 0o200 + i).unwrap_or(0o17777))
+        .collect()
+}
+
+fn codes(a: &Assembly) -> Vec<&'static str> {
+    a.diagnostics.iter().map(|d| d.code).collect()
+}
+
+fn error_codes(a: &Assembly) -> Vec<&'static str> {
+    a.diagnostics
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .map(|d| d.code)
+        .collect()
+}
+
+// ----- statements ------------------------------------------------------------------------
+
+#[test]
+fn current_page_reference() {
+    // TAD B with B at 0201 on page 0200: 1000 | 0200 | 0001.
+    assert_eq!(from_200("A,\tTAD B\nB,\t0\n$\n", 2), vec![0o1201, 0o0000]);
+}
+
+#[test]
+fn page_zero_and_indirect_references() {
+    let a = clean("*20\nX,\t0\n*200\n\tTAD X\n\tJMP I X\n\tDCA I 177\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o1020));
+    assert_eq!(word(&a, 0o201), Some(0o5420));
+    assert_eq!(word(&a, 0o202), Some(0o3577));
+}
+
+#[test]
+fn several_labels_semicolons_and_dot() {
+    let a = clean("*200\nA, B,\tCLA; HLT\n\t.+2\n\tJMP .-1\n$\n");
+    assert_eq!(a.symbol("A").map(|s| s.value), Some(0o200));
+    assert_eq!(a.symbol("B").map(|s| s.value), Some(0o200));
+    assert_eq!(word(&a, 0o200), Some(0o7200));
+    assert_eq!(word(&a, 0o201), Some(0o7402));
+    assert_eq!(word(&a, 0o202), Some(0o0204)); // . is 0202
+    assert_eq!(word(&a, 0o203), Some(0o5202)); // JMP 0202, current page
+}
+
+#[test]
+fn six_significant_characters_and_case_folding() {
+    let a = clean("*200\nabcdefgh,\t0\n\tTAD ABCDEFXX\n$\n");
+    assert_eq!(word(&a, 0o201), Some(0o1200));
+    assert_eq!(a.symbol("ABCDEF").map(|s| s.value), Some(0o200));
+}
+
+#[test]
+fn equates_are_plain_values() {
+    // ZZ=TAD makes a plain symbol: ZZ 300 is 1000|0300 with no page logic.
+    let a = clean("A=5\nZZ=TAD\n*200\n\tA\n\tZZ 300\n\tTAD A\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o0005));
+    assert_eq!(word(&a, 0o201), Some(0o1300));
+    assert_eq!(word(&a, 0o202), Some(0o1005));
+    assert_eq!(
+        a.symbol("A").map(|s| s.kind),
+        Some(pal8::SymbolKind::Equate)
+    );
+}
+
+#[test]
+fn forward_reference_in_equate_resolves_in_pass_two() {
+    let a = clean("X=Y+1\n*200\n\tX\nY,\t0\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o0202));
+}
+
+#[test]
+fn dollar_ends_assembly() {
+    let a = clean("*200\n\tHLT\n$\n\tGARBAGE IGNORED +++\n");
+    assert_eq!(word(&a, 0o200), Some(0o7402));
+    assert_eq!(a.image.len(), 1);
+}
+
+// ----- expressions -----------------------------------------------------------------------
+
+#[test]
+fn operators_are_left_to_right() {
+    // 7&3 = 3, 3!10 = 13; (2+3)^2 = 12 octal; 1-2 wraps; 7%2 = 3; x%0 = 0.
+    let v = from_200(
+        "A=2\nB=3\n\t7&3!10\n\tA+B^2\n\t1-2\n\t-1\n\t7%2\n\t5%0\n$\n",
+        6,
+    );
+    assert_eq!(v, vec![0o0013, 0o0012, 0o7777, 0o7777, 0o0003, 0o0000]);
+}
+
+#[test]
+fn blank_is_inclusive_or() {
+    assert_eq!(
+        from_200("\tCLA CLL\n\tSMA SZA SNL\n\tCLA!CLL\n$\n", 3),
+        vec![0o7300, 0o7560, 0o7300]
+    );
+}
+
+#[test]
+fn character_constants_and_radix() {
+    // "A = 0200|0101; DECIMAL 10 = 0012; "; and "<space> are allowed.
+    let v = from_200(
+        "\t\"A\n\t\"a\n\tDECIMAL\n\t10\n\tOCTAL\n\t10\n\t\" \n$\n",
+        5,
+    );
+    assert_eq!(v, vec![0o0301, 0o0341, 0o0012, 0o0010, 0o0240]);
+}
+
+#[test]
+fn octal_digit_eight_is_ic() {
+    let a = asm("*200\n\t18\n$\n");
+    assert_eq!(error_codes(&a), vec!["IC"]);
+}
+
+#[test]
+fn blank_after_operator_is_ic() {
+    let a = asm("A=1\nB=2\n*200\n\tA+ B\n$\n");
+    assert!(error_codes(&a).contains(&"IC"));
+}
+
+#[test]
+fn undefined_symbol_is_us_with_position() {
+    let a = asm("*200\n\tTAD FOO\n$\n");
+    assert_eq!(error_codes(&a), vec!["US"]);
+    let d = &a.diagnostics[0];
+    assert_eq!((d.line, d.column), (2, 6));
+    assert!(
+        d.render()
+            .starts_with("t.pa:2:6: error[US]: undefined symbol FOO")
+    );
+    assert!(d.render().ends_with("\t    ^"), "{}", d.render());
+    // The undefined address is 0: TAD 0.
+    assert_eq!(word(&a, 0o200), Some(0o1000));
+    assert!(a.symbol("FOO").is_some_and(|s| s.undefined));
+}
+
+// ----- permanent symbols -----------------------------------------------------------------
+
+#[test]
+fn combined_operate_and_iot_symbols() {
+    let src =
+        "\tCIA\n\tSTL\n\tGLK\n\tSTA\n\tLAS\n\tMQL\n\tMQA\n\tSWP\n\tCAM\n\tACL\n\tSKP\n\tNOP\n$\n";
+    assert_eq!(
+        from_200(src, 12),
+        vec![
+            0o7041, 0o7120, 0o7204, 0o7240, 0o7604, 0o7421, 0o7501, 0o7521, 0o7621, 0o7701, 0o7410,
+            0o7000
+        ]
+    );
+    let src = "\tCDF 10\n\tCIF CDF 20\n\tRDF\n\tRMF\n\tION\n\tKSF\n\tTLS\n\tRSF\n\tPLS\n$\n";
+    assert_eq!(
+        from_200(src, 9),
+        vec![
+            0o6211, 0o6223, 0o6214, 0o6244, 0o6001, 0o6031, 0o6046, 0o6011, 0o6026
+        ]
+    );
+    let src = "\tMUY\n\tDVI\n\tNMI\n\tSHL\n\tASR\n\tLSR\n\tSCL\n\tSCA\n$\n";
+    assert_eq!(
+        from_200(src, 8),
+        vec![
+            0o7405, 0o7407, 0o7411, 0o7413, 0o7415, 0o7417, 0o7403, 0o7441
+        ]
+    );
+}
+
+#[test]
+fn legal_operate_combinations_are_silent() {
+    let a = clean(
+        "*200\n\tSZA CLA\n\tCLA MQL\n\tCLA CLL CMA IAC\n\tSMA SZA SNL CLA\n\tTAD (IAC-SKP\n$\n",
+    );
+    assert_eq!(word(&a, 0o200), Some(0o7640));
+    assert_eq!(word(&a, 0o201), Some(0o7621));
+    assert_eq!(word(&a, 0o202), Some(0o7341));
+    assert_eq!(word(&a, 0o203), Some(0o7760));
+    // IAC-SKP is arithmetic: 7001-7410 = -0407 = 7371, a constant in the literal pool.
+    assert_eq!(word(&a, 0o377), Some(0o7371));
+    assert!(a.diagnostics.is_empty(), "{:?}", codes(&a));
+}
+
+#[test]
+fn illegal_operate_combinations_are_oc() {
+    for src in [
+        "\tRAL SZA\n",
+        "\tCLL SZA\n",
+        "\tSMA MQL\n",
+        "\tIAC!SKP\n",
+        "\tTAD CLA\n",
+    ] {
+        let a = asm(&format!("*200\n{src}$\n"));
+        assert_eq!(error_codes(&a), vec!["OC"], "{src:?}");
+    }
+}
+
+// ----- literals and links ----------------------------------------------------------------
+
+#[test]
+fn current_page_literals_top_down_with_dedup() {
+    let a = clean("*200\n\tTAD (5)\n\tTAD (6)\n\tTAD (5\n\tTAD [7]\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o1377));
+    assert_eq!(word(&a, 0o201), Some(0o1376));
+    assert_eq!(word(&a, 0o202), Some(0o1377));
+    assert_eq!(word(&a, 0o203), Some(0o1177));
+    assert_eq!(word(&a, 0o377), Some(0o0005));
+    assert_eq!(word(&a, 0o376), Some(0o0006));
+    assert_eq!(word(&a, 0o177), Some(0o0007));
+}
+
+#[test]
+fn nested_literals_and_instruction_literals() {
+    // ((5 stores 5 at 0377, then the address 0377 at 0376.
+    let a = clean("*200\n\tTAD ((5\n\tTAD (JMP I 0\n\tTAD (CDF 10)\n$\n");
+    assert_eq!(word(&a, 0o377), Some(0o0005));
+    assert_eq!(word(&a, 0o376), Some(0o0377));
+    assert_eq!(word(&a, 0o200), Some(0o1376));
+    assert_eq!(word(&a, 0o375), Some(0o5400));
+    assert_eq!(word(&a, 0o374), Some(0o6211));
+}
+
+#[test]
+fn literal_after_operand() {
+    // (5)+1 is the literal's address plus one.
+    let a = clean("*200\n\t(5)+1\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o0400));
+}
+
+#[test]
+fn off_page_reference_generates_a_link() {
+    let a = asm("*200\n\tJMP FAR\n\tJMS I (FAR\n*1000\nFAR,\tHLT\n$\n");
+    // The link for 1000 goes to 0377; JMS I (FAR shares it.
+    assert_eq!(word(&a, 0o200), Some(0o5777));
+    assert_eq!(word(&a, 0o201), Some(0o4777));
+    assert_eq!(word(&a, 0o377), Some(0o1000));
+    assert_eq!(a.links, 1);
+    assert_eq!(codes(&a), vec!["LG"]);
+    assert!(!a.has_errors());
+    assert!(a.listing_text(true).contains("5777'"));
+}
+
+#[test]
+fn link_on_page_zero_uses_the_page_bit() {
+    // palbart (and PAL8's BOOT listing) set the current-page bit: JMP I 0177 from page 0 = 5777.
+    let a = asm("*1\n\tJMP FAR\n*1000\nFAR,\tHLT\n$\n");
+    assert_eq!(word(&a, 1), Some(0o5777));
+    assert_eq!(word(&a, 0o177), Some(0o1000));
+}
+
+#[test]
+fn links_disabled_is_lg_error() {
+    let options = Options {
+        links: false,
+        ..Options::default()
+    };
+    let a = asm_with("*200\n\tJMP FAR\n*1000\nFAR,\tHLT\n$\n", &options);
+    assert_eq!(error_codes(&a), vec!["LG"]);
+    assert_eq!(word(&a, 0o200), Some(0o5000));
+}
+
+#[test]
+fn indirect_off_page_is_ii() {
+    let a = asm("*200\n\tJMP I FAR\n*1000\nFAR,\tHLT\n$\n");
+    assert_eq!(error_codes(&a), vec!["II"]);
+}
+
+#[test]
+fn z_off_page_zero_is_iz() {
+    let a = asm("*200\n\tTAD Z 300\n$\n");
+    assert_eq!(error_codes(&a), vec!["IZ"]);
+    let b = asm_with(
+        "*200\n\tTAD Z 300\n$\n",
+        &Options {
+            palbart: true,
+            ..Options::default()
+        },
+    );
+    assert!(!b.has_errors());
+}
+
+#[test]
+fn literals_dump_at_page_change_in_palbart_order() {
+    let a = clean("*200\n\tTAD (1\n\tTAD [2\n*400\n\tTAD (3\n$\n");
+    // *400 dumps page 1's pool (0377); $ dumps page 2 (0577) then page 0 (0177).
+    let r = &a.records;
+    let expected = [
+        Record::Origin(0o200),
+        Record::Origin(0o200),
+        Record::Data(0o1377),
+        Record::Data(0o1177),
+        Record::Origin(0o377),
+        Record::Data(0o0001),
+        Record::Origin(0o400),
+        Record::Data(0o1377),
+        Record::Origin(0o577),
+        Record::Data(0o0003),
+        Record::Origin(0o177),
+        Record::Data(0o0002),
+    ];
+    assert_eq!(r.as_slice(), &expected);
+}
+
+#[test]
+fn code_running_into_literals_is_pe_and_ze() {
+    let a = asm("*200\n\tTAD (5\n\tZBLOCK 176\n\tHLT\n$\n");
+    assert!(error_codes(&a).contains(&"PE"), "{:?}", codes(&a));
+    let b = asm("*0\n\tTAD [5\n\tZBLOCK 176\n\tHLT\n$\n");
+    assert!(error_codes(&b).contains(&"ZE"), "{:?}", codes(&b));
+}
+
+// ----- pseudo-ops ------------------------------------------------------------------------
+
+#[test]
+fn page_and_field() {
+    let a = clean("*200\n\tHLT\n\tPAGE\n\tIAC\n\tPAGE 5\n\tCLA\n\tFIELD 1\n\tCML\n$\n");
+    assert_eq!(word(&a, 0o400), Some(0o7001));
+    assert_eq!(word(&a, 0o1200), Some(0o7200));
+    assert_eq!(a.image.get(1, 0o200), Some(0o7020));
+    assert!(a.records.contains(&Record::Field(1)));
+}
+
+#[test]
+fn page_at_page_start_does_nothing() {
+    let a = clean("\tPAGE\n\tHLT\n$\n");
+    assert_eq!(a.records, vec![Record::Origin(0o200), Record::Data(0o7402)]);
+}
+
+#[test]
+fn text_device_filename() {
+    assert_eq!(
+        from_200("\tTEXT /AB/\n\tTEXT \"ABC\"\n$\n", 4),
+        vec![0o0102, 0o0000, 0o0102, 0o0300]
+    );
+    assert_eq!(
+        from_200("\tDEVICE DSK\n\tFILENAME PIP.SV\n$\n", 6),
+        vec![0o0423, 0o1300, 0o2011, 0o2000, 0o0000, 0o2326]
+    );
+}
+
+#[test]
+fn text_keeps_semicolons_and_slashes() {
+    // ";" = 73 & 77 = 73, "/" = 57: /;// packs ;/ = 7357 and the terminator word.
+    assert_eq!(from_200("\tTEXT |;/|\n$\n", 2), vec![0o7357, 0o0000]);
+}
+
+#[test]
+fn zblock() {
+    let a = clean("*200\n\tZBLOCK 3\n\tHLT\n$\n");
+    assert_eq!(word(&a, 0o202), Some(0));
+    assert_eq!(word(&a, 0o203), Some(0o7402));
+}
+
+#[test]
+fn conditionals_nest_and_span_lines() {
+    let src = "A=0\nIFZERO A <\n\t1\nIFNZRO A <\n\t2\n>\n\t3\n>\nIFDEF A <4>\nIFNDEF A <5>\nIFDEF NONE <6\n<7>\n>\n\t10\n$\n";
+    assert_eq!(from_200(src, 4), vec![1, 3, 4, 0o10]);
+}
+
+#[test]
+fn ifdef_sees_only_earlier_definitions() {
+    // B is defined later: IFDEF B is false in both passes.
+    let a = clean("IFDEF B <1>\n\t2\nB=1\n$\n");
+    assert_eq!(word(&a, 0o200), Some(2));
+}
+
+#[test]
+fn unclosed_conditional_is_ph() {
+    let a = asm("IFZERO 1 <\n\tHLT\n$\n");
+    // $ inside skipped text is skipped too (PAL8), so the end is reached inside the conditional.
+    assert!(error_codes(&a).contains(&"PH"), "{:?}", codes(&a));
+}
+
+#[test]
+fn expunge_fixmri_fixtab() {
+    let a = asm("EXPUNGE\nFIXMRI LDA=1000\nFIXTAB\n*200\n\tLDA I 5\n\tCLA\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o1405));
+    assert_eq!(error_codes(&a), vec!["US"]); // CLA is gone
+    let b = clean("FIXMRI FOO=4000\n*200\n\tFOO I 5\n$\n");
+    assert_eq!(word(&b, 0o200), Some(0o4405));
+}
+
+#[test]
+fn reloc_assembles_for_another_address() {
+    let a = clean("*200\n\tRELOC 4000\nA,\tJMP A\n\tRELOC\nB,\t0\n$\n");
+    assert_eq!(a.symbol("A").map(|s| s.value), Some(0o4000));
+    assert_eq!(word(&a, 0o200), Some(0o5200)); // JMP 4000 on logical page 4000
+    assert_eq!(a.symbol("B").map(|s| s.value), Some(0o201));
+}
+
+#[test]
+fn nopunch_keeps_words_off_the_tape() {
+    let a = clean("*200\n\t1\n\tNOPUNCH\n\t2\n\tENPUNCH\n\t3\n$\n");
+    assert_eq!(
+        a.records,
+        vec![
+            Record::Origin(0o200),
+            Record::Origin(0o200),
+            Record::Data(1),
+            Record::Data(3),
+        ]
+    );
+}
+
+#[test]
+fn dubl_and_fltg() {
+    // DUBL 1 = 0000 0001; DUBL -1 = 7777 7777; FLTG 1.0 = 0001 2000 0000.
+    let a = clean("*200\n\tDUBL\n1\n-1\n\tFLTG\n1.0\n\tHLT\n$\n");
+    let v: Vec<u16> = (0o200..0o210)
+        .map(|x| word(&a, x).unwrap_or(0o17777))
+        .collect();
+    assert_eq!(v, vec![0, 1, 0o7777, 0o7777, 1, 0o2000, 0, 0o7402]);
+}
+
+#[test]
+fn several_sources_are_one_program() {
+    let a = assemble(
+        &[
+            Source::new("param.pa", "K=17\n"),
+            Source::new("prog.pa", "*200\n\tTAD K\n$\n"),
+        ],
+        &Options::default(),
+    );
+    assert!(!a.has_errors());
+    assert_eq!(a.image.get(0, 0o200), Some(0o1017));
+}
+
+// ----- errors ----------------------------------------------------------------------------
+
+#[test]
+fn duplicate_label_is_id() {
+    let a = asm("*200\nA,\t0\nA,\t0\n$\n");
+    assert_eq!(error_codes(&a), vec!["ID"]);
+}
+
+#[test]
+fn undefined_origin_is_uo() {
+    let a = asm("*FOO\n\tHLT\n$\n");
+    assert!(error_codes(&a).contains(&"UO"));
+}
+
+#[test]
+fn redefining_a_permanent_symbol_is_rd_in_pal8_mode() {
+    let a = asm("CLA=7600\n$\n");
+    assert_eq!(codes(&a), vec!["RD"]);
+    assert!(!a.has_errors());
+}
+
+#[test]
+fn location_overflow_is_ov() {
+    let a = asm("*7777\n\tHLT\n\tHLT\n$\n");
+    assert_eq!(error_codes(&a), vec!["OV"]);
+    let b = asm("*200\n\tZBLOCK 7700\n$\n");
+    assert_eq!(error_codes(&b), vec!["OV"]);
+    let c = clean("*7777\n\tHLT\n$\n");
+    assert_eq!(word(&c, 0o7777), Some(0o7402));
+}
+
+#[test]
+fn all_errors_are_reported_in_one_run() {
+    let a = asm("*200\n\tTAD X1\n\tTAD X2\n\tRAL SZA\n$\n");
+    assert_eq!(error_codes(&a), vec!["US", "US", "OC"]);
+    assert_eq!(a.error_count(), 3);
+}
+
+#[test]
+fn bin_tape_starts_with_palbarts_origin() {
+    // BIN: 240 leader frames, then origin 0200 for the pass, then *20's origin.
+    let a = clean("*20\n\tHLT\n$\n");
+    let t = a.bin();
+    assert_eq!(&t[240..246], &[0o102, 0o000, 0o100, 0o020, 0o074, 0o002]);
+}
+
+#[test]
+fn palbart_mode_quirks() {
+    let p = Options {
+        palbart: true,
+        ..Options::default()
+    };
+    // 4000+4000 is 10000 in palbart's 16-bit arithmetic, so IFNZRO is true; in PAL8 it is 0.
+    let src = "IFNZRO 4000+4000 <1>\n\t2\n$\n";
+    assert_eq!(asm_with(src, &p).image.get(0, 0o200), Some(1));
+    assert_eq!(asm(src).image.get(0, 0o200), Some(2));
+    // A difference divided is signed in palbart: (1-3)%2 = -1 = 7777; PAL8: 7776/2 = 3777.
+    let src = "*200\n\t1-3%2\n$\n";
+    assert_eq!(asm_with(src, &p).image.get(0, 0o200), Some(0o7777));
+    assert_eq!(asm(src).image.get(0, 0o200), Some(0o3777));
+}
