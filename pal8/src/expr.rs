@@ -145,14 +145,17 @@ impl Engine<'_> {
                     has_addr = true;
                 }
             }
-            // IOT names used as addresses (`*RMF` ... `JMP I RMF`) are legitimate.
-            if let Some(bad) = terms.iter().find(|t| t.groups & (G1 | G2 | G3 | GOPR) != 0) {
-                self.err(
+            // An operate name as the address (`TAD CLA`) is usually a slip, but real sources
+            // use such names as addresses on purpose (U/W FOCAL's `DCA CLA` stores into 7200),
+            // so it is a warning; IOT names (`*RMF` ... `JMP I RMF`) pass silently.
+            if let Some(bad) = terms[1..].iter().find(|t| t.groups & GOPR != 0) {
+                let v = mask(bad.value);
+                self.warn(
                     "OC",
                     bad.col,
                     format!(
-                        "a memory reference instruction cannot be combined with an {} instruction",
-                        group_name(bad.groups & bad.groups.wrapping_neg())
+                        "operate instruction {v:04o} used as the address of a memory reference \
+                         instruction"
                     ),
                 );
             }

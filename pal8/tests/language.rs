@@ -211,16 +211,16 @@ fn legal_operate_combinations_are_silent() {
 
 #[test]
 fn illegal_operate_combinations_are_oc() {
-    for src in [
-        "\tRAL SZA\n",
-        "\tCLL SZA\n",
-        "\tSMA MQL\n",
-        "\tIAC!SKP\n",
-        "\tTAD CLA\n",
-    ] {
+    for src in ["\tRAL SZA\n", "\tCLL SZA\n", "\tSMA MQL\n", "\tIAC!SKP\n"] {
         let a = asm(&format!("*200\n{src}$\n"));
         assert_eq!(error_codes(&a), vec!["OC"], "{src:?}");
     }
+    // An operate name as an MRI's address is only a warning (real code does it on purpose).
+    let a = asm("*200\n\tTAD CLA\n$\n");
+    assert_eq!(codes(&a), vec!["OC", "LG"]);
+    assert!(!a.has_errors());
+    assert_eq!(word(&a, 0o200), Some(0o1777)); // linked through 0377, which holds 7200
+    assert_eq!(word(&a, 0o377), Some(0o7200));
 }
 
 // ----- literals and links ----------------------------------------------------------------
