@@ -88,6 +88,8 @@ pub(crate) struct Engine<'a> {
     resume: bool,
     /// The value of the expression evaluated last (for palbart's nested-literal quirk).
     pub(crate) last_expr: i32,
+    /// Current nesting of literals being evaluated.
+    pub(crate) literal_depth: u32,
 }
 
 /// Run both passes and collect the result.
@@ -156,6 +158,7 @@ impl<'a> Engine<'a> {
             listing_off: false,
             resume: false,
             last_expr: 0,
+            literal_depth: 0,
         }
     }
 

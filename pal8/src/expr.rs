@@ -13,6 +13,9 @@ const GIOT: u8 = 8;
 /// Any operate symbol, including the group-neutral NOP and CLA (only for the MRI check).
 const GOPR: u8 = 16;
 
+/// How deeply literals may nest before error BE (also bounds the recursion).
+const MAX_LITERAL_DEPTH: u32 = 32;
+
 /// One blank-free expression.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Term {
@@ -434,10 +437,18 @@ impl Engine<'_> {
             }
             Some(open @ ('(' | '[')) => {
                 self.pos += 1;
+                if self.literal_depth >= MAX_LITERAL_DEPTH {
+                    // PAL8's push-down list is small; BE is its "tables overlapped" error.
+                    self.err("BE", col, "literals nested too deeply");
+                    self.pos = self.chars.len();
+                    return t;
+                }
+                self.literal_depth += 1;
                 let body = self.eval_list();
                 if matches!(self.peek(), Some(')' | ']')) {
                     self.pos += 1;
                 }
+                self.literal_depth -= 1;
                 let v = body.map_or(0, |b| b.value);
                 t.value = i32::from(self.insert_literal(open == '[', v, col));
                 t.literal = true;
