@@ -39,4 +39,23 @@ fn main() {
         words = asm.image.len();
     }
     println!("assemble: {lines} lines, {words} words, best of 10: {best:.2} ms");
+    // A real program too, when the palbart corpus is at hand (Kermit-12, 6,714 lines).
+    if let Ok(dir) = std::env::var("PAL_CORPUS_DIR") {
+        let path = std::path::Path::new(&dir).join("bench/bench7k.pal");
+        if let Ok(bytes) = std::fs::read(&path) {
+            let text: String = bytes.iter().map(|&b| char::from(b & 0x7f)).collect();
+            let lines = text.lines().count();
+            let src = [pal8::Source::new("bench7k.pal", text)];
+            let mut best = f64::MAX;
+            for _ in 0..10 {
+                let t = Instant::now();
+                let _ = pal8::assemble(&src, &opts);
+                best = best.min(t.elapsed().as_secs_f64() * 1000.0);
+            }
+            println!(
+                "assemble {}: {lines} lines, best of 10: {best:.2} ms",
+                path.display()
+            );
+        }
+    }
 }
