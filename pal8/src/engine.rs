@@ -334,7 +334,8 @@ impl<'a> Engine<'a> {
         let mut symbols: Vec<Symbol> = self
             .syms
             .iter()
-            .filter(|(_, s)| !s.perm)
+            // Built-ins are left out; symbols the program made (FIXTAB'ed or not) stay in.
+            .filter(|(_, s)| !s.perm || s.pass_seen > 0)
             .map(|(n, s)| Symbol {
                 name: n.clone(),
                 value: s.value,
@@ -679,7 +680,12 @@ impl<'a> Engine<'a> {
                 false
             }
             _ => {
-                if let Some(p) = permanent::pseudo(&name) {
+                // A label or equate of the same name shadows a pseudo-op, as in palbart's
+                // symbol table (FUTIL's `ASCII,` label is then used as a word).
+                let shadowed = self.syms.get(&name).is_some_and(|s| s.pass_seen > 0);
+                if let Some(p) = permanent::pseudo(&name, self.opts.palbart)
+                    && !shadowed
+                {
                     self.pos = after;
                     self.pseudo_op(p, start);
                 } else {

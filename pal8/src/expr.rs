@@ -404,7 +404,7 @@ impl Engine<'_> {
                             }
                         }
                     }
-                    None if permanent::pseudo(&name).is_some() => {
+                    None if permanent::pseudo(&name, self.opts.palbart).is_some() => {
                         self.err("IP", col, format!("pseudo-op {name} used in an expression"));
                     }
                     None => {

@@ -206,7 +206,9 @@ pub struct Assembly {
     pub image: Image,
     /// Tape records in palbart's order.
     pub records: Vec<Record>,
-    /// User symbols sorted by name, with permanent ones only if FIXTAB'ed or redefined.
+    /// The program's own symbols sorted by name (FIXTAB'ed ones included, as
+    /// [`SymbolKind::Permanent`] or [`SymbolKind::Mri`]), then names used but never defined
+    /// (with `undefined` set). Built-in permanent symbols are not listed.
     pub symbols: Vec<Symbol>,
     /// The listing, line by line, including literal dumps.
     pub listing: Vec<ListingLine>,

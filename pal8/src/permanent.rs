@@ -182,8 +182,13 @@ pub(crate) enum Pseudo {
     Unsupported,
 }
 
-/// Look up a pseudo-op by its (already truncated, upper-case) name.
-pub(crate) fn pseudo(name: &str) -> Option<Pseudo> {
+/// Look up a pseudo-op by its (already truncated, upper-case) name. ASCII, RIMPUN, BINPUN
+/// and SEGMNT are palbart's and only pseudo-ops in palbart mode: DEC sources use such names
+/// as symbols (FUTIL's `ASCII`).
+pub(crate) fn pseudo(name: &str, palbart: bool) -> Option<Pseudo> {
+    if !palbart && matches!(name, "ASCII" | "RIMPUN" | "BINPUN" | "SEGMNT") {
+        return None;
+    }
     Some(match name {
         "DECIMA" => Pseudo::Decimal,
         "OCTAL" => Pseudo::Octal,

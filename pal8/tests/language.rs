@@ -404,6 +404,11 @@ fn expunge_fixmri_fixtab() {
     let a = asm("EXPUNGE\nFIXMRI LDA=1000\nFIXTAB\n*200\n\tLDA I 5\n\tCLA\n$\n");
     assert_eq!(word(&a, 0o200), Some(0o1405));
     assert_eq!(error_codes(&a), vec!["US"]); // CLA is gone
+    assert_eq!(
+        a.symbol("LDA").map(|s| (s.kind, s.value)),
+        Some((pal8::SymbolKind::Mri, 0o1000))
+    );
+    assert!(a.symbol("TAD").is_none()); // built-ins are not listed
     let b = clean("FIXMRI FOO=4000\n*200\n\tFOO I 5\n$\n");
     assert_eq!(word(&b, 0o200), Some(0o4405));
 }
