@@ -135,6 +135,12 @@ fn palbart_memory_images_match() {
         rows.len(),
         clean.len()
     );
+    println!(
+        "all {} sources (clean or not under palbart): {} same image, {} same tape bytes",
+        rows.len(),
+        rows.iter().filter(|r| r.image_diffs == 0).count(),
+        rows.iter().filter(|r| r.bytes_same).count()
+    );
     let bad: Vec<&str> = clean
         .iter()
         .filter(|r| r.image_diffs != 0)
