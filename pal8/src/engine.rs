@@ -6,8 +6,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::literals::Pool;
-use crate::pack;
-use crate::permanent::{self, PermKind, Pseudo};
+use crate::permanent::{self, PermKind};
 use crate::{
     Assembly, Diagnostic, Image, ListedWord, ListingLine, Options, Record, Severity, Source,
     Symbol, SymbolKind,
@@ -35,57 +34,57 @@ pub(crate) struct Sym {
 
 /// DUBL/FLTG mode: lines that start with a number are constants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum DataMode {
+pub(crate) enum DataMode {
     Dubl,
     Fltg,
 }
 
 /// Where an unclosed conditional began.
 #[derive(Debug, Clone)]
-struct SkipStart {
-    file: usize,
-    line: usize,
-    col: usize,
-    text: String,
+pub(crate) struct SkipStart {
+    pub(crate) file: usize,
+    pub(crate) line: usize,
+    pub(crate) col: usize,
+    pub(crate) text: String,
 }
 
 /// The assembler's whole state.
 pub(crate) struct Engine<'a> {
     pub(crate) opts: &'a Options,
-    sources: &'a [Source],
+    pub(crate) sources: &'a [Source],
     pub(crate) pass: u8,
     pub(crate) syms: HashMap<String, Sym>,
-    undefined_refs: HashSet<String>,
-    labels_seen: HashSet<String>,
+    pub(crate) undefined_refs: HashSet<String>,
+    pub(crate) labels_seen: HashSet<String>,
     pub(crate) field: u8,
     /// Physical location counter (12 bits).
     pub(crate) loc: u16,
     /// RELOC offset: logical = physical + offset (mod 4096), when relocating.
-    reloc: Option<u16>,
+    pub(crate) reloc: Option<u16>,
     pub(crate) radix: u32,
     pub(crate) pools: Vec<Pool>,
     pub(crate) code_high: [u16; 32],
-    punch: bool,
-    wrapped: bool,
-    records: Vec<Record>,
-    listing: Vec<ListingLine>,
-    diags: Vec<Diagnostic>,
+    pub(crate) punch: bool,
+    pub(crate) wrapped: bool,
+    pub(crate) records: Vec<Record>,
+    pub(crate) listing: Vec<ListingLine>,
+    pub(crate) diags: Vec<Diagnostic>,
     pub(crate) links: usize,
-    uo_lines: HashSet<(usize, usize)>,
+    pub(crate) uo_lines: HashSet<(usize, usize)>,
     // The line being assembled.
     pub(crate) file: usize,
     pub(crate) line_no: usize,
     pub(crate) chars: Vec<char>,
     pub(crate) pos: usize,
-    cur: Option<ListingLine>,
+    pub(crate) cur: Option<ListingLine>,
     // Multi-line state.
-    skip_depth: u32,
-    skip_start: Option<SkipStart>,
-    ended: bool,
-    data_mode: Option<DataMode>,
-    listing_off: bool,
+    pub(crate) skip_depth: u32,
+    pub(crate) skip_start: Option<SkipStart>,
+    pub(crate) ended: bool,
+    pub(crate) data_mode: Option<DataMode>,
+    pub(crate) listing_off: bool,
     /// Set by a true conditional: statements continue after its `<`.
-    resume: bool,
+    pub(crate) resume: bool,
     /// The value of the expression evaluated last (for palbart's nested-literal quirk).
     pub(crate) last_expr: i32,
     /// Current nesting of literals being evaluated.
@@ -100,7 +99,7 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
     e.finish()
 }
 
-fn is_blank(c: char) -> bool {
+pub(crate) fn is_blank(c: char) -> bool {
     matches!(c, ' ' | '\t' | '\x0c' | '\r' | '\0' | '\x0b' | '\x7f')
 }
 
@@ -109,7 +108,7 @@ pub(crate) fn is_letter(c: char) -> bool {
 }
 
 impl<'a> Engine<'a> {
-    fn new(sources: &'a [Source], opts: &'a Options) -> Self {
+    pub(crate) fn new(sources: &'a [Source], opts: &'a Options) -> Self {
         let mut syms = HashMap::new();
         for &(name, value, kind) in permanent::PERMANENT {
             syms.insert(
@@ -238,7 +237,7 @@ impl<'a> Engine<'a> {
     }
 
     /// True at end of statement: end of line, comment or `;`.
-    fn at_statement_end(&self) -> bool {
+    pub(crate) fn at_statement_end(&self) -> bool {
         matches!(self.peek(), None | Some('/') | Some(';'))
     }
 
@@ -248,7 +247,7 @@ impl<'a> Engine<'a> {
     }
 
     /// Is `name` defined at this point of the current pass (IFDEF's view)?
-    fn defined_now(&self, name: &str) -> bool {
+    pub(crate) fn defined_now(&self, name: &str) -> bool {
         self.syms
             .get(name)
             .is_some_and(|s| s.perm || s.pass_seen == self.pass)
@@ -263,7 +262,7 @@ impl<'a> Engine<'a> {
 
     // ----- passes ------------------------------------------------------------------------
 
-    fn run_pass(&mut self, pass: u8) {
+    pub(crate) fn run_pass(&mut self, pass: u8) {
         self.pass = pass;
         self.field = 0;
         self.loc = 0o200;
@@ -330,7 +329,7 @@ impl<'a> Engine<'a> {
         }
     }
 
-    fn finish(mut self) -> Assembly {
+    pub(crate) fn finish(mut self) -> Assembly {
         let mut symbols: Vec<Symbol> = self
             .syms
             .iter()
@@ -383,14 +382,14 @@ impl<'a> Engine<'a> {
 
     // ----- output ------------------------------------------------------------------------
 
-    fn record(&mut self, r: Record) {
+    pub(crate) fn record(&mut self, r: Record) {
         if self.pass == 2 && self.punch {
             self.records.push(r);
         }
     }
 
     /// Write an origin record.
-    fn origin_record(&mut self, addr: u16) {
+    pub(crate) fn origin_record(&mut self, addr: u16) {
         self.record(Record::Origin(addr));
     }
 
@@ -449,7 +448,7 @@ impl<'a> Engine<'a> {
     }
 
     /// Show a value (for `=`, `*`, PAGE...) on the listing line.
-    fn list_value(&mut self, v: u16) {
+    pub(crate) fn list_value(&mut self, v: u16) {
         if let Some(cur) = self.cur.as_mut() {
             cur.value = Some(v & 0o7777);
         }
@@ -540,7 +539,7 @@ impl<'a> Engine<'a> {
 
     /// Move to a new logical location (for `*` and PAGE): dump literals if the page changes,
     /// then write an origin.
-    fn set_location(&mut self, logical: u16) {
+    pub(crate) fn set_location(&mut self, logical: u16) {
         let phys = (logical.wrapping_sub(self.reloc.unwrap_or(0))) & 0o7777;
         if phys >> 7 != self.loc >> 7 {
             let _ = self.dump_pools(false);
@@ -552,7 +551,7 @@ impl<'a> Engine<'a> {
 
     // ----- lines and statements ----------------------------------------------------------
 
-    fn process_line(&mut self) {
+    pub(crate) fn process_line(&mut self) {
         if let Some(mode) = self.data_mode {
             let mut i = 0;
             while self.peek_at(i).is_some_and(is_blank) {
@@ -610,7 +609,7 @@ impl<'a> Engine<'a> {
     }
 
     /// After a statement: only blanks, a comment, `;` or end of line may follow.
-    fn end_statement(&mut self) {
+    pub(crate) fn end_statement(&mut self) {
         self.skip_blanks();
         if self.at_statement_end() {
             return;
@@ -630,7 +629,7 @@ impl<'a> Engine<'a> {
     }
 
     /// Skip conditional text up to the matching `>`.
-    fn skip_text(&mut self) {
+    pub(crate) fn skip_text(&mut self) {
         while let Some(c) = self.peek() {
             self.pos += 1;
             match c {
@@ -653,7 +652,7 @@ impl<'a> Engine<'a> {
         }
     }
 
-    fn end_program(&mut self) {
+    pub(crate) fn end_program(&mut self) {
         if self.skip_depth > 0 {
             self.skip_depth = 0;
         }
@@ -663,7 +662,7 @@ impl<'a> Engine<'a> {
 
     /// A statement that starts with a symbol. Returns true if it was a label (so another
     /// statement may follow directly).
-    fn symbol_statement(&mut self) -> bool {
+    pub(crate) fn symbol_statement(&mut self) -> bool {
         let start = self.pos;
         let name = self.read_symbol();
         let after = self.pos;
@@ -697,7 +696,7 @@ impl<'a> Engine<'a> {
         }
     }
 
-    fn define_label(&mut self, name: &str, col: usize) {
+    pub(crate) fn define_label(&mut self, name: &str, col: usize) {
         let value = self.here();
         let field = self.field;
         if self.labels_seen.contains(name) {
@@ -749,7 +748,7 @@ impl<'a> Engine<'a> {
         );
     }
 
-    fn assignment(&mut self, name: &str, col: usize) {
+    pub(crate) fn assignment(&mut self, name: &str, col: usize) {
         let v = self.eval_list();
         let Some(v) = v else {
             self.err("IE", col, format!("nothing after `{name}=`"));
@@ -796,7 +795,7 @@ impl<'a> Engine<'a> {
         );
     }
 
-    fn origin_statement(&mut self) {
+    pub(crate) fn origin_statement(&mut self) {
         let col = self.pos;
         let Some(v) = self.eval_single() else {
             self.err("UO", col, "`*` needs an address");
@@ -818,7 +817,7 @@ impl<'a> Engine<'a> {
         self.set_location(v.value);
     }
 
-    fn data_statement(&mut self) {
+    pub(crate) fn data_statement(&mut self) {
         let col = self.pos;
         match self.eval_list() {
             Some(v) => self.emit(v.value, v.link, col),
@@ -837,363 +836,11 @@ impl<'a> Engine<'a> {
     }
 
     /// An optional argument: `None` if the statement ends here.
-    fn optional_arg(&mut self) -> Option<(u16, bool)> {
+    pub(crate) fn optional_arg(&mut self) -> Option<(u16, bool)> {
         self.skip_blanks();
         if self.at_statement_end() {
             return None;
         }
         self.eval_list().map(|v| (v.value, v.defined))
-    }
-
-    // ----- pseudo-ops --------------------------------------------------------------------
-
-    fn pseudo_op(&mut self, p: Pseudo, col: usize) {
-        match p {
-            Pseudo::Decimal => self.radix = 10,
-            Pseudo::Octal => self.radix = 8,
-            Pseudo::Page => {
-                let target = match self.optional_arg() {
-                    Some((n, _)) => {
-                        if n > 0o37 {
-                            self.err("IP", col, format!("PAGE {n:o}: pages are 0 to 37"));
-                        }
-                        // Like plain PAGE, nothing happens (not even an origin) if already there.
-                        let t = (n & 0o37) << 7;
-                        (t != self.here()).then_some(t)
-                    }
-                    None => {
-                        let h = self.here();
-                        (h & 0o177 != 0).then(|| (h + 0o200) & 0o7600)
-                    }
-                };
-                // PAGE always writes out the pools (palbart), even when it does not move:
-                // this matters under NOPUNCH, where the dumped words are then never punched.
-                let _ = self.dump_pools(false);
-                if let Some(t) = target {
-                    self.list_value(t);
-                    self.set_location(t);
-                }
-            }
-            Pseudo::Field => {
-                let n = match self.optional_arg() {
-                    Some((n, _)) => {
-                        if n > 7 {
-                            self.err("IP", col, format!("FIELD {n:o}: fields are 0 to 7"));
-                        }
-                        (n & 7) as u8
-                    }
-                    None => (self.field + 1) & 7,
-                };
-                let _ = self.dump_pools(true);
-                self.pools = vec![Pool::default(); 32];
-                self.code_high = [0; 32];
-                self.record(Record::Field(n));
-                self.field = n;
-                self.loc = 0o200;
-                self.wrapped = false;
-                self.origin_record(0o200);
-                self.list_value(u16::from(n));
-            }
-            Pseudo::Reloc => {
-                let arg = self.optional_arg();
-                if !self.opts.palbart && self.dump_pools(false) {
-                    // PAL8 dumps the literals here, so the code needs its origin again.
-                    self.origin_record(self.loc);
-                }
-                self.reloc = arg.map(|(n, _)| n.wrapping_sub(self.loc) & 0o7777);
-            }
-            Pseudo::Zblock => {
-                let Some((n, _)) = self.optional_arg() else {
-                    self.err("IP", col, "ZBLOCK needs a count");
-                    return;
-                };
-                if u32::from(self.loc) + u32::from(n) > 0o10000 {
-                    self.err(
-                        "OV",
-                        col,
-                        format!("ZBLOCK {n:o} at {:04o} runs past 7777", self.loc),
-                    );
-                    return;
-                }
-                for _ in 0..n {
-                    self.emit(0, false, col);
-                }
-            }
-            Pseudo::Text | Pseudo::Ascii => self.text(p == Pseudo::Ascii, col),
-            Pseudo::Device | Pseudo::Filename => self.device_name(p == Pseudo::Filename, col),
-            Pseudo::Expunge => {
-                if self.pass == 1 {
-                    self.syms.retain(|n, s| !s.perm || n == "I" || n == "Z");
-                }
-            }
-            Pseudo::Fixtab => {
-                if self.pass == 1 {
-                    for s in self.syms.values_mut() {
-                        if !s.perm {
-                            s.perm = true;
-                            if s.kind != SymbolKind::Mri {
-                                s.kind = SymbolKind::Permanent;
-                            }
-                        }
-                    }
-                }
-            }
-            Pseudo::Fixmri => self.fixmri(col),
-            Pseudo::Ifdef | Pseudo::Ifndef => {
-                self.skip_blanks();
-                if !self.peek().is_some_and(is_letter) {
-                    self.err("IC", self.pos, "IFDEF/IFNDEF needs a symbol");
-                    return;
-                }
-                let name = self.read_symbol();
-                let d = self.defined_now(&name);
-                self.conditional(if p == Pseudo::Ifdef { d } else { !d }, col);
-            }
-            Pseudo::Ifzero | Pseudo::Ifnzro => {
-                let v = self.eval_list().map(|v| v.raw).unwrap_or(0);
-                self.conditional(if p == Pseudo::Ifzero { v == 0 } else { v != 0 }, col);
-            }
-            Pseudo::Nopunch => self.punch = false,
-            Pseudo::Enpunch => self.punch = true,
-            Pseudo::Xlist => {
-                let arg = self.optional_arg();
-                self.listing_off = match arg {
-                    Some((v, _)) => v != 0,
-                    None => !self.listing_off,
-                };
-                if self.listing_off || !self.opts.palbart {
-                    self.cur = None;
-                }
-            }
-            Pseudo::Eject => self.pos = self.chars.len(),
-            // PAL8 documents PAUSE as the end of the current input file, but sources made
-            // from concatenated paper tapes (MAINDEC-8I-D01C) put it between the tapes and
-            // go on; DEC's own tape of that program has the code after it. So it is ignored,
-            // as palbart ignores it.
-            Pseudo::Pause => {}
-            Pseudo::Dubl | Pseudo::Fltg => {
-                let mode = if p == Pseudo::Dubl {
-                    DataMode::Dubl
-                } else {
-                    DataMode::Fltg
-                };
-                self.data_mode = Some(mode);
-                self.data_constants(mode);
-            }
-            Pseudo::Ignored => self.pos = self.chars.len(),
-            Pseudo::Unsupported => {
-                let name: String = self.chars[col..self.pos].iter().collect();
-                self.err(
-                    "IP",
-                    col,
-                    format!("{} is not supported", name.to_uppercase()),
-                );
-                self.pos = self.chars.len();
-            }
-        }
-    }
-
-    fn conditional(&mut self, cond: bool, col: usize) {
-        self.skip_blanks_only();
-        if self.peek() != Some('<') {
-            self.err("IC", self.pos, "`<` expected after the condition");
-            return;
-        }
-        self.pos += 1;
-        self.resume = true;
-        if !cond {
-            self.skip_depth = 1;
-            self.skip_start = Some(SkipStart {
-                file: self.file,
-                line: self.line_no,
-                col,
-                text: self.chars.iter().collect(),
-            });
-            self.skip_text();
-        }
-    }
-
-    /// Skip blanks but not `>`.
-    fn skip_blanks_only(&mut self) {
-        while self.peek().is_some_and(is_blank) {
-            self.pos += 1;
-        }
-    }
-
-    fn text(&mut self, ascii: bool, col: usize) {
-        self.skip_blanks_only();
-        let Some(delim) = self.peek() else {
-            self.err("IC", col, "TEXT needs a delimiter and a string");
-            return;
-        };
-        self.pos += 1;
-        let mut chars = Vec::new();
-        let mut closed = false;
-        while let Some(c) = self.peek() {
-            self.pos += 1;
-            if c == delim {
-                closed = true;
-                break;
-            }
-            if c == '\t' {
-                if self.opts.palbart {
-                    let column = self.display_column(self.pos - 1);
-                    let n = self.opts.tab_width.max(1) - column % self.opts.tab_width.max(1);
-                    chars.extend(std::iter::repeat_n(' ', n));
-                } else {
-                    self.err("IC", self.pos - 1, "tab inside TEXT is skipped");
-                }
-                continue;
-            }
-            chars.push(c);
-        }
-        if !closed {
-            if self.opts.palbart {
-                self.err("IC", col, format!("TEXT has no closing `{delim}`"));
-            } else {
-                self.warn(
-                    "IC",
-                    col,
-                    format!("TEXT has no closing `{delim}`; ends at end of line"),
-                );
-            }
-        }
-        let words: Vec<u16> = if ascii {
-            chars.iter().map(|&c| (c as u16 & 0o177) | 0o200).collect()
-        } else {
-            pack::text_words(&chars)
-        };
-        for w in words {
-            self.emit(w, false, col);
-        }
-    }
-
-    /// The 0-based display column of character `i` with tabs expanded.
-    fn display_column(&self, i: usize) -> usize {
-        let tw = self.opts.tab_width.max(1);
-        let mut col = 0;
-        for &c in &self.chars[..i.min(self.chars.len())] {
-            col = if c == '\t' {
-                (col / tw + 1) * tw
-            } else {
-                col + 1
-            };
-        }
-        col
-    }
-
-    fn device_name(&mut self, filename: bool, col: usize) {
-        self.skip_blanks_only();
-        let name = self.read_alnum();
-        let words = if filename {
-            let mut w = pack::sixbit_words(&name.chars().take(6).collect::<String>(), 3);
-            let ext = if self.peek() == Some('.') {
-                self.pos += 1;
-                self.read_alnum()
-            } else {
-                String::new()
-            };
-            w.extend(pack::sixbit_words(
-                &ext.chars().take(2).collect::<String>(),
-                1,
-            ));
-            w
-        } else {
-            pack::sixbit_words(&name.chars().take(4).collect::<String>(), 2)
-        };
-        if name.is_empty() {
-            self.err("IP", col, "DEVICE/FILENAME needs a name");
-        }
-        for w in words {
-            self.emit(w, false, col);
-        }
-    }
-
-    fn read_alnum(&mut self) -> String {
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
-            self.pos += 1;
-        }
-        self.chars[start..self.pos]
-            .iter()
-            .map(|c| c.to_ascii_uppercase())
-            .collect()
-    }
-
-    fn fixmri(&mut self, col: usize) {
-        self.skip_blanks_only();
-        if !self.peek().is_some_and(is_letter) {
-            self.err("IP", col, "FIXMRI needs NAME=value");
-            return;
-        }
-        let name = self.read_symbol();
-        self.skip_blanks_only();
-        if self.peek() != Some('=') {
-            self.err("IP", col, "FIXMRI needs NAME=value");
-            return;
-        }
-        self.pos += 1;
-        let Some(v) = self.eval_list() else {
-            self.err("IP", col, "FIXMRI needs NAME=value");
-            return;
-        };
-        self.list_value(v.value);
-        self.syms.insert(
-            name,
-            Sym {
-                value: v.value,
-                kind: SymbolKind::Mri,
-                field: 0,
-                perm: false,
-                pass_seen: self.pass,
-            },
-        );
-    }
-
-    /// DUBL/FLTG constants on the rest of the line, separated by blanks or `;`.
-    fn data_constants(&mut self, mode: DataMode) {
-        loop {
-            while self.peek().is_some_and(|c| is_blank(c) || c == ';') {
-                self.pos += 1;
-            }
-            if matches!(self.peek(), None | Some('/')) {
-                return;
-            }
-            let start = self.pos;
-            while self
-                .peek()
-                .is_some_and(|c| !is_blank(c) && c != ';' && c != '/')
-            {
-                self.pos += 1;
-            }
-            let tok: String = self.chars[start..self.pos].iter().collect();
-            let words: Vec<u16> = match mode {
-                DataMode::Dubl => match pack::dubl_words(&tok) {
-                    Ok(w) => w.to_vec(),
-                    Err(e) => {
-                        self.const_error(&e, &tok, start);
-                        vec![0, 0]
-                    }
-                },
-                DataMode::Fltg => match pack::fltg_words(&tok) {
-                    Ok(w) => w.to_vec(),
-                    Err(e) => {
-                        self.const_error(&e, &tok, start);
-                        vec![0, 0, 0]
-                    }
-                },
-            };
-            for w in words {
-                self.emit(w, false, start);
-            }
-        }
-    }
-
-    fn const_error(&mut self, e: &pack::ConstError, tok: &str, col: usize) {
-        let what = match e {
-            pack::ConstError::Syntax => "is not a valid constant",
-            pack::ConstError::Overflow => "does not fit",
-        };
-        self.err("IC", col, format!("`{tok}` {what}"));
     }
 }

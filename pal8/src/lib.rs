@@ -15,7 +15,7 @@
 //! ```
 //!
 //! Module map: [`permanent`](crate) symbols, `pack` (TEXT/DEVICE/FILENAME/DUBL/FLTG words),
-//! `literals` (page pools), `engine` (the two passes, statements and pseudo-ops), `expr`
+//! `literals` (page pools), `engine` (the two passes and statements), `pseudo` (pseudo-ops), `expr`
 //! (expressions), `listing` (listing text). Tape records, images and the BIN/RIM writers are
 //! [`pdp8::tape`]'s.
 //!
@@ -27,6 +27,7 @@ mod listing;
 mod literals;
 mod pack;
 mod permanent;
+mod pseudo;
 
 pub use pdp8::tape::{Image, Location, Record};
 
