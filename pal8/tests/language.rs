@@ -519,3 +519,104 @@ fn palbart_mode_quirks() {
     assert_eq!(asm_with(src, &p).image.get(0, 0o200), Some(0o7777));
     assert_eq!(asm(src).image.get(0, 0o200), Some(0o3777));
 }
+
+#[test]
+fn field_dumps_all_pools_then_sets_field_and_origin() {
+    let a = clean("*200\n\tTAD (1\n\tTAD [2\n\tFIELD\n\tTAD (1\n$\n");
+    // FIELD with no argument is the next field; page 1's pool, then page 0's, then the field
+    // record and origin 0200; the new field starts with empty pools (the literal is new).
+    let expected = [
+        Record::Origin(0o200),
+        Record::Origin(0o200),
+        Record::Data(0o1377),
+        Record::Data(0o1177),
+        Record::Origin(0o377),
+        Record::Data(1),
+        Record::Origin(0o177),
+        Record::Data(2),
+        Record::Field(1),
+        Record::Origin(0o200),
+        Record::Data(0o1377),
+        Record::Origin(0o377),
+        Record::Data(1),
+    ];
+    assert_eq!(a.records.as_slice(), &expected);
+    assert_eq!(a.image.get(1, 0o377), Some(1));
+}
+
+#[test]
+fn reloc_literal_dump_differs_between_modes() {
+    let src = "*200\n\tTAD (5\n\tRELOC 4000\n\tHLT\n\tRELOC\n$\n";
+    // PAL8 dumps the literal at RELOC and re-origins the code; palbart dumps it at $.
+    let a = clean(src);
+    assert_eq!(
+        a.records,
+        vec![
+            Record::Origin(0o200),
+            Record::Origin(0o200),
+            Record::Data(0o1377),
+            Record::Origin(0o377),
+            Record::Data(5),
+            Record::Origin(0o201),
+            Record::Data(0o7402),
+        ]
+    );
+    let p = asm_with(
+        src,
+        &Options {
+            palbart: true,
+            ..Options::default()
+        },
+    );
+    assert_eq!(
+        p.records,
+        vec![
+            Record::Origin(0o200),
+            Record::Origin(0o200),
+            Record::Data(0o1377),
+            Record::Data(0o7402),
+            Record::Origin(0o377),
+            Record::Data(5),
+        ]
+    );
+    assert_eq!(a.image, p.image);
+}
+
+#[test]
+fn tabs_in_text_and_after_quote() {
+    let p = Options {
+        palbart: true,
+        ..Options::default()
+    };
+    // palbart expands tabs to blanks first: in "\tTEXT /A\tB/" the second tab is at display
+    // column 15 (0-based), so it becomes one blank (to column 16): "A B" = 0140 0200.
+    let a = asm_with("\tTEXT /A\tB/\n\t\"\t\n$\n", &p);
+    assert_eq!(a.image.get(0, 0o200), Some(0o0140)); // A, blank
+    assert_eq!(a.image.get(0, 0o201), Some(0o0200)); // B, terminator
+    assert_eq!(a.image.get(0, 0o202), Some(0o0240)); // "<tab> is a blank in palbart
+    // PAL8 mode: the tab in TEXT is IC and skipped; "<tab> is 0211.
+    let b = asm("\tTEXT /A\tB/\n\t\"\t\n$\n");
+    assert_eq!(error_codes(&b), vec!["IC"]);
+    assert_eq!(b.image.get(0, 0o200), Some(0o0102));
+    assert_eq!(b.image.get(0, 0o202), Some(0o0211));
+}
+
+#[test]
+fn xlist_leaves_lines_out_of_the_listing() {
+    let a = clean("\t1\n\tXLIST\n\t2\n\tXLIST\n\t3\n$\n");
+    let lines: Vec<usize> = a.listing.iter().map(|l| l.line).collect();
+    assert_eq!(lines, vec![1, 5, 6]);
+    assert_eq!(a.image.len(), 3);
+}
+
+#[test]
+fn listing_text_has_words_symbols_and_totals() {
+    let a = asm("*200\nA,\tTAD B\nB,\tJMP FAR\n*1000\nFAR,\tHLT\n$\n");
+    let t = a.listing_text(true);
+    assert!(t.contains("    2 00200  1201   A,\tTAD B"), "{t}");
+    assert!(t.contains("    3 00201  5777'  B,\tJMP FAR"), "{t}");
+    assert!(t.contains("      00377  1000"), "{t}");
+    assert!(t.contains(" FAR    01000"), "{t}");
+    assert!(t.contains("No detected errors"), "{t}");
+    assert!(t.contains("1 link generated"), "{t}");
+}
