@@ -755,10 +755,11 @@ impl<'a> Engine<'a> {
             return;
         };
         self.list_value(v.value);
-        if !v.defined {
-            // PAL8 leaves the symbol undefined; the undefined part is reported where it is used.
-            return;
-        }
+        // A right-hand side with a forward reference still defines the symbol (as 0, or what
+        // the defined parts give) in pass 1, as palbart does, so that IFDEF and the literal
+        // pools see the same thing in both passes; pass 2 then gives it its real value. (PAL8
+        // leaves it undefined in pass 1 and flags IE, which makes IFDEF disagree between its
+        // passes.) The undefined part itself is reported as US where it is used, in pass 2.
         if let Some(s) = self.syms.get(name).cloned() {
             if s.kind == SymbolKind::Label && !s.perm && s.value != v.value {
                 self.err(

@@ -620,3 +620,13 @@ fn listing_text_has_words_symbols_and_totals() {
     assert!(t.contains("No detected errors"), "{t}");
     assert!(t.contains("1 link generated"), "{t}");
 }
+
+#[test]
+fn forward_equate_is_defined_for_ifdef_in_both_passes() {
+    // A=B with B later still defines A in pass 1 (palbart), so IFDEF A is true in both passes
+    // and B's location agrees between them (no phase error).
+    let a = clean("A=B\nIFDEF A <1>\nB,\t2\n\tTAD A\n$\n");
+    assert_eq!(word(&a, 0o200), Some(1));
+    assert_eq!(a.symbol("B").map(|s| s.value), Some(0o201));
+    assert_eq!(word(&a, 0o202), Some(0o1201));
+}
