@@ -111,6 +111,9 @@ impl<'a> Engine<'a> {
     pub(crate) fn new(sources: &'a [Source], opts: &'a Options) -> Self {
         let mut syms = HashMap::new();
         for &(name, value, kind) in permanent::PERMANENT {
+            if opts.palbart && permanent::NOT_IN_PALBART.contains(&name) {
+                continue;
+            }
             syms.insert(
                 name.to_string(),
                 Sym {

@@ -146,6 +146,41 @@ pub(crate) const PERMANENT: &[(&str, u16, PermKind)] = &[
     ("DXAL", 0o6643, PermKind::Plain),
     ("DXAC", 0o6645, PermKind::Plain),
     ("DMMT", 0o6646, PermKind::Plain),
+    // palbart: memory parity (MP8/I and the 8/E option).
+    ("DPI", 0o6100, PermKind::Plain),
+    ("SMP", 0o6101, PermKind::Plain),
+    ("SNP", 0o6101, PermKind::Plain),
+    ("EPI", 0o6103, PermKind::Plain),
+    ("CMP", 0o6104, PermKind::Plain),
+    ("CNP", 0o6104, PermKind::Plain),
+    ("CEP", 0o6106, PermKind::Plain),
+    ("SPO", 0o6107, PermKind::Plain),
+    // palbart: TU60 cassette.
+    ("KCLR", 0o6700, PermKind::Plain),
+    ("KSDR", 0o6701, PermKind::Plain),
+    ("KSEN", 0o6702, PermKind::Plain),
+    ("KSBF", 0o6703, PermKind::Plain),
+    ("KLSA", 0o6704, PermKind::Plain),
+    ("KSAF", 0o6705, PermKind::Plain),
+    ("KGOA", 0o6706, PermKind::Plain),
+    ("KRSB", 0o6707, PermKind::Plain),
+    // palbart: 680I terminal multiplexer.
+    ("TTINCR", 0o6401, PermKind::Plain),
+    ("TTI", 0o6402, PermKind::Plain),
+    ("TTO", 0o6404, PermKind::Plain),
+    ("TTCL", 0o6411, PermKind::Plain),
+    ("TTSL", 0o6412, PermKind::Plain),
+    ("TTRL", 0o6414, PermKind::Plain),
+    ("TTSKP", 0o6421, PermKind::Plain),
+    ("TTXOF", 0o6422, PermKind::Plain),
+    ("TTXON", 0o6424, PermKind::Plain),
+];
+
+/// pal8's additions that palbart's table lacks: left out in palbart mode, where a forward
+/// reference to a label of one of these names must be undefined in pass 1 (0), not the
+/// instruction, or pass 1's literal pools would differ from palbart's.
+pub(crate) const NOT_IN_PALBART: &[&str] = &[
+    "CAM", "SCL", "MUY", "DVI", "NMI", "SHL", "ASR", "LSR", "SCA",
 ];
 
 /// The pseudo-operations, by their six significant characters.
