@@ -410,7 +410,13 @@ impl Engine<'_> {
                     None => {
                         t.defined = false;
                         self.note_undefined(&name);
-                        self.err("US", col, format!("undefined symbol {name}"));
+                        if self.pass == 2 {
+                            let hint = self
+                                .similar_symbol(&name)
+                                .map(|s| format!(" (did you mean {s}?)"))
+                                .unwrap_or_default();
+                            self.err("US", col, format!("undefined symbol {name}{hint}"));
+                        }
                     }
                 }
             }
@@ -463,6 +469,18 @@ impl Engine<'_> {
         t
     }
 
+    /// A defined symbol one edit away from `name` (a typo's likely intent), alphabetically
+    /// first if several.
+    fn similar_symbol(&self, name: &str) -> Option<String> {
+        let mut best: Option<&String> = None;
+        for candidate in self.syms.keys() {
+            if one_edit_apart(name, candidate) && best.is_none_or(|b| candidate < b) {
+                best = Some(candidate);
+            }
+        }
+        best.cloned()
+    }
+
     /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates
     /// as palbart's does).
     fn number(&mut self) -> i32 {
@@ -487,5 +505,53 @@ impl Engine<'_> {
         } else {
             (v & 0o7777) as i32
         }
+    }
+}
+
+/// True if `a` and `b` differ by exactly one substitution, insertion, deletion or swap of
+/// neighbours.
+fn one_edit_apart(a: &str, b: &str) -> bool {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    if a == b {
+        return false;
+    }
+    let (short, long) = if a.len() <= b.len() {
+        (&a, &b)
+    } else {
+        (&b, &a)
+    };
+    match long.len() - short.len() {
+        0 => {
+            let diff: Vec<usize> = (0..a.len()).filter(|&i| a[i] != b[i]).collect();
+            diff.len() == 1
+                || (diff.len() == 2
+                    && diff[1] == diff[0] + 1
+                    && a[diff[0]] == b[diff[1]]
+                    && a[diff[1]] == b[diff[0]])
+        }
+        1 => {
+            let i = (0..short.len())
+                .find(|&i| short[i] != long[i])
+                .unwrap_or(short.len());
+            short[i..] == long[i + 1..]
+        }
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::one_edit_apart;
+
+    #[test]
+    fn edit_distance_one() {
+        assert!(one_edit_apart("STRAT", "START"));
+        assert!(one_edit_apart("STAR", "START"));
+        assert!(one_edit_apart("STARTX", "START"));
+        assert!(one_edit_apart("STBRT", "START"));
+        assert!(!one_edit_apart("START", "START"));
+        assert!(!one_edit_apart("SRATX", "START"));
+        assert!(!one_edit_apart("A", "ABC"));
     }
 }

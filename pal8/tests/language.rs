@@ -151,6 +151,15 @@ fn blank_after_operator_is_ic() {
 }
 
 #[test]
+fn undefined_symbol_suggests_a_near_name() {
+    let a = asm("*200\nSTART,\tJMP STRAT\n$\n");
+    assert_eq!(
+        a.diagnostics[0].message,
+        "undefined symbol STRAT (did you mean START?)"
+    );
+}
+
+#[test]
 fn undefined_symbol_is_us_with_position() {
     let a = asm("*200\n\tTAD FOO\n$\n");
     assert_eq!(error_codes(&a), vec!["US"]);
