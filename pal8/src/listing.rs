@@ -24,7 +24,16 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         by_line.entry((d.file.clone(), d.line)).or_default().push(i);
     }
     let mut out = String::new();
+    let mut current: Option<usize> = None;
     for l in &asm.listing {
+        // With several sources, say where each one starts (line numbers restart).
+        if asm.sources.len() > 1
+            && let Some(s) = l.source
+            && current != Some(s)
+        {
+            current = Some(s);
+            let _ = writeln!(out, "\n      {}\n", asm.sources[s]);
+        }
         match l.source {
             None => {
                 for w in &l.words {

@@ -465,6 +465,12 @@ fn several_sources_are_one_program() {
     );
     assert!(!a.has_errors());
     assert_eq!(a.image.get(0, 0o200), Some(0o1017));
+    let t = a.listing_text(true);
+    let (Some(first), Some(second)) = (t.find("param.pa"), t.find("prog.pa")) else {
+        panic!("file headers missing:\n{t}");
+    };
+    assert!(first < second, "{t}");
+    assert!(t.contains("    2 00200  1017"), "{t}");
 }
 
 // ----- errors ----------------------------------------------------------------------------
