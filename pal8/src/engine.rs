@@ -775,7 +775,9 @@ impl<'a> Engine<'a> {
                 );
                 return;
             }
-            if s.perm && s.value != v.value && !self.opts.palbart && self.pass == 1 {
+            let dec_permanent = s.pass_seen > 0 || permanent::PAL8_V13.contains(&name);
+            if s.perm && dec_permanent && s.value != v.value && !self.opts.palbart && self.pass == 1
+            {
                 self.diag_now(
                     Severity::Warning,
                     "RD",

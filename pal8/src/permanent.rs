@@ -176,6 +176,17 @@ pub(crate) const PERMANENT: &[(&str, u16, PermKind)] = &[
     ("TTXON", 0o6424, PermKind::Plain),
 ];
 
+/// The names in DEC PAL8 V13's own permanent table (from PAL8.PA). Only these (and symbols the
+/// program FIXTABs) draw RD when `=` changes them; the extras above are ordinary names to PAL8.
+pub(crate) const PAL8_V13: &[&str] = &[
+    "AND", "TAD", "ISZ", "DCA", "JMS", "JMP", "I", "Z", "NOP", "OPR", "IAC", "BSW", "RAL", "RTL",
+    "RAR", "RTR", "CML", "CMA", "CLL", "CLA", "HLT", "OSR", "SKP", "SNL", "SZL", "SZA", "SNA",
+    "SMA", "SPA", "CIA", "STL", "GLK", "STA", "LAS", "MQL", "MQA", "SWP", "IOT", "SKON", "ION",
+    "IOF", "SRQ", "GTF", "RTF", "SGT", "CAF", "KCF", "KSF", "KCC", "KRS", "KIE", "KRB", "TFL",
+    "TSF", "TCF", "TPC", "TSK", "TLS", "RPE", "RSF", "RRB", "RFC", "PCE", "PSF", "PCF", "PPC",
+    "PLS", "CDF", "CIF", "RDF", "RIF", "RIB", "RMF",
+];
+
 /// pal8's additions that palbart's table lacks: left out in palbart mode, where a forward
 /// reference to a label of one of these names must be undefined in pass 1 (0), not the
 /// instruction, or pass 1's literal pools would differ from palbart's.
