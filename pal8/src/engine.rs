@@ -12,6 +12,9 @@ use crate::{
     Symbol, SymbolKind,
 };
 
+/// At most this many diagnostics per source line and pass (the last says the rest are left out).
+const MAX_DIAGS_PER_LINE: usize = 20;
+
 /// Upper-case a name and keep its six significant characters.
 pub(crate) fn fold_name(name: &str) -> String {
     name.chars()
@@ -87,6 +90,8 @@ pub(crate) struct Engine<'a> {
     pub(crate) resume: bool,
     /// The value of the expression evaluated last (for palbart's nested-literal quirk).
     pub(crate) last_expr: i32,
+    /// Diagnostics made for the current line in this pass.
+    pub(crate) line_diags: usize,
     /// Current nesting of literals being evaluated.
     pub(crate) literal_depth: u32,
 }
@@ -161,6 +166,7 @@ impl<'a> Engine<'a> {
             resume: false,
             last_expr: 0,
             literal_depth: 0,
+            line_diags: 0,
         }
     }
 
@@ -174,6 +180,21 @@ impl<'a> Engine<'a> {
         col: usize,
         message: impl Into<String>,
     ) {
+        // A pathological line (thousands of bad characters) must not make thousands of
+        // diagnostics, each holding a copy of the line.
+        self.line_diags += 1;
+        if self.line_diags > MAX_DIAGS_PER_LINE {
+            return;
+        }
+        let (severity, code, message) = if self.line_diags == MAX_DIAGS_PER_LINE {
+            (
+                Severity::Error,
+                "IC",
+                "too many errors on this line; the rest are not reported".to_string(),
+            )
+        } else {
+            (severity, code, message.into())
+        };
         let file = self
             .sources
             .get(self.file)
@@ -185,7 +206,7 @@ impl<'a> Engine<'a> {
             file,
             line: self.line_no,
             column: col + 1,
-            message: message.into(),
+            message,
             source_line: self.chars.iter().collect(),
         });
     }
@@ -294,6 +315,7 @@ impl<'a> Engine<'a> {
                 self.line_no = li + 1;
                 self.chars = raw.chars().collect();
                 self.pos = 0;
+                self.line_diags = 0;
                 if self.pass == 2 {
                     self.cur = Some(ListingLine {
                         source: Some(fi),
@@ -319,6 +341,7 @@ impl<'a> Engine<'a> {
             }
         }
         if !self.ended {
+            self.line_diags = 0;
             if let Some(s) = self.skip_start.clone() {
                 self.file = s.file;
                 self.line_no = s.line;

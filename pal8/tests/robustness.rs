@@ -118,6 +118,14 @@ proptest! {
 }
 
 #[test]
+fn a_line_of_garbage_gives_a_bounded_number_of_diagnostics() {
+    let line = format!("\t{}\n$\n", "@".repeat(100_000));
+    let a = assemble(&[Source::new("p.pa", line)], &Options::default());
+    assert_eq!(a.diagnostics.len(), 20);
+    assert!(a.diagnostics[19].message.contains("too many errors"));
+}
+
+#[test]
 fn known_nasty_inputs() {
     let deep = "(".repeat(5000);
     let many_lt = "IFZERO 1 <".repeat(3000);
