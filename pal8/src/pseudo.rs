@@ -189,6 +189,9 @@ impl Engine<'_> {
             return;
         };
         self.pos += 1;
+        let tw = self.opts.tab_width.max(1);
+        // Display column of the cursor, kept up to date so tabs cost O(1) each.
+        let mut column = self.display_column(self.pos);
         let mut chars = Vec::new();
         let mut closed = false;
         while let Some(c) = self.peek() {
@@ -198,15 +201,16 @@ impl Engine<'_> {
                 break;
             }
             if c == '\t' {
+                let n = tw - column % tw;
+                column += n;
                 if self.opts.palbart {
-                    let column = self.display_column(self.pos - 1);
-                    let n = self.opts.tab_width.max(1) - column % self.opts.tab_width.max(1);
                     chars.extend(std::iter::repeat_n(' ', n));
                 } else {
                     self.err("IC", self.pos - 1, "tab inside TEXT is skipped");
                 }
                 continue;
             }
+            column += 1;
             chars.push(c);
         }
         if !closed {

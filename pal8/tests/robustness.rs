@@ -126,6 +126,19 @@ fn a_line_of_garbage_gives_a_bounded_number_of_diagnostics() {
 }
 
 #[test]
+fn a_text_of_many_tabs_is_linear() {
+    let line = format!("\tTEXT /{}/\n$\n", "\t".repeat(100_000));
+    let p = Options {
+        palbart: true,
+        ..Options::default()
+    };
+    let a = assemble(&[Source::new("p.pa", line)], &p);
+    // The first tab fills to column 16, every other one is 8 blanks: about 800,000 characters,
+    // 400,000 words; they do not fit in 4K, which is reported (OV), not a hang.
+    assert!(a.has_errors());
+}
+
+#[test]
 fn known_nasty_inputs() {
     let deep = "(".repeat(5000);
     let many_lt = "IFZERO 1 <".repeat(3000);
