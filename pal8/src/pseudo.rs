@@ -38,19 +38,22 @@ impl Engine<'_> {
             }
             Pseudo::Field => {
                 let n = match self.optional_arg() {
-                    Some((n, _)) => {
-                        if n > 7 {
-                            self.err("IP", col, format!("FIELD {n:o}: fields are 0 to 7"));
-                        }
-                        (n & 7) as u8
+                    Some((n, _)) if n > 7 => {
+                        self.err("IP", col, format!("FIELD {n:o}: fields are 0 to 7"));
+                        // PAL8 uses n & 7; palbart stays in the current field.
+                        (!self.opts.palbart).then_some((n & 7) as u8)
                     }
-                    None => (self.field + 1) & 7,
+                    Some((n, _)) => Some(n as u8),
+                    None => Some((self.field + 1) & 7),
                 };
                 let _ = self.dump_pools(true);
                 self.pools = vec![Pool::default(); 32];
                 self.code_high = [0; 32];
-                self.record(Record::Field(n));
-                self.field = n;
+                if let Some(n) = n {
+                    self.record(Record::Field(n));
+                    self.field = n;
+                }
+                let n = self.field;
                 self.loc = 0o200;
                 self.wrapped = false;
                 self.origin_record(0o200);
