@@ -735,6 +735,13 @@ impl<'a> Engine<'a> {
                     col,
                     format!("label {name} is already defined as {old:04o} (here {value:04o})"),
                 );
+                // palbart redefines it anyway (the last definition wins); PAL8 keeps the first.
+                if self.opts.palbart
+                    && let Some(s) = self.syms.get_mut(name)
+                {
+                    s.value = value;
+                    s.field = field;
+                }
             }
             return;
         }
