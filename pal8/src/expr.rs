@@ -139,8 +139,10 @@ impl Engine<'_> {
             let mut addr = 0u16;
             let mut has_addr = false;
             let mut zero = first.zero;
+            // MRI-type terms (`I`, `Z`) go into the opcode only before the address starts:
+            // palbart ORs a later one into the address (`TAD 10 I` addresses 0410).
             for t in &terms[1..] {
-                if t.mri {
+                if t.mri && !has_addr {
                     op |= mask(t.value);
                     zero |= t.zero;
                 } else {

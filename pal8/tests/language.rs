@@ -645,3 +645,14 @@ fn forward_equate_is_defined_for_ifdef_in_both_passes() {
     assert_eq!(a.symbol("B").map(|s| s.value), Some(0o201));
     assert_eq!(word(&a, 0o202), Some(0o1201));
 }
+
+#[test]
+fn i_after_the_address_is_part_of_the_address() {
+    // TAD 10 I: the address is 10|400 = 0410, off page 0200, so a link (palbart and PAL8's
+    // "rest of the line is the address" agree).
+    let a = asm("*200\n\tTAD 10 I\n\tTAD I 10\n\tI\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0o1777));
+    assert_eq!(word(&a, 0o377), Some(0o0410));
+    assert_eq!(word(&a, 0o201), Some(0o1410));
+    assert_eq!(word(&a, 0o202), Some(0o0400)); // a lone I is 0400
+}
