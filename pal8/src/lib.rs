@@ -53,13 +53,14 @@ impl Source {
 /// Assembly options.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Options {
-    /// Copy palbart 2.13 where it differs from DEC PAL8: no literal dump at RELOC, TEXT needs
-    /// its closing delimiter and expands tabs to blanks, `PAUSE` is ignored, no `IZ`/`RD`
-    /// checks, a missing `$` is an error.
+    /// Copy palbart 2.13 where it differs from DEC PAL8 (see docs/pal8.md): 16-bit signed
+    /// arithmetic, its nested-literal quirk, no literal dump at RELOC, TEXT needs its closing
+    /// delimiter and tabs become blanks first, no `IZ`/`RD` checks, ASCII/RIMPUN/BINPUN/SEGMNT
+    /// are pseudo-ops, and pal8's extra permanent symbols (CAM, the EAE names) are absent.
     pub palbart: bool,
     /// Generate links for off-page references (default). When false, each is error `LG`.
     pub links: bool,
-    /// Tab stops for listing columns and palbart's TEXT tab expansion.
+    /// Tab stops for palbart's tab expansion in TEXT (default 8).
     pub tab_width: usize,
 }
 
@@ -76,7 +77,7 @@ impl Default for Options {
 /// How serious a diagnostic is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
-    /// Informational (a generated link is a warning-free note only if asked).
+    /// Informational only (not produced at present; kept for callers' matching).
     Note,
     /// The output is produced and probably what was meant, but look.
     Warning,
