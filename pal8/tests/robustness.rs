@@ -10,6 +10,8 @@ fn both_modes(text: &str) {
             ..Options::default()
         };
         let a = assemble(&[Source::new("p.pa", text)], &options);
+        // Deterministic: the same input gives the same everything.
+        assert_eq!(a, assemble(&[Source::new("p.pa", text)], &options));
         // Whatever happened, the image is what the records load.
         assert_eq!(a.image, pdp8::tape::Image::from_records(&a.records));
         for d in &a.diagnostics {
