@@ -578,7 +578,7 @@ impl<'a> Engine<'a> {
     // ----- lines and statements ----------------------------------------------------------
 
     pub(crate) fn process_line(&mut self) {
-        if let Some(mode) = self.data_mode {
+        if let Some(mode) = self.data_mode.filter(|_| self.skip_depth == 0) {
             let mut i = 0;
             while self.peek_at(i).is_some_and(is_blank) {
                 i += 1;

@@ -656,3 +656,14 @@ fn i_after_the_address_is_part_of_the_address() {
     assert_eq!(word(&a, 0o201), Some(0o1410));
     assert_eq!(word(&a, 0o202), Some(0o0400)); // a lone I is 0400
 }
+
+#[test]
+fn dubl_constants_inside_a_false_conditional_are_skipped() {
+    // The IFZERO line does not start with a number, so it ends DUBL mode; the skipped 5 is
+    // not a constant, and 7 after the conditional is a plain word.
+    let a = clean("\tDUBL\n2\nIFZERO 1 <\n5\n>\n7\n$\n");
+    assert_eq!(word(&a, 0o200), Some(0));
+    assert_eq!(word(&a, 0o201), Some(2));
+    assert_eq!(word(&a, 0o202), Some(7));
+    assert_eq!(a.image.len(), 3);
+}
