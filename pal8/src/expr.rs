@@ -10,11 +10,18 @@ const G1: u8 = 1;
 const G2: u8 = 2;
 const G3: u8 = 4;
 const GIOT: u8 = 8;
+/// Any operate symbol, including the group-neutral NOP and CLA (only for the MRI check).
+const GOPR: u8 = 16;
+
+/// How deeply literals may nest before error BE (also bounds the recursion).
+const MAX_LITERAL_DEPTH: u32 = 32;
 
 /// One blank-free expression.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Term {
-    value: u16,
+    /// The value before masking to 12 bits (palbart computes in C ints and masks late; in
+    /// PAL8 mode this is always already 12 bits).
+    value: i32,
     defined: bool,
     /// A lone symbol of MRI type (`TAD`, `I`, `Z`, a FIXMRI symbol).
     mri: bool,
@@ -24,12 +31,16 @@ pub(crate) struct Term {
     groups: u8,
     /// Column of the first character.
     col: usize,
+    /// The operand was a literal `(…)` or `[…]`.
+    literal: bool,
 }
 
 /// The value of an expression list.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ListValue {
     pub(crate) value: u16,
+    /// The unmasked value (differs from `value` only in palbart mode), which IFZERO/IFNZRO test.
+    pub(crate) raw: i32,
     pub(crate) defined: bool,
     /// A link was generated for an off-page reference.
     pub(crate) link: bool,
@@ -64,16 +75,29 @@ fn group_name(g: u8) -> &'static str {
     }
 }
 
-fn apply(op: char, a: u16, b: u16) -> u16 {
-    (match op {
+/// Apply a binary operator. PAL8 works in unsigned 12 bits throughout (division by zero gives
+/// 0); palbart works in C ints, so `%` of a negative difference is a signed division and a sum
+/// may carry past 12 bits until the value is used.
+fn apply(op: char, a: i32, b: i32, palbart: bool) -> i32 {
+    let v = match op {
         '+' => a.wrapping_add(b),
         '-' => a.wrapping_sub(b),
         '!' => a | b,
         '&' => a & b,
-        '^' => ((u32::from(a) * u32::from(b)) & 0o7777) as u16,
+        '^' => a.wrapping_mul(b),
         '%' => a.checked_div(b).unwrap_or(0),
         _ => a,
-    }) & 0o7777
+    };
+    if palbart {
+        // palbart's values are C shorts.
+        i32::from(v as i16)
+    } else {
+        v & 0o7777
+    }
+}
+
+fn mask(v: i32) -> u16 {
+    (v & 0o7777) as u16
 }
 
 fn starts_operand(c: char) -> bool {
@@ -111,32 +135,39 @@ impl Engine<'_> {
         let first = *terms.first()?;
         let defined = terms.iter().all(|t| t.defined);
         if first.mri {
-            let mut op = first.value;
+            let mut op = mask(first.value);
             let mut addr = 0u16;
             let mut has_addr = false;
             let mut zero = first.zero;
+            // MRI-type terms (`I`, `Z`) go into the opcode only before the address starts:
+            // palbart ORs a later one into the address (`TAD 10 I` addresses 0410).
             for t in &terms[1..] {
-                if t.mri {
-                    op |= t.value;
+                if t.mri && !has_addr {
+                    op |= mask(t.value);
                     zero |= t.zero;
                 } else {
-                    addr |= t.value;
+                    addr |= mask(t.value);
                     has_addr = true;
                 }
             }
-            if let Some(bad) = terms.iter().find(|t| t.groups != 0) {
-                self.err(
+            // An operate name as the address (`TAD CLA`) is usually a slip, but real sources
+            // use such names as addresses on purpose (U/W FOCAL's `DCA CLA` stores into 7200),
+            // so it is a warning; IOT names (`*RMF` ... `JMP I RMF`) pass silently.
+            if let Some(bad) = terms[1..].iter().find(|t| t.groups & GOPR != 0) {
+                let v = mask(bad.value);
+                self.warn(
                     "OC",
                     bad.col,
                     format!(
-                        "a memory reference instruction cannot be combined with an {} instruction",
-                        group_name(bad.groups & bad.groups.wrapping_neg())
+                        "operate instruction {v:04o} used as the address of a memory reference \
+                         instruction"
                     ),
                 );
             }
             if !has_addr {
                 return Some(ListValue {
                     value: op & 0o7777,
+                    raw: i32::from(op & 0o7777),
                     defined,
                     link: false,
                 });
@@ -145,23 +176,28 @@ impl Engine<'_> {
             let (value, link) = self.resolve_mri(op, addr, zero, addr_col);
             return Some(ListValue {
                 value,
+                raw: i32::from(value),
                 defined,
                 link,
             });
         }
-        let mut value = 0;
+        let mut value = 0i32;
         let mut seen = 0u8;
         for t in &terms {
             value |= t.value;
-            let clash = seen != 0 && t.groups != 0 && (seen | t.groups).count_ones() > 1;
-            if clash || t.groups.count_ones() > 1 {
-                let mine = if t.groups.count_ones() > 1 {
-                    t.groups & t.groups.wrapping_neg()
+            if !defined {
+                value = 0;
+            }
+            let groups = t.groups & !GOPR;
+            let clash = seen != 0 && groups != 0 && (seen | groups).count_ones() > 1;
+            if clash || groups.count_ones() > 1 {
+                let mine = if groups.count_ones() > 1 {
+                    groups & groups.wrapping_neg()
                 } else {
-                    t.groups
+                    groups
                 };
-                let other = if t.groups.count_ones() > 1 {
-                    t.groups & !mine
+                let other = if groups.count_ones() > 1 {
+                    groups & !mine
                 } else {
                     seen & !mine
                 };
@@ -176,11 +212,29 @@ impl Engine<'_> {
                     ),
                 );
             }
-            seen |= t.groups;
+            seen |= groups;
         }
         Some(ListValue {
-            value: value & 0o7777,
+            value: mask(value),
+            raw: value,
             defined,
+            link: false,
+        })
+    }
+
+    /// Evaluate one blank-free expression (for `*`, which takes only one: palbart assembles
+    /// the rest of `*TAD FENT&177` as a word at 1000).
+    pub(crate) fn eval_single(&mut self) -> Option<ListValue> {
+        self.skip_blanks();
+        let c = self.peek()?;
+        if !(starts_operand(c) || c == '-' || c == '+') {
+            return None;
+        }
+        let t = self.eval_expr();
+        Some(ListValue {
+            value: mask(t.value),
+            raw: t.value,
+            defined: t.defined,
             link: false,
         })
     }
@@ -193,6 +247,7 @@ impl Engine<'_> {
             zero: false,
             groups: 0,
             col: self.pos,
+            literal: false,
         }
     }
 
@@ -240,12 +295,9 @@ impl Engine<'_> {
             col,
             format!("link generated at {link:04o} for off-page reference to {addr:04o}"),
         );
-        let word = if link < 0o200 {
-            op | 0o400 | link
-        } else {
-            op | 0o600 | (link & 0o177)
-        };
-        (word, true)
+        // The link is on the current page, so the page bit is set even on page zero (where
+        // either form works): palbart does this, and so does the listing of PAL8's BOOT.
+        (op | 0o600 | (link & 0o177), true)
     }
 
     /// One expression: optional unary sign, then operands joined by operators.
@@ -261,8 +313,14 @@ impl Engine<'_> {
                 false
             }
             _ => {
-                let t = self.operand();
-                return self.continue_expr(t);
+                let mut t = self.operand();
+                if self.opts.palbart {
+                    // palbart masks the first operand to 12 bits, later ones not.
+                    t.value &= 0o7777;
+                }
+                let t = self.continue_expr(t);
+                self.last_expr = t.value;
+                return t;
             }
         };
         if self.at_blank() {
@@ -272,11 +330,20 @@ impl Engine<'_> {
         let mut t = self.operand();
         t.col = col;
         if neg {
-            t.value = 0u16.wrapping_sub(t.value) & 0o7777;
+            // Even palbart masks a negated operand (`-X%2` divides the 12-bit value), while
+            // a difference stays a signed C int (`A-B%2` is a signed division).
+            t.value = apply('-', 0, t.value, false);
         }
         t.mri = false;
         t.zero = false;
-        self.continue_expr(t)
+        if neg {
+            t.groups = 0;
+        } else if self.opts.palbart {
+            t.value &= 0o7777;
+        }
+        let t = self.continue_expr(t);
+        self.last_expr = t.value;
+        t
     }
 
     /// Apply any operators that follow `t`.
@@ -291,9 +358,21 @@ impl Engine<'_> {
                 self.skip_blanks();
             }
             let r = self.operand();
-            t.value = apply(op, t.value, r.value);
+            if r.literal && self.opts.palbart {
+                // palbart keeps the running value of an expression in one global, which the
+                // literal's own expressions overwrite: `0&(1&(2` is the literal 2, not 0.
+                t.value = self.last_expr;
+            }
+            t.value = apply(op, t.value, r.value, self.opts.palbart);
             t.defined &= r.defined;
-            t.groups |= r.groups;
+            if !t.defined {
+                // An expression with an undefined part is 0 (in pass 1 this keeps literal
+                // pools the same as palbart's: `[NODATE-1` dedups with other zeros).
+                t.value = 0;
+            }
+            // Only an inclusive OR combines microinstructions; arithmetic such as `IAC-SKP`
+            // makes a constant, not an instruction.
+            t.groups = if op == '!' { t.groups | r.groups } else { 0 };
             t.mri = false;
             t.zero = false;
         }
@@ -310,52 +389,77 @@ impl Engine<'_> {
             zero: false,
             groups: 0,
             col,
+            literal: false,
         };
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
                 match self.syms.get(&name) {
                     Some(s) => {
-                        t.value = s.value & 0o7777;
+                        t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
+                            if s.value & 0o7000 == 0o7000 {
+                                t.groups |= GOPR;
+                            }
                         }
                     }
-                    None if permanent::pseudo(&name).is_some() => {
+                    None if permanent::pseudo(&name, self.opts.palbart).is_some() => {
                         self.err("IP", col, format!("pseudo-op {name} used in an expression"));
                     }
                     None => {
                         t.defined = false;
                         self.note_undefined(&name);
-                        self.err("US", col, format!("undefined symbol {name}"));
+                        if self.pass == 2 {
+                            let hint = self
+                                .similar_symbol(&name)
+                                .map(|s| format!(" (did you mean {s}?)"))
+                                .unwrap_or_default();
+                            self.err("US", col, format!("undefined symbol {name}{hint}"));
+                        }
                     }
                 }
             }
             Some(c) if c.is_ascii_digit() => t.value = self.number(),
             Some('.') => {
                 self.pos += 1;
-                t.value = self.here();
+                t.value = i32::from(self.here());
             }
             Some('"') => {
                 self.pos += 1;
                 match self.peek() {
                     Some(c) => {
                         self.pos += 1;
-                        t.value = 0o200 | (c as u16 & 0o177);
+                        // palbart has expanded a tab to blanks before it sees `"`.
+                        let c = if c == '\t' && self.opts.palbart {
+                            ' '
+                        } else {
+                            c
+                        };
+                        t.value = i32::from(0o200 | (c as u16 & 0o177));
                     }
                     None => self.err("IC", col, "`\"` at end of line has no character"),
                 }
             }
             Some(open @ ('(' | '[')) => {
                 self.pos += 1;
+                if self.literal_depth >= MAX_LITERAL_DEPTH {
+                    // PAL8's push-down list is small; BE is its "tables overlapped" error.
+                    self.err("BE", col, "literals nested too deeply");
+                    self.pos = self.chars.len();
+                    return t;
+                }
+                self.literal_depth += 1;
                 let body = self.eval_list();
                 if matches!(self.peek(), Some(')' | ']')) {
                     self.pos += 1;
                 }
+                self.literal_depth -= 1;
                 let v = body.map_or(0, |b| b.value);
-                t.value = self.insert_literal(open == '[', v, col);
+                t.value = i32::from(self.insert_literal(open == '[', v, col));
+                t.literal = true;
             }
             Some(c) => {
                 self.err("IC", col, format!("operand expected, found `{c}`"));
@@ -367,9 +471,21 @@ impl Engine<'_> {
         t
     }
 
+    /// A defined symbol one edit away from `name` (a typo's likely intent), alphabetically
+    /// first if several.
+    fn similar_symbol(&self, name: &str) -> Option<String> {
+        let mut best: Option<&String> = None;
+        for candidate in self.syms.keys() {
+            if one_edit_apart(name, candidate) && best.is_none_or(|b| candidate < b) {
+                best = Some(candidate);
+            }
+        }
+        best.cloned()
+    }
+
     /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates
     /// as palbart's does).
-    fn number(&mut self) -> u16 {
+    fn number(&mut self) -> i32 {
         let col = self.pos;
         let mut v: u32 = 0;
         let mut bad = false;
@@ -386,6 +502,58 @@ impl Engine<'_> {
         if self.peek().is_some_and(is_letter) {
             self.err("IC", self.pos, "a number cannot run into letters");
         }
-        (v & 0o7777) as u16
+        if self.opts.palbart {
+            v as i32
+        } else {
+            (v & 0o7777) as i32
+        }
+    }
+}
+
+/// True if `a` and `b` differ by exactly one substitution, insertion, deletion or swap of
+/// neighbours.
+fn one_edit_apart(a: &str, b: &str) -> bool {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    if a == b {
+        return false;
+    }
+    let (short, long) = if a.len() <= b.len() {
+        (&a, &b)
+    } else {
+        (&b, &a)
+    };
+    match long.len() - short.len() {
+        0 => {
+            let diff: Vec<usize> = (0..a.len()).filter(|&i| a[i] != b[i]).collect();
+            diff.len() == 1
+                || (diff.len() == 2
+                    && diff[1] == diff[0] + 1
+                    && a[diff[0]] == b[diff[1]]
+                    && a[diff[1]] == b[diff[0]])
+        }
+        1 => {
+            let i = (0..short.len())
+                .find(|&i| short[i] != long[i])
+                .unwrap_or(short.len());
+            short[i..] == long[i + 1..]
+        }
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::one_edit_apart;
+
+    #[test]
+    fn edit_distance_one() {
+        assert!(one_edit_apart("STRAT", "START"));
+        assert!(one_edit_apart("STAR", "START"));
+        assert!(one_edit_apart("STARTX", "START"));
+        assert!(one_edit_apart("STBRT", "START"));
+        assert!(!one_edit_apart("START", "START"));
+        assert!(!one_edit_apart("SRATX", "START"));
+        assert!(!one_edit_apart("A", "ABC"));
     }
 }

@@ -146,6 +146,52 @@ pub(crate) const PERMANENT: &[(&str, u16, PermKind)] = &[
     ("DXAL", 0o6643, PermKind::Plain),
     ("DXAC", 0o6645, PermKind::Plain),
     ("DMMT", 0o6646, PermKind::Plain),
+    // palbart: memory parity (MP8/I and the 8/E option).
+    ("DPI", 0o6100, PermKind::Plain),
+    ("SMP", 0o6101, PermKind::Plain),
+    ("SNP", 0o6101, PermKind::Plain),
+    ("EPI", 0o6103, PermKind::Plain),
+    ("CMP", 0o6104, PermKind::Plain),
+    ("CNP", 0o6104, PermKind::Plain),
+    ("CEP", 0o6106, PermKind::Plain),
+    ("SPO", 0o6107, PermKind::Plain),
+    // palbart: TU60 cassette.
+    ("KCLR", 0o6700, PermKind::Plain),
+    ("KSDR", 0o6701, PermKind::Plain),
+    ("KSEN", 0o6702, PermKind::Plain),
+    ("KSBF", 0o6703, PermKind::Plain),
+    ("KLSA", 0o6704, PermKind::Plain),
+    ("KSAF", 0o6705, PermKind::Plain),
+    ("KGOA", 0o6706, PermKind::Plain),
+    ("KRSB", 0o6707, PermKind::Plain),
+    // palbart: 680I terminal multiplexer.
+    ("TTINCR", 0o6401, PermKind::Plain),
+    ("TTI", 0o6402, PermKind::Plain),
+    ("TTO", 0o6404, PermKind::Plain),
+    ("TTCL", 0o6411, PermKind::Plain),
+    ("TTSL", 0o6412, PermKind::Plain),
+    ("TTRL", 0o6414, PermKind::Plain),
+    ("TTSKP", 0o6421, PermKind::Plain),
+    ("TTXOF", 0o6422, PermKind::Plain),
+    ("TTXON", 0o6424, PermKind::Plain),
+];
+
+/// The names in DEC PAL8 V13's own permanent table (from PAL8.PA). Only these (and symbols the
+/// program FIXTABs) draw RD when `=` changes them; the extras above are ordinary names to PAL8.
+pub(crate) const PAL8_V13: &[&str] = &[
+    "AND", "TAD", "ISZ", "DCA", "JMS", "JMP", "I", "Z", "NOP", "OPR", "IAC", "BSW", "RAL", "RTL",
+    "RAR", "RTR", "CML", "CMA", "CLL", "CLA", "HLT", "OSR", "SKP", "SNL", "SZL", "SZA", "SNA",
+    "SMA", "SPA", "CIA", "STL", "GLK", "STA", "LAS", "MQL", "MQA", "SWP", "IOT", "SKON", "ION",
+    "IOF", "SRQ", "GTF", "RTF", "SGT", "CAF", "KCF", "KSF", "KCC", "KRS", "KIE", "KRB", "TFL",
+    "TSF", "TCF", "TPC", "TSK", "TLS", "RPE", "RSF", "RRB", "RFC", "PCE", "PSF", "PCF", "PPC",
+    "PLS", "CDF", "CIF", "RDF", "RIF", "RIB", "RMF",
+];
+
+/// pal8's additions that palbart's table lacks: left out in palbart mode, where a forward
+/// reference to a label of one of these names must be undefined in pass 1 (0), not the
+/// instruction, or pass 1's literal pools would differ from palbart's.
+pub(crate) const NOT_IN_PALBART: &[&str] = &[
+    "CAM", "SCL", "MUY", "DVI", "NMI", "SHL", "ASR", "LSR", "SCA",
 ];
 
 /// The pseudo-operations, by their six significant characters.
@@ -175,14 +221,20 @@ pub(crate) enum Pseudo {
     Dubl,
     Fltg,
     Ascii,
-    /// Accepted and ignored: TITLE, BANK, RIMPUN, BINPUN.
+    /// Accepted and ignored: RIMPUN, BINPUN. (TITLE and BANK are palbart `-a` extras, and
+    /// ordinary symbols otherwise, as sources use them as labels.)
     Ignored,
     /// Recognised but not supported: DTORG, SEGMNT.
     Unsupported,
 }
 
-/// Look up a pseudo-op by its (already truncated, upper-case) name.
-pub(crate) fn pseudo(name: &str) -> Option<Pseudo> {
+/// Look up a pseudo-op by its (already truncated, upper-case) name. ASCII, RIMPUN, BINPUN
+/// and SEGMNT are palbart's and only pseudo-ops in palbart mode: DEC sources use such names
+/// as symbols (FUTIL's `ASCII`).
+pub(crate) fn pseudo(name: &str, palbart: bool) -> Option<Pseudo> {
+    if !palbart && matches!(name, "ASCII" | "RIMPUN" | "BINPUN" | "SEGMNT") {
+        return None;
+    }
     Some(match name {
         "DECIMA" => Pseudo::Decimal,
         "OCTAL" => Pseudo::Octal,
@@ -208,7 +260,7 @@ pub(crate) fn pseudo(name: &str) -> Option<Pseudo> {
         "DUBL" => Pseudo::Dubl,
         "FLTG" => Pseudo::Fltg,
         "ASCII" => Pseudo::Ascii,
-        "TITLE" | "BANK" | "RIMPUN" | "BINPUN" => Pseudo::Ignored,
+        "RIMPUN" | "BINPUN" => Pseudo::Ignored,
         "DTORG" | "SEGMNT" => Pseudo::Unsupported,
         _ => return None,
     })
