@@ -120,10 +120,48 @@ fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     );
 }
 
+/// Prints "A" forever through the real KL8/I: TLS, then TSF / JMP .-1 until the flag.
+const PRINT: &[(u16, u16)] = &[
+    (0o200, 0o7300), // CLA CLL
+    (0o201, 0o1220), // TAD 220 ("A")
+    (0o202, 0o6046), // TLS
+    (0o203, 0o6041), // TSF
+    (0o204, 0o5203), // JMP .-1
+    (0o205, 0o7200), // CLA
+    (0o206, 0o5201), // JMP 201
+    (0o220, 0o0301), // "A"
+];
+
+/// Printing through the console teletype of the standard system. The printer is an exact
+/// 10-character-per-second ASR-33, so characters per host second = 10 × the speed-up; the
+/// instruction rate is that of a program spinning on TSF.
+fn measure_teletype(emulated_seconds: u64) {
+    let mut system = pdp8::system::System::new(pdp8::machine::MachineOptions::default());
+    system.machine.load_image(PRINT);
+    system.machine.load_address(0o200);
+    system.machine.start();
+    let t0 = Instant::now();
+    let mut chars = 0usize;
+    for chunk in 1..=emulated_seconds / 10 {
+        let r = system.machine.run(RunLimit::until(chunk * 10 * SECOND));
+        assert_eq!(r, StopReason::TimeLimit);
+        chars += system.machine.device_mut(system.console).take_output().len();
+    }
+    let host = t0.elapsed().as_secs_f64();
+    let n = system.machine.instructions();
+    println!(
+        "teletype: {n:>11} instructions, {chars} characters, {emulated_seconds} s emulated, {host:.3} s wall: {:.1} M instr/s, {:.0} characters/s ({:.0}x real time)",
+        n as f64 / host / 1e6,
+        chars as f64 / host,
+        emulated_seconds as f64 / host
+    );
+}
+
 fn main() {
     for _ in 0..3 {
         measure("isz/jmp", ISZ_JMP, 2_000);
         measure("mix", MIX, 2_000);
         measure("iot poll", POLL, 1_000);
+        measure_teletype(2_000);
     }
 }
