@@ -16,7 +16,12 @@ fn main() {
     );
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     detect_maindec(&manifest, "MANIP8_MAINDEC_DIR");
-    embed_program(&manifest.join("firmware/demo/demo.pa"), "START", &out, "demo");
+    embed_program(
+        &manifest.join("firmware/demo/demo.pa"),
+        "START",
+        &out,
+        "demo",
+    );
 }
 
 /// Assembles `source` and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
@@ -33,7 +38,11 @@ fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
     let assembly = pal8::assemble(&[pal8::Source::new(shown, text)], &pal8::Options::default());
     if assembly.has_errors() {
         let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
-        panic!("{} does not assemble:\n{}", source.display(), messages.join("\n"));
+        panic!(
+            "{} does not assemble:\n{}",
+            source.display(),
+            messages.join("\n")
+        );
     }
     let start = assembly
         .symbol(start_label)
@@ -41,12 +50,20 @@ fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
         .value;
     let mut image = String::from("&[\n");
     for (location, word) in assembly.image.iter() {
-        assert_eq!(location.field, 0, "{}: the machine has field 0 only", source.display());
+        assert_eq!(
+            location.field,
+            0,
+            "{}: the machine has field 0 only",
+            source.display()
+        );
         writeln!(image, "    (0o{:04o}, 0o{word:04o}),", location.address).expect("string write");
     }
     image.push(']');
     write_file(&out.join(format!("{name}_image.rs")), &image);
-    write_file(&out.join(format!("{name}_start.rs")), &format!("0o{start:04o}"));
+    write_file(
+        &out.join(format!("{name}_start.rs")),
+        &format!("0o{start:04o}"),
+    );
 }
 
 fn write_file(path: &Path, text: &str) {

@@ -15,7 +15,10 @@ pub fn expand_escapes(text: &str) -> Result<String, String> {
             continue;
         }
         let Some((_, e)) = chars.next() else {
-            return Err(format!("a lone backslash at character {} (write \\\\ for one)", i + 1));
+            return Err(format!(
+                "a lone backslash at character {} (write \\\\ for one)",
+                i + 1
+            ));
         };
         match e {
             'r' => out.push('\r'),
@@ -68,7 +71,11 @@ mod tests {
     #[test]
     fn bad_escapes_say_where() {
         assert!(expand_escapes(r"AB\q").unwrap_err().contains("character 3"));
-        assert!(expand_escapes("X\\").unwrap_err().contains("lone backslash"));
+        assert!(
+            expand_escapes("X\\")
+                .unwrap_err()
+                .contains("lone backslash")
+        );
         assert!(expand_escapes(r"\377").unwrap_err().contains("7-bit"));
     }
 

@@ -13,7 +13,9 @@ pub fn parse_word(text: &str) -> Result<u16, String> {
     }
     let value = u32::from_str_radix(digits, 8).map_err(|e| e.to_string())?;
     if value > 0o7777 {
-        return Err(format!("{digits} is more than 12 bits (the largest word is 7777)"));
+        return Err(format!(
+            "{digits} is more than 12 bits (the largest word is 7777)"
+        ));
     }
     Ok(value as u16)
 }

@@ -101,7 +101,9 @@ pub fn run(
     if options.trace {
         system.machine.enable_history(TRACE_SLICE as usize);
     }
-    let time_end = options.limit_time.map(|t| system.machine.now().saturating_add(t));
+    let time_end = options
+        .limit_time
+        .map(|t| system.machine.now().saturating_add(t));
     let count_end = options
         .limit_instructions
         .map(|n| system.machine.instructions().saturating_add(n));
@@ -144,7 +146,9 @@ pub fn run(
                 match key {
                     Key::Code(STOP_KEY) => stop = true,
                     Key::Code(code) => {
-                        system.machine.with_device(tty, |t, bus| t.queue_key(code, bus));
+                        system
+                            .machine
+                            .with_device(tty, |t, bus| t.queue_key(code, bus));
                     }
                     Key::Closed => stop = true,
                 }
@@ -192,7 +196,10 @@ pub fn run(
         print_output(system, out, &mut printed, None)?;
     }
     out.flush().context("writing the teleprinter output")?;
-    Ok(Ended { outcome, mid_line: !printed.is_empty() && !printed.ends_with('\n') })
+    Ok(Ended {
+        outcome,
+        mid_line: !printed.is_empty() && !printed.ends_with('\n'),
+    })
 }
 
 /// What one look at the printer found.
@@ -213,7 +220,10 @@ fn print_output(
 ) -> Result<Printed> {
     let codes = system.machine.device_mut(system.console).take_output();
     if codes.is_empty() {
-        return Ok(Printed { any: false, until_found: false });
+        return Ok(Printed {
+            any: false,
+            until_found: false,
+        });
     }
     let mut bytes = Vec::with_capacity(codes.len());
     let mut found = false;
@@ -237,9 +247,13 @@ fn print_output(
             printed.clear();
         }
     }
-    out.write_all(&bytes).context("writing the teleprinter output")?;
+    out.write_all(&bytes)
+        .context("writing the teleprinter output")?;
     out.flush().context("writing the teleprinter output")?;
-    Ok(Printed { any: true, until_found: found })
+    Ok(Printed {
+        any: true,
+        until_found: found,
+    })
 }
 
 /// Prints the instructions recorded since the last call, one line each, and empties the history.

@@ -20,7 +20,10 @@ const EXIT_LIMIT: u8 = 3;
 
 /// Runs `manip8 tape`.
 pub fn run(args: &TapeArgs) -> Result<ExitCode> {
-    let mut system = System::new(MachineOptions { model: args.model.into(), eae: args.eae });
+    let mut system = System::new(MachineOptions {
+        model: args.model.into(),
+        eae: args.eae,
+    });
     for file in &args.files {
         load_tape(&mut system, file)?;
     }
@@ -42,7 +45,8 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
 #[allow(clippy::print_stderr)] // notes about the tape are for the user
 pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
     let bytes = std::fs::read(file).with_context(|| format!("cannot read {}", file.display()))?;
-    let loaded = tape::load(&bytes).with_context(|| format!("{}: not a loadable tape", file.display()))?;
+    let loaded =
+        tape::load(&bytes).with_context(|| format!("{}: not a loadable tape", file.display()))?;
     if loaded.format == Format::Unknown {
         bail!("{}: neither a BIN nor a RIM tape", file.display());
     }
@@ -63,7 +67,11 @@ pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
 /// Builds the session's options; the keyboard is `--input`, else the terminal, else stdin.
 pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
     let keyboard = if let Some(text) = &run.input {
-        Keyboard::Script(expand_escapes(text).map_err(anyhow::Error::msg).context("--input")?)
+        Keyboard::Script(
+            expand_escapes(text)
+                .map_err(anyhow::Error::msg)
+                .context("--input")?,
+        )
     } else if std::io::stdin().is_terminal() {
         Keyboard::Terminal(RawTerminal::open()?)
     } else {

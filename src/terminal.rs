@@ -102,9 +102,18 @@ mod tests {
     #[test]
     fn keys_map_to_teletype_codes() {
         assert_eq!(translate(KeyCode::Enter, KeyModifiers::NONE), Some(0o015));
-        assert_eq!(translate(KeyCode::Char('e'), KeyModifiers::CONTROL), Some(0o005));
-        assert_eq!(translate(KeyCode::Char('a'), KeyModifiers::NONE), Some(b'a'));
-        assert_eq!(translate(KeyCode::Backspace, KeyModifiers::NONE), Some(0o177));
+        assert_eq!(
+            translate(KeyCode::Char('e'), KeyModifiers::CONTROL),
+            Some(0o005)
+        );
+        assert_eq!(
+            translate(KeyCode::Char('a'), KeyModifiers::NONE),
+            Some(b'a')
+        );
+        assert_eq!(
+            translate(KeyCode::Backspace, KeyModifiers::NONE),
+            Some(0o177)
+        );
         assert_eq!(translate(KeyCode::F(1), KeyModifiers::NONE), None);
         assert_eq!(translate(KeyCode::Char('é'), KeyModifiers::NONE), None);
     }

@@ -12,7 +12,10 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Assembles `source` with pal8 and writes the BIN tape.
 fn bin_tape(name: &str, source: &str) -> PathBuf {
-    let asm = pal8::assemble(&[pal8::Source::new(name, source)], &pal8::Options::default());
+    let asm = pal8::assemble(
+        &[pal8::Source::new(name, source)],
+        &pal8::Options::default(),
+    );
     assert!(!asm.has_errors(), "{:?}", asm.diagnostics);
     let path = scratch(name);
     std::fs::write(&path, asm.bin()).expect("write tape");
@@ -60,12 +63,27 @@ fn a_tape_runs_to_its_halt_with_exact_time_and_count() {
 fn the_switch_register_and_start_address_are_octal() {
     // At 0300: LAS; HLT — AC shows the switches.
     let tape = bin_tape("las.bin", "*300\nLAS\nHLT\n$\n");
-    let out = manip8(&["tape", tape.to_str().unwrap(), "--start", "0300", "--sr", "5252"]);
+    let out = manip8(&[
+        "tape",
+        tape.to_str().unwrap(),
+        "--start",
+        "0300",
+        "--sr",
+        "5252",
+    ]);
     assert_eq!(out.status.code(), Some(0));
-    assert!(stderr(&out).contains("halted at PC=0302 AC=5252"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("halted at PC=0302 AC=5252"),
+        "{}",
+        stderr(&out)
+    );
     let bad = manip8(&["tape", tape.to_str().unwrap(), "--sr", "9"]);
     assert_eq!(bad.status.code(), Some(2));
-    assert!(stderr(&bad).contains("not an octal digit"), "{}", stderr(&bad));
+    assert!(
+        stderr(&bad).contains("not an octal digit"),
+        "{}",
+        stderr(&bad)
+    );
 }
 
 #[test]
@@ -73,13 +91,22 @@ fn cont_presses_continue_after_a_halt() {
     // Three halts in a row; --cont 2 gets through two of them.
     let tape = bin_tape("halts.bin", "*200\nHLT\nHLT\nHLT\nJMP .\n$\n");
     let out = manip8(&["tape", tape.to_str().unwrap(), "--cont", "2"]);
-    assert!(stderr(&out).contains("halted at PC=0203"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("halted at PC=0203"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
 fn limits_stop_with_status_3() {
     let tape = bin_tape("loop.bin", "*200\nJMP .\n$\n");
-    let out = manip8(&["tape", tape.to_str().unwrap(), "--limit-instructions", "1000"]);
+    let out = manip8(&[
+        "tape",
+        tape.to_str().unwrap(),
+        "--limit-instructions",
+        "1000",
+    ]);
     assert_eq!(out.status.code(), Some(3));
     assert_eq!(
         stderr(&out).trim(),
@@ -88,7 +115,11 @@ fn limits_stop_with_status_3() {
     );
     let out = manip8(&["tape", tape.to_str().unwrap(), "--limit-time", "0.0015"]);
     assert_eq!(out.status.code(), Some(3));
-    assert!(stderr(&out).contains("after 1000 instructions, 0.001500000 s"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("after 1000 instructions, 0.001500000 s"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
@@ -96,10 +127,21 @@ fn input_is_typed_and_until_stops_on_text() {
     // Echo one line: read keys, print them, stop when the program prints "!".
     let echo = "*200\nKSF\nJMP .-1\nKRB\nTLS\nTSF\nJMP .-1\nCLA\nJMP 200\n$\n";
     let tape = bin_tape("echo.bin", echo);
-    let out = manip8(&["tape", tape.to_str().unwrap(), "--input", "hi!\\rmore", "--until", "!"]);
+    let out = manip8(&[
+        "tape",
+        tape.to_str().unwrap(),
+        "--input",
+        "hi!\\rmore",
+        "--until",
+        "!",
+    ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(String::from_utf8_lossy(&out.stdout), "HI!");
-    assert!(stderr(&out).contains("stopped on the --until text"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("stopped on the --until text"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
@@ -109,7 +151,11 @@ fn a_script_that_runs_out_ends_the_run() {
     let out = manip8(&["tape", tape.to_str().unwrap(), "--input", "OK"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(String::from_utf8_lossy(&out.stdout), "OK");
-    assert!(stderr(&out).contains("the script is used up"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the script is used up"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
@@ -119,8 +165,14 @@ fn trace_prints_each_instruction_disassembled() {
     let err = stderr(&out);
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 4, "{err}");
-    assert!(lines[0].contains("0200") && lines[0].contains("CLA CLL"), "{err}");
-    assert!(lines[1].contains("TAD 0010") && lines[1].contains("EA=0010"), "{err}");
+    assert!(
+        lines[0].contains("0200") && lines[0].contains("CLA CLL"),
+        "{err}"
+    );
+    assert!(
+        lines[1].contains("TAD 0010") && lines[1].contains("EA=0010"),
+        "{err}"
+    );
     assert!(lines[1].trim_start().starts_with("1500 ns"), "{err}");
     assert!(lines[2].contains("HLT"), "{err}");
 }
@@ -129,7 +181,11 @@ fn trace_prints_each_instruction_disassembled() {
 fn bad_tapes_are_reported_with_the_file_and_the_reason() {
     let missing = manip8(&["tape", "/nonexistent/tape.bin"]);
     assert_eq!(missing.status.code(), Some(2));
-    assert!(stderr(&missing).contains("/nonexistent/tape.bin"), "{}", stderr(&missing));
+    assert!(
+        stderr(&missing).contains("/nonexistent/tape.bin"),
+        "{}",
+        stderr(&missing)
+    );
 
     // A good tape with one data frame changed: the checksum no longer matches.
     let good = bin_tape("good.bin", "*200\nCLA\nHLT\n$\n");
@@ -141,7 +197,10 @@ fn bad_tapes_are_reported_with_the_file_and_the_reason() {
     let out = manip8(&["tape", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
-    assert!(err.contains("bad-checksum.bin") && err.contains("checksum"), "{err}");
+    assert!(
+        err.contains("bad-checksum.bin") && err.contains("checksum"),
+        "{err}"
+    );
 
     let junk = scratch("junk.bin");
     std::fs::write(&junk, b"this is not a paper tape").unwrap();

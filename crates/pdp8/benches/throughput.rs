@@ -145,7 +145,11 @@ fn measure_teletype(emulated_seconds: u64) {
     for chunk in 1..=emulated_seconds / 10 {
         let r = system.machine.run(RunLimit::until(chunk * 10 * SECOND));
         assert_eq!(r, StopReason::TimeLimit);
-        chars += system.machine.device_mut(system.console).take_output().len();
+        chars += system
+            .machine
+            .device_mut(system.console)
+            .take_output()
+            .len();
     }
     let host = t0.elapsed().as_secs_f64();
     let n = system.machine.instructions();

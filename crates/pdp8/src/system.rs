@@ -48,7 +48,13 @@ impl System {
         let clock = machine
             .add_device(LineClock::new())
             .expect("clock code 13 is free on a new machine");
-        System { machine, console, reader, punch, clock }
+        System {
+            machine,
+            console,
+            reader,
+            punch,
+            clock,
+        }
     }
 
     /// The console teletype.
@@ -59,7 +65,8 @@ impl System {
     /// Queues `text` on the console keyboard as an operator would type it; returns how many
     /// characters were accepted (characters an ASR-33 cannot send are dropped).
     pub fn type_text(&mut self, text: &str) -> usize {
-        self.machine.with_device(self.console, |tty, bus| tty.type_text(text, bus))
+        self.machine
+            .with_device(self.console, |tty, bus| tty.type_text(text, bus))
     }
 }
 
@@ -85,7 +92,10 @@ mod tests {
 
     #[test]
     fn the_console_interface_follows_the_model() {
-        let e = System::new(MachineOptions { model: Model::Pdp8E, eae: false });
+        let e = System::new(MachineOptions {
+            model: Model::Pdp8E,
+            eae: false,
+        });
         assert_eq!(e.console().variant(), Kl8Variant::Kl8E);
         let i = System::new(MachineOptions::default());
         assert_eq!(i.console().variant(), Kl8Variant::Kl8I);

@@ -7,7 +7,9 @@
 //! DEC's tapes stay outside the repository; these tests are ignored when the build script finds
 //! none (see build_support.rs).
 
-use std::path::PathBuf;
+#[path = "shared/maindec_dir.rs"]
+mod maindec_dir;
+use maindec_dir::maindec_dir;
 
 use pdp8::loaders::{self, Reader};
 use pdp8::machine::{MachineOptions, RunLimit, StopReason};
@@ -16,7 +18,7 @@ use pdp8::tape;
 use pdp8::time::SECOND;
 
 fn tape_bytes(name: &str) -> Vec<u8> {
-    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"));
+    let dir = maindec_dir();
     std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
@@ -32,7 +34,9 @@ fn mount(system: &mut System, reader: Reader, bytes: Vec<u8>) {
         }
         Reader::HighSpeed => {
             let r = system.reader;
-            system.machine.with_device(r, |d, bus| d.load_tape(bytes, bus));
+            system
+                .machine
+                .with_device(r, |d, bus| d.load_tape(bytes, bus));
         }
     }
 }
@@ -69,11 +73,18 @@ fn bootstrap(reader: Reader, program: &str) {
     let deadline = s.machine.now() + 120 * SECOND;
     while frames_left(&s, reader) > 0 {
         assert!(s.machine.now() < deadline, "RIM loading did not finish");
-        assert_eq!(s.machine.run(RunLimit::until(s.machine.now() + SECOND)), StopReason::TimeLimit);
+        assert_eq!(
+            s.machine.run(RunLimit::until(s.machine.now() + SECOND)),
+            StopReason::TimeLimit
+        );
     }
     s.machine.run(RunLimit::until(s.machine.now() + SECOND));
     s.machine.stop();
-    assert_eq!(s.machine.read(0o7777), 0o5301, "the BIN loader's entry JMP 7701");
+    assert_eq!(
+        s.machine.read(0o7777),
+        0o5301,
+        "the BIN loader's entry JMP 7701"
+    );
 
     // 3. The program's BIN tape, BIN loader started at 7777 with the reader chosen in SR.
     let program_bytes = tape_bytes(program);
@@ -81,8 +92,14 @@ fn bootstrap(reader: Reader, program: &str) {
     s.machine.load_address(loaders::BIN_LOADER_START);
     s.machine.set_switches(loaders::bin_loader_switches(reader));
     s.machine.start();
-    let reason = s.machine.run(RunLimit::until(s.machine.now() + 300 * SECOND));
-    assert_eq!(reason, StopReason::Halted, "the BIN loader halts at the end of the tape");
+    let reason = s
+        .machine
+        .run(RunLimit::until(s.machine.now() + 300 * SECOND));
+    assert_eq!(
+        reason,
+        StopReason::Halted,
+        "the BIN loader halts at the end of the tape"
+    );
     assert_eq!(s.machine.cpu().pc, loaders::BIN_LOADER_HALT_PC);
     assert_eq!(s.machine.cpu().ac, 0, "AC = 0: the checksum matched");
 
@@ -90,7 +107,11 @@ fn bootstrap(reader: Reader, program: &str) {
     let direct = tape::load(&program_bytes).expect("a good tape");
     let mut compared = 0;
     for (address, word) in loaders::image_words(&direct.image) {
-        assert_eq!(s.machine.read(address), word, "{program}: word at {address:04o}");
+        assert_eq!(
+            s.machine.read(address),
+            word,
+            "{program}: word at {address:04o}"
+        );
         compared += 1;
     }
     assert!(compared > 100, "{program}: only {compared} words");

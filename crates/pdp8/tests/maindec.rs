@@ -9,7 +9,9 @@
 //! marker. Any halt other than the documented ones, and any error text, fails the test. The
 //! start addresses, switch settings and pass markers are those of `shared/maindec/README.md`.
 
-use std::path::PathBuf;
+#[path = "shared/maindec_dir.rs"]
+mod maindec_dir;
+use maindec_dir::maindec_dir;
 
 use pdp8::machine::{MachineOptions, RunLimit, StopReason};
 use pdp8::model::Model;
@@ -18,7 +20,7 @@ use pdp8::tape;
 
 /// Reads a tape from the folder the build script found.
 fn tape_bytes(name: &str) -> Vec<u8> {
-    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"));
+    let dir = maindec_dir();
     let path = dir.join(name);
     std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
@@ -52,7 +54,10 @@ fn run_to_marker(
     let mut out = String::new();
     loop {
         let left = max_instructions.saturating_sub(system.machine.instructions());
-        assert!(left > 0, "no {marker:?} after {max_instructions} instructions; printed {out:?}");
+        assert!(
+            left > 0,
+            "no {marker:?} after {max_instructions} instructions; printed {out:?}"
+        );
         let reason = system.machine.run(RunLimit::instructions(left));
         out.push_str(&printed(system));
         if let Some(bad) = error_text {
@@ -184,14 +189,22 @@ fn run_8e(name: &str, sr: u16, patch: Option<u16>, first_halt: Option<u16>, halt
     }
     start(&mut s, 0o200, sr);
     if let Some(pc) = first_halt {
-        assert_eq!(s.machine.run(RunLimit::instructions(1_000_000)), StopReason::Halted);
+        assert_eq!(
+            s.machine.run(RunLimit::instructions(1_000_000)),
+            StopReason::Halted
+        );
         assert_eq!((s.machine.cpu().pc, s.machine.cpu().ac), (pc, 0));
         s.machine.cont();
     }
     let reason = s.machine.run(RunLimit::instructions(400_000_000));
     let out = printed(&mut s);
     assert_eq!(reason, StopReason::Halted, "no halt; printed {out:?}");
-    assert_eq!(s.machine.cpu().pc, halt_pc, "halt PC {:04o}; printed {out:?}", s.machine.cpu().pc);
+    assert_eq!(
+        s.machine.cpu().pc,
+        halt_pc,
+        "halt PC {:04o}; printed {out:?}",
+        s.machine.cpu().pc
+    );
 }
 
 maindec_test!(

@@ -1,15 +1,11 @@
 //! The tape readers against DEC's own tapes (read from `MAINDEC_DIR`, never copied into the
 //! repository). Ignored when the build script finds no tapes.
 
-use std::path::PathBuf;
+#[path = "shared/maindec_dir.rs"]
+mod maindec_dir;
+use maindec_dir::maindec_dir;
 
 use pdp8::tape::{self, Format, Record, bin, rim};
-
-/// The corpus directory the build script found (`MAINDEC_DIR`, else `shared/maindec` beside
-/// the checkout). The tests are ignored when it found none.
-fn maindec_dir() -> PathBuf {
-    PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"))
-}
 
 fn read(name: &str) -> Vec<u8> {
     let path = maindec_dir().join(name);

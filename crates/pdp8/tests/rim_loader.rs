@@ -3,7 +3,9 @@
 //! the RIM writer against each other, and against DEC's BIN-loader tape when `MAINDEC_DIR` is
 //! set.
 
-use std::path::PathBuf;
+#[path = "shared/maindec_dir.rs"]
+mod maindec_dir;
+use maindec_dir::maindec_dir;
 
 use pdp8::loaders::{RIM_LOADER_START, Reader, rim_loader};
 use pdp8::tape::{Image, PunchOptions, Record, rim};
@@ -193,7 +195,7 @@ fn both_loaders_load_a_punched_rim_tape() {
 #[test]
 #[cfg_attr(not(maindec), ignore = "DEC tapes not found: set MAINDEC_DIR")]
 fn both_loaders_load_decs_bin_loader_tape_as_the_decoder_does() {
-    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set whenever cfg(maindec) is"));
+    let dir = maindec_dir();
     let bytes = std::fs::read(dir.join("dec-08-lbaa-pm")).unwrap();
     let decoded = rim::decode(&bytes).unwrap().image();
     for reader in [Reader::LowSpeed, Reader::HighSpeed] {

@@ -20,7 +20,10 @@ use crate::time::{Nanos, SECOND};
 /// Reads one of DEC's tapes from the folder the build script found (`cfg(maindec)`); the tests
 /// that call this are ignored when there is no such folder, so a missing tape is a failure.
 fn tape(name: &str) -> Option<Vec<u8>> {
-    let dir = PathBuf::from(option_env!("PDP8_MAINDEC_DIR").expect("set when cfg(maindec)"));
+    #[cfg(maindec)]
+    let dir = PathBuf::from(env!("PDP8_MAINDEC_DIR"));
+    #[cfg(not(maindec))]
+    let dir: PathBuf = unreachable!("tests that read DEC tapes are ignored without them");
     let path = dir.join(name);
     Some(std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())))
 }
