@@ -13,8 +13,8 @@ use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
 use crate::cli::DemoArgs;
-use crate::session::{self, Keyboard, SessionOptions};
-use crate::tape_cmd::{exit_code, report};
+use crate::session::{Keyboard, SessionOptions};
+use crate::tape_cmd::run_on_console;
 use crate::terminal::RawTerminal;
 
 /// The demonstration's memory image, assembled at build time (address, word).
@@ -47,12 +47,5 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
         cont: 0,
         keyboard,
     };
-    let ended = session::run(
-        &mut system,
-        options,
-        &mut std::io::stdout().lock(),
-        &mut std::io::stderr().lock(),
-    )?;
-    report(&system, ended);
-    Ok(exit_code(ended.outcome))
+    run_on_console(&mut system, options)
 }

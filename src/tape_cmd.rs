@@ -31,13 +31,19 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
     system.machine.set_switches(args.sr);
     system.machine.start();
     let options = session_options(&args.run, args.cont)?;
+    run_on_console(&mut system, options)
+}
+
+/// Runs a session with the host's standard output as the teleprinter and standard error for
+/// the trace, reports how it ended, and gives the exit status.
+pub fn run_on_console(system: &mut System, options: SessionOptions) -> Result<ExitCode> {
     let ended = session::run(
-        &mut system,
+        system,
         options,
         &mut std::io::stdout().lock(),
         &mut std::io::stderr().lock(),
     )?;
-    report(&system, ended);
+    report(system, ended);
     Ok(exit_code(ended.outcome))
 }
 

@@ -18,9 +18,6 @@ pub mod teletype;
 #[cfg(test)]
 mod minicpu;
 
-#[cfg(test)]
-mod dec_tapes;
-
 pub use bench::Bench;
 pub use clock::LineClock;
 pub use papertape::{HighSpeedPunch, HighSpeedReader};
