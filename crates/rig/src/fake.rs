@@ -15,19 +15,21 @@
 //! `x + (opening − opening/2) ..= … + finger_width`; both span
 //! `y − finger_length/2 ..= y − finger_length/2 + finger_length` (integer halves).
 //!
-//! # Sensor layout (this fake's; the table documents its own)
+//! # Sensor layout (the table's, `crates/table/src/sensors.rs`)
 //! | bit | sensor |
 //! |---|---|
-//! | 0, 1 | north ends of the west and east fingers |
-//! | 2, 3 | south ends of the west and east fingers |
-//! | 4, 5, 6 | west finger's outer (west) face, north third to south third |
-//! | 7, 8, 9 | east finger's outer (east) face, north third to south third |
+//! | 0, 1, 2 | west finger's outer (west) face: north third, middle, south third |
+//! | 3, 4 | west finger's north and south ends |
+//! | 5, 6, 7 | east finger's outer (east) face: north third, middle, south third |
+//! | 8, 9 | east finger's north and south ends |
 //!
 //! A contact sensor closes when an obstacle overlaps its segment along the face (by more than
-//! zero) and lies within `touch_distance` of the face (0: touching). Pressure channels 0–2 are
-//! the west finger's gripping face in thirds north to south, 3–5 the east finger's; each reads
-//! `min(1023, penetration × 1023 / compliance)` for an obstacle pressed into that third.
-//! Channel 6, the potentiometer, reads `opening × 1023 / max_opening`.
+//! zero) and lies within `touch_distance` of the face (0: touching); here a sensor covers its
+//! whole third or end, where the table's are 1/8-inch strips. Pressure channels 0–2 are the
+//! west finger's gripping face in thirds north to south, 3–5 the east finger's; each reads
+//! `min(1023, round(penetration × 1023 / compliance))` for an obstacle pressed into that third.
+//! Channel 6, the potentiometer, reads `round(opening × 1023 / max_opening)`. (The table reads
+//! pressure in grams-force through a filter; only the scale's shape is the same.)
 
 use pdp8::time::Nanos;
 
@@ -72,6 +74,13 @@ impl Rect {
 /// The length two closed intervals share (negative when apart).
 fn overlap(a0: i32, a1: i32, b0: i32, b1: i32) -> i32 {
     a1.min(b1) - a0.max(b0)
+}
+
+/// `value / full_scale` as a 10-bit reading, rounded to nearest and clamped to 0..=1023.
+fn scale(value: i32, full_scale: i32) -> u16 {
+    let den = i64::from(full_scale.max(1));
+    let v = (i64::from(value.max(0)) * i64::from(ANALOG_MAX) + den / 2) / den;
+    v.min(i64::from(ANALOG_MAX)) as u16
 }
 
 /// The fake's dimensions and starting state.
@@ -197,7 +206,8 @@ impl KinematicPlant {
         self.opening
     }
 
-    /// How many physics steps the fake has been given.
+    /// How many physics steps the fake has been given while active (an idle plant's clock
+    /// catching up is not a step).
     pub fn steps(&self) -> u64 {
         self.steps
     }
@@ -243,32 +253,29 @@ impl KinematicPlant {
             [(a, f.y1), (b, a), (f.y0, b)]
         };
         for o in &self.obstacles {
-            // North and south ends.
-            for (bit, f) in [(0, &w), (1, &e)] {
+            // North and south ends: bits 3, 4 (west finger) and 8, 9 (east finger).
+            for (bit, f) in [(3, &w), (8, &e)] {
                 if o.y1 > f.y1 && o.y0 - f.y1 <= t && overlap(f.x0, f.x1, o.x0, o.x1) > 0 {
                     contacts |= 1 << bit;
                 }
                 if o.y0 < f.y0 && f.y0 - o.y1 <= t && overlap(f.x0, f.x1, o.x0, o.x1) > 0 {
-                    contacts |= 1 << (bit + 2);
+                    contacts |= 1 << (bit + 1);
                 }
             }
-            // Outer faces.
+            // Outer faces: bits 0-2 (west finger), 5-7 (east finger).
             for (i, (s0, s1)) in thirds(&w).into_iter().enumerate() {
                 if o.x0 < w.x0 && w.x0 - o.x1 <= t && overlap(s0, s1, o.y0, o.y1) > 0 {
-                    contacts |= 1 << (4 + i);
+                    contacts |= 1 << i;
                 }
             }
             for (i, (s0, s1)) in thirds(&e).into_iter().enumerate() {
                 if o.x1 > e.x1 && o.x0 - e.x1 <= t && overlap(s0, s1, o.y0, o.y1) > 0 {
-                    contacts |= 1 << (7 + i);
+                    contacts |= 1 << (5 + i);
                 }
             }
         }
         let mut analog = [0u16; ANALOG_CHANNELS as usize];
-        let pressure = |pen: i32| -> u16 {
-            let p = i64::from(pen.max(0)) * i64::from(ANALOG_MAX) / i64::from(c.compliance.max(1));
-            p.min(i64::from(ANALOG_MAX)) as u16
-        };
+        let pressure = |pen: i32| scale(pen, c.compliance);
         for o in &self.obstacles {
             // Gripping faces: the west finger's east face, the east finger's west face.
             for (i, (s0, s1)) in thirds(&w).into_iter().enumerate() {
@@ -284,9 +291,7 @@ impl KinematicPlant {
                 }
             }
         }
-        let pot = i64::from(self.opening.max(0)) * i64::from(ANALOG_MAX)
-            / i64::from(c.max_opening.max(1));
-        analog[usize::from(POTENTIOMETER_CHANNEL)] = pot.min(i64::from(ANALOG_MAX)) as u16;
+        analog[usize::from(POTENTIOMETER_CHANNEL)] = scale(self.opening, c.max_opening);
         let mut limits = 0;
         if self.x <= 0 {
             limits |= LIMIT_X_MINUS;
@@ -358,7 +363,9 @@ impl Plant for KinematicPlant {
     }
 
     fn advance(&mut self, dt: Nanos) {
-        self.steps += 1;
+        if self.moved_since_step {
+            self.steps += 1;
+        }
         self.elapsed += dt;
         self.moved_since_step = false;
         self.readings = self.measure();
@@ -424,7 +431,7 @@ mod tests {
         assert_eq!(p.contacts(), 0, "1 pulse away");
         assert!(p.pulse(Motor::X, Direction::Plus));
         p.advance(1);
-        assert_eq!(p.contacts(), 0b11_1000_0000, "sensors 7, 8, 9");
+        assert_eq!(p.contacts(), 0o340, "sensors 5, 6, 7");
         assert!(!p.pulse(Motor::X, Direction::Plus));
         assert_eq!(p.x(), 502);
         assert!(
@@ -445,8 +452,9 @@ mod tests {
             moved += 1;
         }
         p.advance(1);
-        // Faces reach the block after 1 pulse (west 463, east 538... both touching), then
-        // press in: west penetration w.x1 - 463, east 538 - e.x0.
+        // The faces press in alternately (the opening is split with the odd pulse east):
+        // west penetration w.x1 - 463 = 37 - opening/2, east 538 - e.x0 = 38 - opening + opening/2.
+        // Opening 64 would press the east pad 6 > 5 deep: the jaw stalls at 65 (5 and 5).
         let [w, e] = p.fingers();
         assert_eq!(w.x1 - 463, 5, "west pad pressed to the compliance");
         assert!(538 - e.x0 <= 5);

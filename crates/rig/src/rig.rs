@@ -30,8 +30,10 @@
 //!
 //! # Co-simulation
 //! While the plant is active the device steps it at a fixed emulated interval (1 ms by
-//! default), starting one interval after the pulse that woke it, with a device event per step;
-//! an idle plant gets no steps and costs nothing. Each step advances the plant, then samples
+//! default) on one absolute grid (steps end at multiples of the interval, as the table's own
+//! steps do), with a device event per step; an idle plant gets no steps and costs nothing.
+//! Before pulsing an idle plant the device brings the plant's clock up to the tick's time (one
+//! free `advance` over the idle gap), so plant time and emulated time stay the same. Each step advances the plant, then samples
 //! the contacts: a sensor that closed on that step (and is enabled, with the Touch switch on)
 //! sets the contact flag at the step's time. Every IOT and event first runs any step due at or
 //! before its own time, so sensor reads and flags never depend on event order.
@@ -40,8 +42,9 @@ use pdp8::device::{Bus, Device, IotResult, Pulses};
 use pdp8::time::{MILLISECOND, Nanos};
 
 use crate::codes::{
-    AD_CODE, CONTACT_CODE, CONVERSION_TIME, LIMIT_CODE, MOTOR_CODE, MOTOR_REGISTER_MASK, MUX_CODE,
-    PULSE_CLOCK_CODE, PULSE_CLOCK_UNIT, RIG_CODES, enabled_motors,
+    AD_CODE, CONTACT_CODE, CONVERSION_TIME, JAW_ENABLE, LIMIT_CODE, MOTOR_CODE,
+    MOTOR_REGISTER_MASK, MUX_CODE, PULSE_CLOCK_CODE, PULSE_CLOCK_UNIT, RIG_CODES, X_ENABLE,
+    Y_ENABLE, enabled_motors,
 };
 use crate::plant::{CONTACT_MASK, Direction, LIMIT_MASK, Motor, Plant};
 
@@ -164,7 +167,7 @@ pub struct RigState {
     pub stepping: bool,
     /// When the next physics step is due (meaningful while stepping).
     pub next_step: Nanos,
-    /// The emulated time of the last step (or of waking the plant).
+    /// The emulated time the plant has been advanced to.
     pub plant_time: Nanos,
     /// Physics steps run.
     pub steps: u64,
@@ -245,6 +248,7 @@ impl<P: Plant> Rig<P> {
     pub fn resync(&mut self, bus: &mut Bus<'_>) {
         let now = bus.now();
         self.sync(now);
+        self.catch_up(now);
         self.sample(now);
         self.wake(now);
         self.finish(bus);
@@ -260,7 +264,7 @@ impl<P: Plant> Rig<P> {
     fn sync(&mut self, now: Nanos) {
         while self.state.stepping && self.state.next_step <= now {
             let at = self.state.next_step;
-            self.plant.advance(self.options.physics_step);
+            self.plant.advance(at - self.state.plant_time);
             self.state.steps += 1;
             self.state.plant_time = at;
             self.sample(at);
@@ -269,7 +273,7 @@ impl<P: Plant> Rig<P> {
                 self.record(at, RigEventKind::Step { contacts, limits });
             }
             if self.plant.is_active() {
-                self.state.next_step = at + self.options.physics_step.max(1);
+                self.state.next_step = at + self.step();
             } else {
                 self.state.stepping = false;
             }
@@ -288,12 +292,25 @@ impl<P: Plant> Rig<P> {
         }
     }
 
-    /// Starts stepping at `now` if the plant became active.
+    fn step(&self) -> Nanos {
+        self.options.physics_step.max(1)
+    }
+
+    /// Brings an idle plant's clock up to `now` (free: an idle plant has nothing to compute),
+    /// so that what happens next happens at `now` in the plant's own time too.
+    fn catch_up(&mut self, now: Nanos) {
+        if !self.state.stepping && now > self.state.plant_time {
+            self.plant.advance(now - self.state.plant_time);
+            self.state.plant_time = now;
+        }
+    }
+
+    /// Starts stepping if the plant became active: the next step ends at the next multiple of
+    /// the step interval after `now` (steps lie on one absolute grid, as the table's do).
     fn wake(&mut self, now: Nanos) {
         if !self.state.stepping && self.plant.is_active() {
             self.state.stepping = true;
-            self.state.plant_time = now;
-            self.state.next_step = now + self.options.physics_step.max(1);
+            self.state.next_step = (now / self.step() + 1) * self.step();
         }
     }
 
@@ -313,6 +330,9 @@ impl<P: Plant> Rig<P> {
         self.state.clock_flag = true;
         self.state.ticks += 1;
         self.record(at, RigEventKind::Tick);
+        if self.state.motor_register & (X_ENABLE | Y_ENABLE | JAW_ENABLE) != 0 {
+            self.catch_up(at);
+        }
         for (motor, direction) in enabled_motors(self.state.motor_register) {
             let moved = self.plant.pulse(motor, direction);
             let count = &mut self.state.pulses[motor.index()];

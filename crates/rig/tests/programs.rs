@@ -4,7 +4,8 @@
 //!
 //! Every expected value is worked out from the documented rules: 8/I times (1.5 µs per memory
 //! cycle, 4.25 µs per IOT, IOP pulses 1.5 µs into the IOT), the rig's timing (ticks N × 100 µs
-//! after the load pulse, one physics step 1 ms after a pulse, 20 µs conversions), and the fake's
+//! after the load pulse, physics steps at every multiple of 1 ms while the plant moves, 20 µs
+//! conversions), and the fake's
 //! geometry. The programs' common prologue `CLA CLL; TAD; 6316; CLA; TAD; 6304` puts the
 //! interval-load pulses at 1.5 + 3 + 4.25 + 1.5 + 3 + 1.5 = 14.75 µs.
 
@@ -153,17 +154,18 @@ fn driving_into_the_end_stop_loses_the_pulse_after_the_limit_closes() {
 }
 
 #[test]
-fn a_collision_raises_the_contact_flag_one_step_after_the_touching_pulse() {
+fn a_collision_raises_the_contact_flag_on_the_step_after_the_touching_pulse() {
     let p = Program::assemble("obstacle.pa", include_str!("programs/obstacle.pa"));
     // x = 500: the east finger's outer face is at 575; a wall from 595 is touched after 20
-    // pulses (tick 20); the step 1 ms later closes sensors 7-9 and sets the flag.
+    // pulses (tick 20, at 100.01475 ms); the next step on the 1 ms grid, at 101 ms, closes
+    // sensors 5-7 (0o340) and sets the flag.
     let mut plant = plant_at(500, 50, 100);
     plant.add_obstacle(Rect::new(595, 0, 620, 1500));
     let sys = run(&p, plant, recording(), 1_000 * MS);
-    let flag_at = LOAD + 20 * T + MS;
+    let flag_at = 101 * MS;
     assert_eq!(sys.rig().state().contact_flag_at, Some(flag_at));
     assert_eq!(word(&sys, &p, "TICKS"), 20);
-    assert_eq!(word(&sys, &p, "SENS"), 0o1600);
+    assert_eq!(word(&sys, &p, "SENS"), 0o340);
     assert_eq!(sys.plant().x(), 520);
     assert_eq!(
         sys.rig().pulses(Motor::X),
@@ -179,7 +181,7 @@ fn a_collision_raises_the_contact_flag_one_step_after_the_touching_pulse() {
         sys.rig()
             .log()
             .iter()
-            .any(|e| e.at == flag_at && e.kind == RigEventKind::ContactFlag { closed: 0o1600 })
+            .any(|e| e.at == flag_at && e.kind == RigEventKind::ContactFlag { closed: 0o340 })
     );
 }
 
@@ -208,9 +210,9 @@ fn gripping_stops_on_pressure_and_the_potentiometer_reads_the_opening() {
     let p = Program::assemble("grip.pa", include_str!("programs/grip.pa"));
     // A 0.75-inch block (x 463..538) between faces at 462 and 538 (opening 76 at x = 500).
     // The conversion right after tick k sees the step of tick k-1, i.e. the opening 77 - k.
-    // The west pad's penetration is 37 - opening/2, pressure 1023/5 per pulse; the first
-    // reading >= 512 is 3 × 1023 / 5 = 613 at opening 69, seen at tick 8, after whose pulse the
-    // opening is 68 (east penetration 4, within the 5-pulse compliance: nothing lost).
+    // The west pad's penetration is 37 - opening/2, pressure 1023/5 = 204.6 per pulse,
+    // rounded; the first reading >= 512 is 613.8 -> 614 at opening 69, seen at tick 8, after
+    // whose pulse the opening is 68 (east penetration 4, within the 5-pulse compliance).
     let mut plant = plant_at(500, 50, 76);
     plant.add_obstacle(Rect::new(463, 13, 538, 88));
     let sys = run(&p, plant, recording(), 1_000 * MS);
@@ -220,8 +222,8 @@ fn gripping_stops_on_pressure_and_the_potentiometer_reads_the_opening() {
         sys.rig().pulses(Motor::Jaw),
         PulseCount { issued: 8, lost: 0 }
     );
-    // Potentiometer after the next tick's step: 68 × 1023 / 150 = 463.76 -> 463.
-    assert_eq!(word(&sys, &p, "POT"), 463);
+    // Potentiometer after the next tick's step: 68 × 1023 / 150 = 463.76 -> 464.
+    assert_eq!(word(&sys, &p, "POT"), 464);
     // ADST; POLL: ISZ; ADSF; JMP POLL. ADST ends 2.75 µs after its pulse; the ADSFs start at
     // +5.75, +14.5 and +23.25 µs: only the third starts after the 20 µs conversion.
     assert_eq!(word(&sys, &p, "POLLS"), 3);
@@ -234,11 +236,11 @@ fn gripping_stops_on_pressure_and_the_potentiometer_reads_the_opening() {
             _ => None,
         })
         .collect();
-    let mut expected: Vec<(u8, u16)> = [0, 0, 0, 204, 204, 409, 409, 613]
+    let mut expected: Vec<(u8, u16)> = [0, 0, 0, 205, 205, 409, 409, 614]
         .into_iter()
         .map(|v| (1, v))
         .collect();
-    expected.push((6, 463));
+    expected.push((6, 464));
     assert_eq!(conversions, expected);
 }
 

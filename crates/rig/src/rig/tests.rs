@@ -27,6 +27,7 @@ fn bench_with(plant: KinematicPlant, options: RigOptions) -> Bench<Rig<Kinematic
 }
 
 /// A plant 2 pulses west of a wall: east finger spans x 550..575 at x = 500, wall from 577.
+/// Its outer face's sensors are 5, 6 and 7 (0o340).
 fn plant_near_wall() -> KinematicPlant {
     let mut p = plant_at(500, 50, 100);
     p.add_obstacle(Rect::new(577, 0, 600, 1500));
@@ -116,9 +117,11 @@ fn each_tick_pulses_each_enabled_motor_and_physics_runs_only_while_moving() {
         PulseCount { issued: 3, lost: 0 }
     );
     assert_eq!(b.device().pulses(Motor::Jaw).issued, 0);
-    // Steps one interval after each tick's pulses: at p+2 ms and p+3 ms so far.
+    // p = 5.75 µs (after the 6316): ticks at p + k ms, steps on the absolute 1 ms grid, at
+    // 2, 3 and (pending) 4 ms.
+    assert_eq!(p, 5_750);
     assert_eq!(b.device().state().steps, 2);
-    assert_eq!(b.due_time(TOKEN_STEP), Some(p + 4 * MS));
+    assert_eq!(b.due_time(TOKEN_STEP), Some(4 * MS));
     // Stop the clock: one more step settles the plant, then nothing is ever scheduled.
     b.iot_op(PCLI, 0);
     b.advance_to(p + 1_000 * MS);
@@ -149,20 +152,21 @@ fn drive_into_wall(options: RigOptions) -> (Bench<Rig<KinematicPlant>>, Nanos) {
 
 #[test]
 fn the_contact_flag_rises_at_the_step_after_the_touching_pulse() {
-    // Tick 1 (p+1 ms) x=501; tick 2 (p+2 ms) x=502 touches; the step at p+3 ms sees it.
-    // An IOT with pulses 1 ns before p+3 ms does not skip; one with pulses exactly at p+3 ms
-    // runs the due step first and skips, although the step's own event has not come yet.
+    // Tick 1 (p+1 ms) x=501; tick 2 (p+2 ms) x=502 touches; the step at 3 ms (the 1 ms grid)
+    // sees it. An IOT with pulses 1 ns before 3 ms does not skip; one with pulses exactly at
+    // 3 ms runs the due step first and skips, although the step's own event has not come yet.
     let (mut early, p) = drive_into_wall(RigOptions::default());
-    early.advance_to(p + 3 * MS - 1_501);
+    assert_eq!(p, 5_750);
+    early.advance_to(3 * MS - 1_501);
     assert!(!early.iot_op(CSSF, 0).skip);
-    let (mut b, p) = drive_into_wall(RigOptions::default());
-    b.advance_to(p + 3 * MS - 1_500);
-    assert!(!b.delivered().iter().any(|d| d.at == p + 3 * MS));
+    let (mut b, _) = drive_into_wall(RigOptions::default());
+    b.advance_to(3 * MS - 1_500);
+    assert!(!b.delivered().iter().any(|d| d.at == 3 * MS));
     assert!(b.iot_op(CSSF, 0).skip);
     assert!(b.interrupt_requested());
-    assert_eq!(b.device().state().contact_flag_at, Some(p + 3 * MS));
-    // Sensors 7, 8, 9 (the east finger's outer face) = 0o1600, ORed into AC.
-    assert_eq!(b.iot_op(CSRD, 0o4001).ac, 0o5601);
+    assert_eq!(b.device().state().contact_flag_at, Some(3 * MS));
+    // Sensors 5, 6, 7 (the east finger's outer face) = 0o340, ORed into AC.
+    assert_eq!(b.iot_op(CSRD, 0o4001).ac, 0o4341);
     // Tick 3 is lost against the wall, and so is every later one.
     b.advance_to(p + 10 * MS);
     assert_eq!(b.device().plant().x(), 502);
@@ -191,14 +195,14 @@ fn the_touch_switch_and_the_enable_mask_gate_the_flag_not_the_sensors() {
             ..RigOptions::default()
         },
         RigOptions {
-            contact_enable: 0o0177,
+            contact_enable: 0o1437,
             ..RigOptions::default()
         },
     ] {
         let (mut b, p) = drive_into_wall(options);
         b.advance_to(p + 5 * MS);
         assert!(!b.iot_op(CSSF, 0).skip);
-        assert_eq!(b.iot_op(CSRD, 0).ac, 0o1600);
+        assert_eq!(b.iot_op(CSRD, 0).ac, 0o340);
         assert_eq!(b.device().state().contact_flag_at, None);
     }
 }
@@ -250,8 +254,8 @@ fn a_conversion_takes_20_us_and_reads_the_selected_channel() {
     );
     assert!(!b.interrupt_requested() && !b.device().state().ad_done);
     // Channel 7 is not wired; channel 3 (east pressure) reads 0 with nothing gripped; the
-    // potentiometer now reads the opening of 101: 101 × 1023 / 150 = 688.8, truncated.
-    for (channel, value) in [(7, 0), (3, 0), (6, 688)] {
+    // potentiometer now reads the opening of 101: 101 × 1023 / 150 = 688.8, rounded.
+    for (channel, value) in [(7, 0), (3, 0), (6, 689)] {
         b.iot_op(ADSC, channel);
         b.iot_op(ADST, 0);
         b.spend(20_000);
@@ -286,7 +290,8 @@ fn initialize_clears_the_interface_but_not_the_physics() {
     let p = b.next_pulse_time();
     b.iot_op(PCLI, 10);
     b.iot_op(ADST, 0);
-    // Just after tick 1 (x moved west) the step for it is pending.
+    // Just after tick 1 (x moved west) the step for it is pending, at 2 ms.
+    assert_eq!(p, 10_000);
     b.advance_to(p + MS + 10);
     assert!(b.interrupt_requested());
     b.initialize();
@@ -295,7 +300,7 @@ fn initialize_clears_the_interface_but_not_the_physics() {
     assert_eq!((s.interval, s.motor_register, s.channel), (0, 0, 0));
     assert_eq!(s.conversion_due, None);
     assert!(!b.interrupt_requested());
-    assert_eq!(b.next_event_time(), Some(p + 2 * MS), "the step survives");
+    assert_eq!(b.next_event_time(), Some(2 * MS), "the step survives");
     b.spend(10 * MS);
     assert_eq!(b.device().plant().x(), 49);
     assert_eq!(b.device().state().steps, 1);
@@ -323,17 +328,17 @@ fn the_log_records_ticks_pulses_steps_flags_and_conversions_in_time_order() {
         limits: 0,
     };
     assert_eq!(
-        log.iter().map(|e| (e.at - p, e.kind)).collect::<Vec<_>>(),
+        log.iter().map(|e| (e.at, e.kind)).collect::<Vec<_>>(),
         vec![
-            (MS, RigEventKind::Tick),
-            (MS, pulse(true)),
+            (p + MS, RigEventKind::Tick),
+            (p + MS, pulse(true)),
             (2 * MS, step(0)),
-            (2 * MS, RigEventKind::Tick),
-            (2 * MS, pulse(true)),
-            (3 * MS, RigEventKind::ContactFlag { closed: 0o1600 }),
-            (3 * MS, step(0o1600)),
-            (3 * MS, RigEventKind::Tick),
-            (3 * MS, pulse(false)),
+            (p + 2 * MS, RigEventKind::Tick),
+            (p + 2 * MS, pulse(true)),
+            (3 * MS, RigEventKind::ContactFlag { closed: 0o340 }),
+            (3 * MS, step(0o340)),
+            (p + 3 * MS, RigEventKind::Tick),
+            (p + 3 * MS, pulse(false)),
         ]
     );
 }
@@ -349,7 +354,7 @@ fn resync_samples_a_host_change() {
     });
     assert!(b.interrupt_requested());
     assert_eq!(b.device().state().contact_flag_at, Some(7_000));
-    assert_eq!(b.iot_op(CSRD, 0).ac, 0o1600);
+    assert_eq!(b.iot_op(CSRD, 0).ac, 0o340);
 }
 
 /// One random action on the bench.
