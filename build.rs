@@ -11,7 +11,8 @@ use std::path::PathBuf;
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(maindec)");
     println!("cargo::rerun-if-env-changed=MAINDEC_DIR");
-    let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
+    let manifest =
+        PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let dir = env::var_os("MAINDEC_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| manifest.join("../shared/maindec"));

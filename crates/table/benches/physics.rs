@@ -1,0 +1,2 @@
+//! Placeholder; the real bench follows.
+fn main() {}

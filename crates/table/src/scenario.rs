@@ -1,0 +1,757 @@
+//! Scenarios: what is on the table when the run starts, read from TOML text.
+//!
+//! A scenario names the table's size, its fixed walls, its free blocks, where the jaws start and
+//! a few options. It is parsed from a `&str` (this crate never reads files) into raw,
+//! span-carrying records, then checked: every error names the scenario and, where the text has
+//! one, the line and column of the record at fault.
+
+use serde::Deserialize;
+use thiserror::Error;
+use toml::Spanned;
+
+use crate::units::{PULSES_PER_INCH, grid_point};
+
+/// The default block: a 0.75-inch square (the thesis's square objects).
+pub const DEFAULT_BLOCK_SIZE: [f64; 2] = [0.75, 0.75];
+/// The default block mass in grams (a small wooden block).
+pub const DEFAULT_BLOCK_MASS_G: f64 = 50.0;
+/// The default block-on-table sliding friction coefficient.
+pub const DEFAULT_FRICTION: f64 = 0.3;
+/// The default finger: 0.25 inch along x by 0.75 inch along y.
+pub const DEFAULT_FINGER_SIZE: [f64; 2] = [0.25, 0.75];
+/// The widest jaw opening, in inches (the jaw motor's travel).
+pub const MAX_OPENING_IN: f64 = 1.5;
+
+/// The three scenarios built into the crate.
+pub const BUILTIN_NAMES: [&str; 3] = ["film", "maze", "doorway"];
+
+const FILM: &str = include_str!("../scenarios/film.toml");
+const MAZE: &str = include_str!("../scenarios/maze.toml");
+const DOORWAY: &str = include_str!("../scenarios/doorway.toml");
+
+/// A 1-based line and column in a scenario's text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Position {
+    /// Line, counting from 1.
+    pub line: usize,
+    /// Column in characters, counting from 1.
+    pub column: usize,
+}
+
+impl Position {
+    /// The line and column of byte `offset` in `text` (clamped to the text's end).
+    pub fn of_offset(text: &str, offset: usize) -> Position {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let column = text[line_start..offset].chars().count() + 1;
+        Position { line, column }
+    }
+}
+
+/// Why a scenario was rejected.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ScenarioErrorKind {
+    /// The text is not TOML, or a key or value does not fit the schema (unknown keys, wrong
+    /// types): toml's own message.
+    #[error("{0}")]
+    Syntax(String),
+    /// A number is not finite, or outside its allowed range.
+    #[error("bad number for {what}: {value} ({why})")]
+    BadNumber {
+        /// Which quantity.
+        what: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range or rule.
+        why: &'static str,
+    },
+    /// A record names its position twice, or not at all.
+    #[error("{what} needs exactly one of {choices}")]
+    Ambiguous {
+        /// Which record.
+        what: String,
+        /// The alternatives.
+        choices: &'static str,
+    },
+    /// A grid coordinate outside the grid.
+    #[error("{what}: grid point ({i}, {j}) is outside 1..={n}")]
+    OffGrid {
+        /// Which record.
+        what: String,
+        /// Column.
+        i: i64,
+        /// Row.
+        j: i64,
+        /// The grid's size.
+        n: i64,
+    },
+    /// A body reaches outside the table.
+    #[error("{what} is not wholly on the table")]
+    OffTable {
+        /// Which body.
+        what: String,
+    },
+    /// Two bodies overlap.
+    #[error("{a} overlaps {b}")]
+    Overlap {
+        /// One body.
+        a: String,
+        /// The other.
+        b: String,
+    },
+    /// Two blocks share a name.
+    #[error("two blocks are named {0:?}")]
+    DuplicateName(String),
+    /// The jaws' start is not a whole number of motor pulses.
+    #[error("{what} = {value} in is not a whole number of 0.01-inch pulses")]
+    NotWholePulses {
+        /// Which coordinate.
+        what: &'static str,
+        /// The value in inches.
+        value: f64,
+    },
+    /// `Scenario::builtin` was asked for a name it does not have.
+    #[error("no built-in scenario {0:?} (there are: film, maze, doorway)")]
+    UnknownBuiltin(String),
+}
+
+/// A rejected scenario: which one, where in its text (when known), and why.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{}{}: {kind}", scenario, position.map(|p| format!(":{}:{}", p.line, p.column)).unwrap_or_default())]
+pub struct ScenarioError {
+    /// The name given for error messages (usually the file name).
+    pub scenario: String,
+    /// Line and column in the text, when the error has one.
+    pub position: Option<Position>,
+    /// What is wrong.
+    pub kind: ScenarioErrorKind,
+}
+
+/// A fixed wall: an axis-aligned rectangle, in inches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallSpec {
+    /// A name for people (never seen by the firmware).
+    pub name: String,
+    /// Lower-left corner, inches.
+    pub min: [f64; 2],
+    /// Upper-right corner, inches.
+    pub max: [f64; 2],
+}
+
+/// A free block: a rectangle that slides when pushed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockSpec {
+    /// A name for people (never seen by the firmware).
+    pub name: String,
+    /// Centre, inches.
+    pub centre: [f64; 2],
+    /// Size along x and y, inches.
+    pub size: [f64; 2],
+    /// Mass, grams.
+    pub mass_g: f64,
+    /// Sliding friction coefficient against the table.
+    pub friction: f64,
+}
+
+/// Where the jaws start, in exact motor pulses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JawsStart {
+    /// Carriage centre x, pulses from the table's west edge.
+    pub x_pulses: i32,
+    /// Carriage centre y, pulses from the table's south edge.
+    pub y_pulses: i32,
+    /// Opening between the fingers' inner faces, pulses (0..=150).
+    pub opening_pulses: i32,
+}
+
+/// Scenario-wide options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Add the four diagonal corner contact sensors (indices 10–13), as the thesis suggests.
+    pub corner_sensors: bool,
+    /// Default sliding friction coefficient for blocks that do not give their own.
+    pub friction: f64,
+    /// Finger size along x and y, inches.
+    pub finger_size: [f64; 2],
+}
+
+/// A checked scenario, ready for [`crate::Table::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The name used in error messages and reports.
+    pub name: String,
+    /// Free text from the scenario's `description` key.
+    pub description: String,
+    /// Table size along x and y, inches (default 15 × 15).
+    pub table_size: [f64; 2],
+    /// Fixed walls.
+    pub walls: Vec<WallSpec>,
+    /// Free blocks.
+    pub blocks: Vec<BlockSpec>,
+    /// The jaws' start.
+    pub jaws: JawsStart,
+    /// Options.
+    pub options: Options,
+    /// Text positions of each wall and block record, for later errors (parallel to the vectors).
+    wall_positions: Vec<Option<Position>>,
+    block_positions: Vec<Option<Position>>,
+    jaws_position: Option<Position>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    description: Option<String>,
+    table: Option<Spanned<RawTable>>,
+    options: Option<Spanned<RawOptions>>,
+    jaws: Option<Spanned<RawJaws>>,
+    #[serde(default)]
+    wall: Vec<Spanned<RawWall>>,
+    #[serde(default)]
+    block: Vec<Spanned<RawBlock>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTable {
+    width: Option<f64>,
+    height: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOptions {
+    corner_sensors: Option<bool>,
+    friction: Option<f64>,
+    finger_size: Option<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJaws {
+    grid: Option<[i64; 2]>,
+    at: Option<[f64; 2]>,
+    opening: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWall {
+    name: Option<String>,
+    /// Grid points covered, inclusive: `[[i0, j0], [i1, j1]]`.
+    cells: Option<[[i64; 2]; 2]>,
+    from: Option<[f64; 2]>,
+    to: Option<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBlock {
+    name: String,
+    grid: Option<[i64; 2]>,
+    at: Option<[f64; 2]>,
+    size: Option<[f64; 2]>,
+    mass: Option<f64>,
+    friction: Option<f64>,
+}
+
+/// Errors are built against one text and one name.
+struct Ctx<'a> {
+    text: &'a str,
+    name: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(
+        &self,
+        span: Option<&core::ops::Range<usize>>,
+        kind: ScenarioErrorKind,
+    ) -> ScenarioError {
+        ScenarioError {
+            scenario: self.name.to_string(),
+            position: span.map(|s| Position::of_offset(self.text, s.start)),
+            kind,
+        }
+    }
+
+    fn number(
+        &self,
+        span: &core::ops::Range<usize>,
+        what: &str,
+        value: f64,
+        ok: impl Fn(f64) -> bool,
+        why: &'static str,
+    ) -> Result<f64, ScenarioError> {
+        if value.is_finite() && ok(value) {
+            Ok(value)
+        } else {
+            Err(self.err(
+                Some(span),
+                ScenarioErrorKind::BadNumber {
+                    what: what.to_string(),
+                    value,
+                    why,
+                },
+            ))
+        }
+    }
+
+    fn grid(
+        &self,
+        span: &core::ops::Range<usize>,
+        what: &str,
+        [i, j]: [i64; 2],
+        n: [i64; 2],
+    ) -> Result<[f64; 2], ScenarioError> {
+        if !(1..=n[0]).contains(&i) || !(1..=n[1]).contains(&j) {
+            return Err(self.err(
+                Some(span),
+                ScenarioErrorKind::OffGrid {
+                    what: what.to_string(),
+                    i,
+                    j,
+                    n: n[0].max(n[1]),
+                },
+            ));
+        }
+        Ok(grid_point(i as i32, j as i32))
+    }
+}
+
+impl Scenario {
+    /// One of the built-in scenarios: `film`, `maze` or `doorway` (see [`BUILTIN_NAMES`]).
+    pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
+        let text = match name {
+            "film" => FILM,
+            "maze" => MAZE,
+            "doorway" => DOORWAY,
+            _ => {
+                return Err(ScenarioError {
+                    scenario: name.to_string(),
+                    position: None,
+                    kind: ScenarioErrorKind::UnknownBuiltin(name.to_string()),
+                });
+            }
+        };
+        Scenario::from_toml(text, name)
+    }
+
+    /// The TOML text of a built-in scenario, for people who want a starting point.
+    pub fn builtin_text(name: &str) -> Option<&'static str> {
+        match name {
+            "film" => Some(FILM),
+            "maze" => Some(MAZE),
+            "doorway" => Some(DOORWAY),
+            _ => None,
+        }
+    }
+
+    /// Parses and checks a scenario. `name_for_errors` labels every error (a file name, say).
+    pub fn from_toml(text: &str, name_for_errors: &str) -> Result<Scenario, ScenarioError> {
+        let cx = Ctx {
+            text,
+            name: name_for_errors,
+        };
+        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+            cx.err(
+                e.span().as_ref(),
+                ScenarioErrorKind::Syntax(e.message().trim().to_string()),
+            )
+        })?;
+
+        let mut table_size = [15.0, 15.0];
+        if let Some(t) = &raw.table {
+            let span = t.span();
+            let t = t.get_ref();
+            let ok = |v: f64| (1.0..=100.0).contains(&v);
+            if let Some(w) = t.width {
+                table_size[0] = cx.number(&span, "table.width", w, ok, "1 to 100 inches")?;
+            }
+            if let Some(h) = t.height {
+                table_size[1] = cx.number(&span, "table.height", h, ok, "1 to 100 inches")?;
+            }
+        }
+        let grid_n = [table_size[0].floor() as i64, table_size[1].floor() as i64];
+
+        let mut options = Options {
+            corner_sensors: false,
+            friction: DEFAULT_FRICTION,
+            finger_size: DEFAULT_FINGER_SIZE,
+        };
+        if let Some(o) = &raw.options {
+            let span = o.span();
+            let o = o.get_ref();
+            options.corner_sensors = o.corner_sensors.unwrap_or(false);
+            if let Some(f) = o.friction {
+                options.friction = cx.number(
+                    &span,
+                    "options.friction",
+                    f,
+                    |v| (0.0..=2.0).contains(&v),
+                    "0 to 2",
+                )?;
+            }
+            if let Some([fx, fy]) = o.finger_size {
+                let ok = |v: f64| (0.05..=2.0).contains(&v);
+                options.finger_size = [
+                    cx.number(&span, "options.finger_size[0]", fx, ok, "0.05 to 2 inches")?,
+                    cx.number(&span, "options.finger_size[1]", fy, ok, "0.05 to 2 inches")?,
+                ];
+            }
+        }
+
+        let mut walls = Vec::new();
+        let mut wall_positions = Vec::new();
+        for (k, w) in raw.wall.iter().enumerate() {
+            let span = w.span();
+            let w = w.get_ref();
+            let name = w.name.clone().unwrap_or_else(|| format!("wall {}", k + 1));
+            let (min, max) = match (&w.cells, &w.from, &w.to) {
+                (Some([a, b]), None, None) => {
+                    let p = cx.grid(&span, &name, *a, grid_n)?;
+                    let q = cx.grid(&span, &name, *b, grid_n)?;
+                    (
+                        [p[0].min(q[0]) - 0.5, p[1].min(q[1]) - 0.5],
+                        [p[0].max(q[0]) + 0.5, p[1].max(q[1]) + 0.5],
+                    )
+                }
+                (None, Some(a), Some(b)) => {
+                    let any = |v: f64| v.is_finite();
+                    let mut c = [0.0; 4];
+                    for (slot, (v, what)) in c.iter_mut().zip([
+                        (a[0], "from[0]"),
+                        (a[1], "from[1]"),
+                        (b[0], "to[0]"),
+                        (b[1], "to[1]"),
+                    ]) {
+                        *slot = cx.number(&span, &format!("{name} {what}"), v, any, "finite")?;
+                    }
+                    (
+                        [c[0].min(c[2]), c[1].min(c[3])],
+                        [c[0].max(c[2]), c[1].max(c[3])],
+                    )
+                }
+                _ => {
+                    return Err(cx.err(
+                        Some(&span),
+                        ScenarioErrorKind::Ambiguous {
+                            what: name,
+                            choices: "`cells` or both `from` and `to`",
+                        },
+                    ));
+                }
+            };
+            if max[0] - min[0] < 0.01 || max[1] - min[1] < 0.01 {
+                return Err(cx.err(
+                    Some(&span),
+                    ScenarioErrorKind::BadNumber {
+                        what: format!("{name} thickness"),
+                        value: (max[0] - min[0]).min(max[1] - min[1]),
+                        why: "at least 0.01 inch",
+                    },
+                ));
+            }
+            walls.push(WallSpec { name, min, max });
+            wall_positions.push(Some(Position::of_offset(text, span.start)));
+        }
+
+        let mut blocks = Vec::new();
+        let mut block_positions = Vec::new();
+        for b in &raw.block {
+            let span = b.span();
+            let b = b.get_ref();
+            let name = b.name.clone();
+            let centre = match (&b.grid, &b.at) {
+                (Some(g), None) => cx.grid(&span, &name, *g, grid_n)?,
+                (None, Some(a)) => {
+                    let any = |v: f64| v.is_finite();
+                    [
+                        cx.number(&span, &format!("{name} at[0]"), a[0], any, "finite")?,
+                        cx.number(&span, &format!("{name} at[1]"), a[1], any, "finite")?,
+                    ]
+                }
+                _ => {
+                    return Err(cx.err(
+                        Some(&span),
+                        ScenarioErrorKind::Ambiguous {
+                            what: name,
+                            choices: "`grid` or `at`",
+                        },
+                    ));
+                }
+            };
+            let size_ok = |v: f64| (0.1..=10.0).contains(&v);
+            let [sx, sy] = b.size.unwrap_or(DEFAULT_BLOCK_SIZE);
+            let size = [
+                cx.number(
+                    &span,
+                    &format!("{name} size[0]"),
+                    sx,
+                    size_ok,
+                    "0.1 to 10 inches",
+                )?,
+                cx.number(
+                    &span,
+                    &format!("{name} size[1]"),
+                    sy,
+                    size_ok,
+                    "0.1 to 10 inches",
+                )?,
+            ];
+            let mass_g = cx.number(
+                &span,
+                &format!("{name} mass"),
+                b.mass.unwrap_or(DEFAULT_BLOCK_MASS_G),
+                |v| (1.0..=10_000.0).contains(&v),
+                "1 to 10000 grams",
+            )?;
+            let friction = cx.number(
+                &span,
+                &format!("{name} friction"),
+                b.friction.unwrap_or(options.friction),
+                |v| (0.0..=2.0).contains(&v),
+                "0 to 2",
+            )?;
+            if blocks.iter().any(|o: &BlockSpec| o.name == name) {
+                return Err(cx.err(Some(&span), ScenarioErrorKind::DuplicateName(name)));
+            }
+            blocks.push(BlockSpec {
+                name,
+                centre,
+                size,
+                mass_g,
+                friction,
+            });
+            block_positions.push(Some(Position::of_offset(text, span.start)));
+        }
+
+        let mut jaws = JawsStart {
+            x_pulses: 50,
+            y_pulses: 50,
+            opening_pulses: 0,
+        };
+        let mut jaws_position = None;
+        if let Some(j) = &raw.jaws {
+            let span = j.span();
+            jaws_position = Some(Position::of_offset(text, span.start));
+            let j = j.get_ref();
+            let at = match (&j.grid, &j.at) {
+                (Some(g), None) => Some(cx.grid(&span, "jaws", *g, grid_n)?),
+                (None, Some(a)) => Some(*a),
+                (None, None) => None,
+                _ => {
+                    return Err(cx.err(
+                        Some(&span),
+                        ScenarioErrorKind::Ambiguous {
+                            what: "jaws".to_string(),
+                            choices: "`grid` or `at`",
+                        },
+                    ));
+                }
+            };
+            if let Some([x, y]) = at {
+                jaws.x_pulses = cx.pulses(&span, "jaws x", x, table_size[0])?;
+                jaws.y_pulses = cx.pulses(&span, "jaws y", y, table_size[1])?;
+            }
+            if let Some(o) = j.opening {
+                jaws.opening_pulses = cx.pulses(&span, "jaws opening", o, MAX_OPENING_IN)?;
+            }
+        }
+
+        let scenario = Scenario {
+            name: name_for_errors.to_string(),
+            description: raw.description.unwrap_or_default(),
+            table_size,
+            walls,
+            blocks,
+            jaws,
+            options,
+            wall_positions,
+            block_positions,
+            jaws_position,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks that every body is on the table and that no two overlap (walls may touch or
+    /// overlap each other; blocks may touch but not overlap anything). The jaws' fingers at
+    /// their start must not overlap a wall or a block.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let err = |position: Option<Position>, kind| ScenarioError {
+            scenario: self.name.clone(),
+            position,
+            kind,
+        };
+        const EPS: f64 = 1e-9;
+        let on_table = |min: [f64; 2], max: [f64; 2]| {
+            min[0] >= -EPS
+                && min[1] >= -EPS
+                && max[0] <= self.table_size[0] + EPS
+                && max[1] <= self.table_size[1] + EPS
+        };
+        let overlap = |a: ([f64; 2], [f64; 2]), b: ([f64; 2], [f64; 2])| {
+            a.0[0] < b.1[0] - EPS
+                && b.0[0] < a.1[0] - EPS
+                && a.0[1] < b.1[1] - EPS
+                && b.0[1] < a.1[1] - EPS
+        };
+        for (k, w) in self.walls.iter().enumerate() {
+            let pos = self.wall_positions.get(k).copied().flatten();
+            if !on_table(w.min, w.max) {
+                return Err(err(
+                    pos,
+                    ScenarioErrorKind::OffTable {
+                        what: w.name.clone(),
+                    },
+                ));
+            }
+        }
+        let rects: Vec<_> = self.blocks.iter().map(BlockSpec::rect).collect();
+        for (k, b) in self.blocks.iter().enumerate() {
+            let pos = self.block_positions.get(k).copied().flatten();
+            let r = rects[k];
+            if !on_table(r.0, r.1) {
+                return Err(err(
+                    pos,
+                    ScenarioErrorKind::OffTable {
+                        what: b.name.clone(),
+                    },
+                ));
+            }
+            for w in &self.walls {
+                if overlap(r, (w.min, w.max)) {
+                    return Err(err(
+                        pos,
+                        ScenarioErrorKind::Overlap {
+                            a: b.name.clone(),
+                            b: w.name.clone(),
+                        },
+                    ));
+                }
+            }
+            for (o, other) in self.blocks.iter().enumerate().take(k) {
+                if overlap(r, rects[o]) {
+                    return Err(err(
+                        pos,
+                        ScenarioErrorKind::Overlap {
+                            a: b.name.clone(),
+                            b: other.name.clone(),
+                        },
+                    ));
+                }
+            }
+        }
+        let j = self.jaws;
+        let max = [
+            (self.table_size[0] * PULSES_PER_INCH).round() as i32,
+            (self.table_size[1] * PULSES_PER_INCH).round() as i32,
+        ];
+        if !(0..=max[0]).contains(&j.x_pulses) || !(0..=max[1]).contains(&j.y_pulses) {
+            return Err(err(
+                self.jaws_position,
+                ScenarioErrorKind::OffTable {
+                    what: "jaws".into(),
+                },
+            ));
+        }
+        let max_open = (MAX_OPENING_IN * PULSES_PER_INCH).round() as i32;
+        if !(0..=max_open).contains(&j.opening_pulses) {
+            return Err(err(
+                self.jaws_position,
+                ScenarioErrorKind::BadNumber {
+                    what: "jaws opening".into(),
+                    value: f64::from(j.opening_pulses) / PULSES_PER_INCH,
+                    why: "0 to 1.5 inches",
+                },
+            ));
+        }
+        for (f, finger) in self.finger_rects().into_iter().enumerate() {
+            let fname = if f == 0 { "west finger" } else { "east finger" };
+            for w in &self.walls {
+                if overlap(finger, (w.min, w.max)) {
+                    return Err(err(
+                        self.jaws_position,
+                        ScenarioErrorKind::Overlap {
+                            a: fname.into(),
+                            b: w.name.clone(),
+                        },
+                    ));
+                }
+            }
+            for (b, r) in self.blocks.iter().zip(&rects) {
+                if overlap(finger, *r) {
+                    return Err(err(
+                        self.jaws_position,
+                        ScenarioErrorKind::Overlap {
+                            a: fname.into(),
+                            b: b.name.clone(),
+                        },
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The two fingers' rectangles (west, east) at the jaws' start, inches.
+    fn finger_rects(&self) -> [([f64; 2], [f64; 2]); 2] {
+        let cx = f64::from(self.jaws.x_pulses) / PULSES_PER_INCH;
+        let cy = f64::from(self.jaws.y_pulses) / PULSES_PER_INCH;
+        let half_open = f64::from(self.jaws.opening_pulses) / PULSES_PER_INCH / 2.0;
+        let [fw, fh] = self.options.finger_size;
+        [
+            (
+                [cx - half_open - fw, cy - fh / 2.0],
+                [cx - half_open, cy + fh / 2.0],
+            ),
+            (
+                [cx + half_open, cy - fh / 2.0],
+                [cx + half_open + fw, cy + fh / 2.0],
+            ),
+        ]
+    }
+}
+
+impl BlockSpec {
+    /// Lower-left and upper-right corners, inches.
+    pub fn rect(&self) -> ([f64; 2], [f64; 2]) {
+        let h = [self.size[0] / 2.0, self.size[1] / 2.0];
+        (
+            [self.centre[0] - h[0], self.centre[1] - h[1]],
+            [self.centre[0] + h[0], self.centre[1] + h[1]],
+        )
+    }
+}
+
+impl Ctx<'_> {
+    /// Inches to a whole number of pulses in `0..=limit` inches.
+    fn pulses(
+        &self,
+        span: &core::ops::Range<usize>,
+        what: &'static str,
+        inches: f64,
+        limit: f64,
+    ) -> Result<i32, ScenarioError> {
+        let v = self.number(
+            span,
+            what,
+            inches,
+            |v| (0.0..=limit + 1e-9).contains(&v),
+            "on the table / in range",
+        )?;
+        let p = v * PULSES_PER_INCH;
+        if (p - p.round()).abs() > 1e-6 {
+            return Err(self.err(
+                Some(span),
+                ScenarioErrorKind::NotWholePulses { what, value: v },
+            ));
+        }
+        Ok(p.round() as i32)
+    }
+}
