@@ -11,6 +11,7 @@
 //! - [`fake`]: a kinematic fake table for tests.
 //! - [`session`]: [`RigSystem`], the standard PDP-8 with the rig attached, a scripted operator
 //!   and the teletype transcript.
+//! - `table_plant` (feature `table`, on by default): `impl Plant for table::Table`.
 //!
 //! The crate never prints, reads files or looks at the host clock. `docs/rig.md` is the
 //! contract.
@@ -20,6 +21,8 @@ pub mod fake;
 pub mod plant;
 pub mod rig;
 pub mod session;
+#[cfg(feature = "table")]
+pub mod table_plant;
 
 pub use fake::{FakeConfig, KinematicPlant, Rect};
 pub use plant::{Direction, Motor, Plant};
