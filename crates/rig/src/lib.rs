@@ -27,4 +27,4 @@ pub mod table_plant;
 pub use fake::{FakeConfig, KinematicPlant, Rect};
 pub use plant::{Direction, Motor, Plant};
 pub use rig::{PulseCount, Rig, RigEvent, RigEventKind, RigOptions, RigState};
-pub use session::{RigSystem, Transcript, TranscriptEntry};
+pub use session::{OperatorPacing, RigSystem, SessionStop, Transcript, TranscriptEntry};

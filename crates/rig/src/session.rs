@@ -1,12 +1,14 @@
 //! [`RigSystem`]: the standard PDP-8/I ([`pdp8::system::System`]) with the rig attached, a
 //! scripted operator at the teletype, and the transcript of the session.
 //!
-//! The scripted operator types its next line (followed by RETURN, code 0215) whenever the
-//! program is waiting for keyboard input that is not coming ([`Teletype::input_wanted`]); the
-//! console's wake-on-input makes the run loop return at that moment, so the line is typed at
-//! the exact emulated time the program started to wait. Every printed character is kept with
-//! the emulated time it finished printing. Nothing here looks at the host clock: pacing a run
-//! to real time is the host's business.
+//! The scripted operator types its next line (followed by RETURN, code 0215) when the program
+//! is waiting for keyboard input that is not coming ([`Teletype::input_wanted`]; the console's
+//! wake-on-input makes the run loop return at that moment) and, by default
+//! ([`OperatorPacing::Quiet`]), the teletype has then been silent for half a second, as an
+//! operator who reads the answer before typing; [`OperatorPacing::Immediate`] types at once.
+//! Every printed character is kept with the emulated time it finished printing, every typed
+//! line with the time it was typed. Nothing here looks at the host clock: pacing a run to real
+//! time is the host's business.
 
 use std::collections::VecDeque;
 
@@ -76,6 +78,19 @@ impl Transcript {
     }
 }
 
+/// Why [`RigSystem::run_script`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SessionStop {
+    /// The program waits for keyboard input and the script is used up.
+    ScriptDone,
+    /// The processor halted.
+    Halted,
+    /// The deadline was reached first.
+    Deadline,
+    /// The next instruction is at a breakpoint.
+    Breakpoint(u16),
+}
+
 /// The PDP-8/I with its standard peripherals and the rig on codes 30–33, 53, 54.
 #[derive(Debug)]
 pub struct RigSystem<P: Plant + 'static> {
@@ -85,6 +100,46 @@ pub struct RigSystem<P: Plant + 'static> {
     pub rig: DeviceHandle<Rig<P>>,
     script: VecDeque<String>,
     transcript: Transcript,
+    pacing: OperatorPacing,
+    /// Since when the program has been waiting for input, as the operator saw it.
+    wanted_since: Option<Nanos>,
+    /// When the last character finished printing.
+    last_print: Option<Nanos>,
+}
+
+/// When the scripted operator types its next line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OperatorPacing {
+    /// As soon as the program waits for input ([`Teletype::input_wanted`]): the program has
+    /// polled the keyboard and found nothing, or has just taken the last queued character (so
+    /// a program that reads a line and then answers gets the next line as type-ahead).
+    Immediate,
+    /// Once the program has been waiting for input and the teletype has printed nothing for
+    /// this long, as an operator who reads the answer before typing. The default is 0.5 s.
+    Quiet(Nanos),
+}
+
+impl Default for OperatorPacing {
+    fn default() -> Self {
+        OperatorPacing::Quiet(500 * pdp8::time::MILLISECOND)
+    }
+}
+
+/// What the operator does at a look at the teletype.
+enum Operator {
+    /// Nothing is wanted.
+    Wait,
+    /// Type (or, with no script left, the dialogue is over).
+    Ready,
+    /// Look again at this time.
+    LookAt(Nanos),
+}
+
+/// How one turn of the session loop ended.
+enum Slice {
+    Continue,
+    ScriptDone,
+    Stopped(StopReason),
 }
 
 impl<P: Plant + 'static> RigSystem<P> {
@@ -108,6 +163,9 @@ impl<P: Plant + 'static> RigSystem<P> {
             rig,
             script: VecDeque::new(),
             transcript: Transcript::default(),
+            pacing: OperatorPacing::default(),
+            wanted_since: None,
+            last_print: None,
         }
     }
 
@@ -197,18 +255,25 @@ impl<P: Plant + 'static> RigSystem<P> {
         &self.transcript
     }
 
+    /// How the scripted operator paces its lines.
+    pub fn set_operator_pacing(&mut self, pacing: OperatorPacing) {
+        self.pacing = pacing;
+    }
+
+    /// The scripted operator's pacing.
+    pub fn operator_pacing(&self) -> OperatorPacing {
+        self.pacing
+    }
+
     /// Runs until emulated time `t`, a HLT or a breakpoint, typing script lines as the program
     /// asks for them. Returns [`StopReason::TimeLimit`], [`StopReason::Halted`] or
     /// [`StopReason::Breakpoint`]. A halted processor lets time pass to `t` (devices and
     /// the plant keep going), as [`Machine::run`] does.
     pub fn run_until(&mut self, t: Nanos) -> StopReason {
         loop {
-            self.feed_script();
-            let reason = self.system.machine.run(RunLimit::until(t));
-            self.drain_output();
-            match reason {
-                StopReason::DeviceRequest(_) => continue,
-                other => return other,
+            match self.run_slice(t, false) {
+                Slice::Continue | Slice::ScriptDone => continue,
+                Slice::Stopped(reason) => return reason,
             }
         }
     }
@@ -218,11 +283,72 @@ impl<P: Plant + 'static> RigSystem<P> {
         self.run_until(self.now().saturating_add(duration))
     }
 
-    fn feed_script(&mut self) {
-        if self.console().input_wanted()
-            && let Some(line) = self.script.pop_front()
-        {
-            self.type_text(&format!("{line}\n"));
+    /// Runs the scripted dialogue to its end: like [`RigSystem::run_until`] with `deadline`,
+    /// but also returns [`SessionStop::ScriptDone`] when the script has no line left and the
+    /// operator would type the next one (the program waits for input and, with
+    /// [`OperatorPacing::Quiet`], the teletype has been quiet for that long; with
+    /// [`OperatorPacing::Immediate`], as soon as the program has taken the last line). The
+    /// program and the plant may still have work to do.
+    pub fn run_script(&mut self, deadline: Nanos) -> SessionStop {
+        loop {
+            match self.run_slice(deadline, true) {
+                Slice::Continue => continue,
+                Slice::ScriptDone => return SessionStop::ScriptDone,
+                Slice::Stopped(StopReason::Halted) => return SessionStop::Halted,
+                Slice::Stopped(StopReason::Breakpoint(a)) => return SessionStop::Breakpoint(a),
+                Slice::Stopped(_) => return SessionStop::Deadline,
+            }
+        }
+    }
+
+    /// One turn of the session loop: let the operator act, then run the machine until `t` or
+    /// the operator's next look at the teletype.
+    fn run_slice(&mut self, t: Nanos, stop_when_done: bool) -> Slice {
+        let mut look_again = None;
+        match self.operator() {
+            Operator::Ready => {
+                if let Some(line) = self.script.pop_front() {
+                    self.type_text(&format!("{line}\n"));
+                    self.wanted_since = None;
+                } else if stop_when_done {
+                    return Slice::ScriptDone;
+                }
+            }
+            Operator::LookAt(at) if !self.script.is_empty() || stop_when_done => {
+                look_again = Some(at);
+            }
+            _ => {}
+        }
+        let until = look_again.map_or(t, |at| at.min(t));
+        let reason = self.system.machine.run(RunLimit::until(until));
+        self.drain_output();
+        match reason {
+            StopReason::DeviceRequest(_) => Slice::Continue,
+            StopReason::TimeLimit if self.now() < t => Slice::Continue,
+            other => Slice::Stopped(other),
+        }
+    }
+
+    /// What the operator does now.
+    fn operator(&mut self) -> Operator {
+        let now = self.now();
+        if !self.console().input_wanted() {
+            self.wanted_since = None;
+            return Operator::Wait;
+        }
+        let since = *self.wanted_since.get_or_insert(now);
+        let OperatorPacing::Quiet(quiet) = self.pacing else {
+            return Operator::Ready;
+        };
+        let quiet = quiet.max(1);
+        if self.console().printer_busy() {
+            return Operator::LookAt(now + quiet);
+        }
+        let ready_at = since.max(self.last_print.unwrap_or(0)) + quiet;
+        if now >= ready_at {
+            Operator::Ready
+        } else {
+            Operator::LookAt(ready_at)
         }
     }
 
@@ -230,6 +356,7 @@ impl<P: Plant + 'static> RigSystem<P> {
         let console = self.system.console;
         let printed = self.system.machine.device_mut(console).take_printed();
         for p in printed {
+            self.last_print = Some(p.at);
             self.transcript.push(TranscriptEntry::Printed {
                 at: p.at,
                 code: p.code,

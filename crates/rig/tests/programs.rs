@@ -14,8 +14,8 @@ use pdp8::time::{MILLISECOND, Nanos};
 use rig::codes::RIG_CODES;
 use rig::plant::{LIMIT_JAW_SHUT, LIMIT_X_MINUS};
 use rig::{
-    FakeConfig, KinematicPlant, Motor, PulseCount, Rect, RigEventKind, RigOptions, RigSystem,
-    TranscriptEntry,
+    FakeConfig, KinematicPlant, Motor, OperatorPacing, PulseCount, Rect, RigEventKind, RigOptions,
+    RigSystem, SessionStop, TranscriptEntry,
 };
 
 const MS: Nanos = MILLISECOND;
@@ -269,14 +269,38 @@ fn the_scripted_operator_answers_each_prompt() {
             code: 0o277
         }
     );
-    // The first line is typed once the program waits for it, after the prompt printed.
+    // The first line is typed once the program has waited for it (from a few µs after the
+    // prompt printed) with the teletype quiet for the default 0.5 s.
     match &sys.transcript().entries()[1] {
         TranscriptEntry::Typed { at, text } => {
-            assert!(*at > 100 * MS + 17_750 && *at < 101 * MS, "{at}");
+            assert!(*at > 600 * MS + 17_750 && *at < 601 * MS, "{at}");
             assert_eq!(text, "3\n");
         }
         other => panic!("expected the typed line, got {other:?}"),
     }
+    // Every line is typed after the prompt before it: the entries alternate printed text and
+    // typed lines only where the program asked.
+    let typed: Vec<&str> = sys
+        .transcript()
+        .entries()
+        .iter()
+        .filter_map(|e| match e {
+            TranscriptEntry::Typed { text, .. } => Some(text.as_str()),
+            TranscriptEntry::Printed { .. } => None,
+        })
+        .collect();
+    assert_eq!(typed, ["3\n", "5\n"]);
+    let before_second: String = sys
+        .transcript()
+        .entries()
+        .iter()
+        .take_while(|e| !matches!(e, TranscriptEntry::Typed { text, .. } if text == "5\n"))
+        .filter_map(|e| match e {
+            TranscriptEntry::Printed { code, .. } => Some(char::from(code & 0o177)),
+            TranscriptEntry::Typed { .. } => None,
+        })
+        .collect();
+    assert_eq!(before_second, "?3\r\nOK\r\n?");
     let printed: Vec<Nanos> = sys.transcript().printed().map(|(at, _)| at).collect();
     assert!(printed.windows(2).all(|w| w[1] - w[0] >= 100 * MS));
 }
@@ -294,4 +318,63 @@ fn two_runs_are_bit_identical() {
     assert_eq!(a.rig().log(), b.rig().log());
     assert_eq!(a.plant(), b.plant());
     assert_eq!(a.plant().x(), 50 + 72);
+}
+
+#[test]
+fn run_script_returns_when_the_script_is_used_up() {
+    // (Default pacing: the operator looks 0.5 s after the teletype fell silent.)
+    let p = Program::assemble("dialog.pa", include_str!("programs/dialog.pa"));
+    let mut sys = RigSystem::new(KinematicPlant::default(), RigOptions::default());
+    sys.load_image(&p.asm.image);
+    sys.script_lines(["1"]);
+    sys.start(0o200);
+    assert_eq!(sys.run_script(10_000 * MS), SessionStop::ScriptDone);
+    // The answer and the next prompt are printed, then the program waits: "?1", "OK", "?".
+    assert_eq!(sys.transcript().text(), "?1\nOK\n?");
+    assert_eq!(sys.plant().x(), 58);
+    let last_print = sys.transcript().printed().last().map(|(at, _)| at);
+    assert!(last_print.is_some_and(|t| t <= sys.now()));
+    // Without a script the program waits at once for its first line, after the first prompt.
+    let mut idle = RigSystem::new(KinematicPlant::default(), RigOptions::default());
+    idle.load_image(&p.asm.image);
+    idle.start(0o200);
+    assert_eq!(idle.run_script(10_000 * MS), SessionStop::ScriptDone);
+    assert_eq!(idle.transcript().text(), "?");
+    // A deadline before the prompt is printed comes first.
+    let mut early = RigSystem::new(KinematicPlant::default(), RigOptions::default());
+    early.load_image(&p.asm.image);
+    early.start(0o200);
+    assert_eq!(early.run_script(50 * MS), SessionStop::Deadline);
+}
+
+#[test]
+fn an_immediate_operator_types_ahead_as_soon_as_the_line_is_taken() {
+    let p = Program::assemble("dialog.pa", include_str!("programs/dialog.pa"));
+    let mut sys = RigSystem::new(KinematicPlant::default(), RigOptions::default());
+    sys.set_operator_pacing(OperatorPacing::Immediate);
+    sys.load_image(&p.asm.image);
+    sys.script_lines(["2", "4"]);
+    sys.start(0o200);
+    assert_eq!(sys.run_script(10_000 * MS), SessionStop::ScriptDone);
+    // The second line goes in as soon as the program has taken the first line's RETURN, before
+    // it answers "OK"; the program reads it afterwards and nothing is lost.
+    let entries = sys.transcript().entries();
+    let second = entries
+        .iter()
+        .position(|e| matches!(e, TranscriptEntry::Typed { text, .. } if text == "4\n"))
+        .expect("typed");
+    let printed_before: String = entries[..second]
+        .iter()
+        .filter_map(|e| match e {
+            TranscriptEntry::Printed { code, .. } => Some(char::from(code & 0o177)),
+            TranscriptEntry::Typed { .. } => None,
+        })
+        .collect();
+    assert_eq!(printed_before, "?2");
+    // With immediate pacing the dialogue is over once the last line is taken: the second
+    // move is still to come.
+    assert_eq!(sys.plant().x(), 50 + 16);
+    assert_eq!(sys.run_for(2_000 * MS), StopReason::TimeLimit);
+    assert_eq!(sys.plant().x(), 50 + 16 + 32);
+    assert_eq!(sys.transcript().text(), "?2\nOK\n?4\nOK\n?");
 }
