@@ -378,3 +378,25 @@ fn an_immediate_operator_types_ahead_as_soon_as_the_line_is_taken() {
     assert_eq!(sys.plant().x(), 50 + 16 + 32);
     assert_eq!(sys.transcript().text(), "?2\nOK\n?4\nOK\n?");
 }
+
+#[test]
+fn collision_recovery_undoes_exactly_the_pulses_issued() {
+    let p = Program::assemble("collide.pa", include_str!("programs/collide.pa"));
+    // The wall of the obstacle test: contact on the step at 101 ms after 20 pulses east.
+    let mut plant = plant_at(500, 50, 100);
+    plant.add_obstacle(Rect::new(595, 0, 620, 1500));
+    let sys = run(&p, plant, RigOptions::default(), 2_000 * MS);
+    assert_eq!(word(&sys, &p, "FOUND"), 20);
+    assert_eq!(sys.rig().state().contact_flag_at, Some(101 * MS));
+    assert_eq!(sys.plant().x(), 500);
+    assert_eq!(
+        sys.rig().pulses(Motor::X),
+        PulseCount {
+            issued: 40,
+            lost: 0
+        }
+    );
+    // The undo runs on ticks 21..40 (the service stopped the motor before tick 21).
+    let halt = sys.now();
+    assert!(halt > LOAD + 40 * T && halt < LOAD + 41 * T, "{halt}");
+}

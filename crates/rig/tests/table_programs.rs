@@ -168,3 +168,46 @@ fn two_runs_on_the_table_are_bit_identical() {
     assert_eq!(a.rig().log(), b.rig().log());
     assert_eq!(a.plant().truth(), b.plant().truth());
 }
+
+#[test]
+fn the_tables_limit_switch_closes_with_the_pulse_that_reaches_the_end() {
+    // The carriage 5 pulses from its west end. The table's switches follow the motor count, so
+    // the check right after tick 5 already finds x- closed and no pulse is lost (the fake's
+    // switch closes a step later, costing one lost pulse: see tests/programs.rs).
+    let asm = assemble("limit.pa", include_str!("programs/limit.pa"));
+    let sys = run(
+        &asm,
+        table("[jaws]\nat = [0.05, 2.0]\nopening = 1.0\n"),
+        1_000 * MS,
+    );
+    assert_eq!(word(&sys, &asm, "TICKS"), 5);
+    assert_eq!(
+        word(&sys, &asm, "LIMS"),
+        u16::from(rig::plant::LIMIT_X_MINUS)
+    );
+    assert_eq!(sys.plant().truth().jaws.x_pulses, 0);
+    assert_eq!(
+        sys.rig().pulses(Motor::X),
+        PulseCount { issued: 5, lost: 0 }
+    );
+}
+
+#[test]
+fn collision_recovery_on_the_table_returns_to_the_start() {
+    // The thesis's recovery: undo exactly the pulses issued before the collision. The wall is
+    // met during pulse 75 (contact at 378 ms); the undo brings the count back to 150.
+    let asm = assemble("collide.pa", include_str!("programs/collide.pa"));
+    let sys = run(&asm, table(WALL), 2_000 * MS);
+    assert_eq!(word(&sys, &asm, "FOUND"), 75);
+    assert_eq!(sys.rig().state().contact_flag_at, Some(378 * MS));
+    let truth = sys.plant().truth();
+    assert_eq!(truth.jaws.x_pulses, 150);
+    assert_eq!(truth.lost_pulses.x, 0);
+    assert_eq!(
+        sys.rig().pulses(Motor::X),
+        PulseCount {
+            issued: 150,
+            lost: 0
+        }
+    );
+}
