@@ -33,10 +33,11 @@
 //! default) on one absolute grid (steps end at multiples of the interval, as the table's own
 //! steps do), with a device event per step; an idle plant gets no steps and costs nothing.
 //! Before pulsing an idle plant the device brings the plant's clock up to the tick's time (one
-//! free `advance` over the idle gap), so plant time and emulated time stay the same. Each step advances the plant, then samples
-//! the contacts: a sensor that closed on that step (and is enabled, with the Touch switch on)
-//! sets the contact flag at the step's time. Every IOT and event first runs any step due at or
-//! before its own time, so sensor reads and flags never depend on event order.
+//! free `advance` over the idle gap), so plant time and emulated time stay the same. Each step
+//! advances the plant, then samples the contacts: a sensor that closed on that step (and is
+//! enabled, with the Touch switch on) sets the contact flag at the step's time. Every IOT and
+//! event first runs any step due at or before its own time, so sensor reads and flags never
+//! depend on event order.
 
 use pdp8::device::{Bus, Device, IotResult, Pulses};
 use pdp8::time::{MILLISECOND, Nanos};

@@ -31,7 +31,8 @@ proptest! {
         x in 0i32..=1500,
         opening in 0i32..=150,
     ) {
-        let mut plant = KinematicPlant::new(FakeConfig { x, y: 700, opening, ..FakeConfig::default() });
+        let config = FakeConfig { x, y: 700, opening, ..FakeConfig::default() };
+        let mut plant = KinematicPlant::new(config);
         plant.add_obstacle(Rect::new(x + 110, 650, x + 140, 760));
         plant.add_obstacle(Rect::new(0, 740, 1500, 760));
         let mut sys = RigSystem::new(plant, RigOptions::default());

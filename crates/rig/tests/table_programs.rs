@@ -55,7 +55,15 @@ const OPEN: &str = "[jaws]\ngrid = [2, 2]\nopening = 1.0\n";
 
 /// The same jaws and a wall whose west face is at x = 3 inches: the east finger's outer face
 /// (1.5 + 0.5 + 0.25 = 2.25 inches) is 75 pulses from it.
-const WALL: &str = "[jaws]\ngrid = [2, 2]\nopening = 1.0\n\n[[wall]]\nname = \"east wall\"\nfrom = [3.0, 0.0]\nto = [3.5, 15.0]\n";
+const WALL: &str = "[jaws]
+grid = [2, 2]
+opening = 1.0
+
+[[wall]]
+name = \"east wall\"
+from = [3.0, 0.0]
+to = [3.5, 15.0]
+";
 
 /// The jaws open 1 inch straddling the 0.75-inch block A at grid (4, 4).
 const GRIP: &str =
