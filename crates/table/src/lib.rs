@@ -20,7 +20,7 @@
 //!     assert_eq!(t.pulse(Motor::X, Direction::Positive), table::PulseOutcome::Moved);
 //!     t.advance(5_000_000); // 200 pulses per second
 //! }
-//! assert_eq!(t.truth().jaws.x_pulses, 150);
+//! assert_eq!(t.truth().jaws.x_pulses, 250); // from grid (2, 2): 150 + 100
 //! ```
 
 mod geometry;

@@ -77,6 +77,9 @@ pub const STALL_TOLERANCE_IN: f64 = 0.001;
 const REST_SPEED: f32 = 1e-3;
 /// Kinematic bodies further than this (inches) from every block move without a physics step.
 const NEAR_MARGIN_IN: f64 = 0.05;
+/// A step that leaves any free block overlapping anything by more than this (inches), and
+/// deeper than before the step, is undone (see `roll_back`).
+const OVERLAP_LIMIT_IN: f64 = 0.003;
 
 const WALL_GROUP: Group = Group::GROUP_1;
 const BLOCK_GROUP: Group = Group::GROUP_2;
@@ -111,6 +114,10 @@ struct Mover {
     old: Obb,
     new: Obb,
     kind: Kind,
+    /// The motion that started the chain (inches): a pushed block is also tried moved by
+    /// this much, because friction and rotation can carry it along the motion as well as
+    /// along the contact normal.
+    drive: [f64; 2],
     /// Which fingers this motion started from (bit 0 west, bit 1 east).
     origin: u8,
 }
@@ -142,6 +149,7 @@ pub struct Table {
     raw_pressure: [f32; PRESSURE_CHANNELS],
     kinematic_poses: [Obb; 3],
     blocks_moving: bool,
+    rolled_back: u64,
     time_ns: u64,
     steps: u64,
     physics_steps: u64,
@@ -243,7 +251,10 @@ impl Table {
                     (finger_size[0] / 2.0) as f32,
                     (finger_size[1] / 2.0) as f32,
                 )
-                .friction(0.3)
+                .friction(0.0)
+                // Frictionless fingers: a finger sliding along a block must not drag it (into
+                // a wall, say); holding is kinematic, so the grip needs no friction.
+                .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(InteractionGroups::new(
                     FINGER_GROUP,
                     BLOCK_GROUP,
@@ -281,6 +292,7 @@ impl Table {
             raw_pressure: [0.0; PRESSURE_CHANNELS],
             kinematic_poses: [Obb::axis([0.0; 2], [0.0; 2]); 3],
             blocks_moving: false,
+            rolled_back: 0,
             time_ns: 0,
             steps: 0,
             physics_steps: 0,
@@ -418,6 +430,7 @@ impl Table {
                     old: fo[f],
                     new: fnew[f],
                     kind: Kind::Finger(f),
+                    drive: [fnew[f].c[0] - fo[f].c[0], fnew[f].c[1] - fo[f].c[1]],
                     origin: 1 << f,
                 });
             }
@@ -429,6 +442,7 @@ impl Table {
                     old: ho,
                     new: hn,
                     kind: Kind::Held(g.block),
+                    drive: [hn.c[0] - ho.c[0], hn.c[1] - ho.c[1]],
                     origin: 3,
                 });
             }
@@ -490,6 +504,7 @@ impl Table {
                     old: actual[b],
                     new: moved,
                     kind: Kind::Pushed(b),
+                    drive: m.drive,
                     origin: m.origin,
                 });
             }
@@ -605,6 +620,7 @@ impl Table {
 
     fn step(&mut self) {
         self.steps += 1;
+        let phys_before = self.phys;
         for a in 0..3 {
             self.phys[a] = approach(self.phys[a], f64::from(self.cmd[a]), SLEW_PULSES_PER_STEP);
         }
@@ -626,6 +642,15 @@ impl Table {
         let mut push = [0.0f32; PRESSURE_CHANNELS];
         if need_physics {
             self.physics_steps += 1;
+            let saved: Vec<(Pose, Vector, f32)> = self
+                .blocks
+                .iter()
+                .map(|b| {
+                    let body = &self.world.bodies[b.body];
+                    (*body.position(), body.linvel(), body.angvel())
+                })
+                .collect();
+            let before = self.worst_overlap(&fingers, held.map(|h| h.0));
             for (f, o) in fingers.iter().enumerate() {
                 self.world.bodies[self.fingers[f]].set_next_kinematic_position(o.pose());
             }
@@ -634,6 +659,10 @@ impl Table {
             }
             self.apply_table_friction();
             self.world.step();
+            if self.worst_overlap(&fingers, held.map(|h| h.0)) > before.max(OVERLAP_LIMIT_IN) {
+                self.roll_back(&saved, phys_before);
+                return;
+            }
             self.blocks_moving = self.settle_slow_blocks();
             push = self.push_pressure(&fingers);
         } else if moved {
@@ -654,6 +683,77 @@ impl Table {
         self.contacts = contacts;
         self.raw_pressure = self.target_pressure(&push);
         self.filter.push(self.raw_pressure);
+    }
+
+    /// The deepest overlap (inches) of any free block with a wall, the table edge, another
+    /// block or a finger.
+    fn worst_overlap(&self, fingers: &[Obb; 2], held: Option<usize>) -> f64 {
+        let n = self.blocks.len();
+        let obbs: Vec<Obb> = (0..n).map(|b| self.block_obb(b)).collect();
+        let mut worst = 0.0f64;
+        let mut see = |a: &Obb, o: &Obb| {
+            if a.near(o, 0.0) {
+                worst = worst.max(-a.signed_distance(o));
+            }
+        };
+        for (b, o) in obbs.iter().enumerate() {
+            if Some(b) == held {
+                continue;
+            }
+            for (_, w) in &self.walls {
+                see(o, w);
+            }
+            for e in &self.edges {
+                see(o, e);
+            }
+            for f in fingers {
+                see(o, f);
+            }
+            for other in obbs.iter().skip(b + 1) {
+                see(o, other);
+            }
+        }
+        worst
+    }
+
+    /// The solver let something be driven into something else (a kinematic pusher wedged a
+    /// block by rotation, say): undo the step and lose the pulses not yet travelled, as a
+    /// stalled stepper would.
+    fn roll_back(&mut self, saved: &[(Pose, Vector, f32)], phys_before: [f64; 3]) {
+        for (b, (pose, v, w)) in self.blocks.iter().zip(saved) {
+            let body = &mut self.world.bodies[b.body];
+            if body.is_dynamic() {
+                body.set_position(*pose, false);
+                body.set_linvel(*v * 0.0, false);
+                body.set_angvel(*w * 0.0, false);
+            }
+        }
+        for (a, &was) in phys_before.iter().enumerate() {
+            if was != self.phys[a] {
+                let back = if self.phys[a] > was {
+                    was.floor()
+                } else {
+                    was.ceil()
+                };
+                let lost = (f64::from(self.cmd[a]) - back).abs().round() as u64;
+                self.lost[a] += lost;
+                self.rolled_back += lost;
+                self.cmd[a] = back as i32;
+                self.phys[a] = was;
+            }
+        }
+        let fingers = self.finger_obbs(self.phys, self.grip.as_ref());
+        for (f, o) in fingers.iter().enumerate() {
+            self.world.bodies[self.fingers[f]].set_position(o.pose(), false);
+        }
+        if let Some(g) = self.grip {
+            let h = self.held_obb(self.phys, &g);
+            self.world.bodies[self.blocks[g.block].body].set_position(h.pose(), false);
+            self.kinematic_poses[2] = h;
+        }
+        self.kinematic_poses[0] = fingers[0];
+        self.kinematic_poses[1] = fingers[1];
+        self.blocks_moving = false;
     }
 
     /// Coulomb sliding friction against the table: each step, take away up to μ·g·dt of each
@@ -896,6 +996,7 @@ impl Table {
             contact_counts: self.contact_counts.clone(),
             steps: self.steps,
             physics_steps: self.physics_steps,
+            rolled_back_pulses: self.rolled_back,
         }
     }
 

@@ -72,4 +72,7 @@ pub struct Truth {
     pub steps: u64,
     /// Of those, steps that needed rapier (something near a block, or a block moving).
     pub physics_steps: u64,
+    /// Pulses that were accepted but then lost because the solver, not the stall rule,
+    /// found the motion blocked (also counted in `lost_pulses`).
+    pub rolled_back_pulses: u64,
 }
