@@ -100,6 +100,8 @@ struct Grip {
     offset_y: f64,
     /// The block's extent along x, pulses: the opening at which both fingers touch it.
     width: f64,
+    /// The block's rotation while held: its angle on grasp squared to a quarter turn.
+    angle: f64,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -323,20 +325,19 @@ impl Table {
     fn held_obb(&self, p: [f64; 3], g: &Grip) -> Obb {
         Obb {
             c: [p[0] / PULSES_PER_INCH, p[1] / PULSES_PER_INCH + g.offset_y],
-            half: self.block_half_squared(g.block),
-            angle: 0.0,
+            half: self.blocks[g.block].half,
+            angle: g.angle,
         }
     }
 
-    fn block_half_squared(&self, b: usize) -> [f64; 2] {
+    /// Block `b`'s rotation squared to the nearest quarter turn, and its world half extents
+    /// at that rotation.
+    fn block_squared(&self, b: usize) -> (f64, [f64; 2]) {
         let half = self.blocks[b].half;
-        let a = self.block_angle(b);
-        let quarter = (a / std::f64::consts::FRAC_PI_2).round() as i64;
-        if quarter.rem_euclid(2) == 1 {
-            [half[1], half[0]]
-        } else {
-            half
-        }
+        let quarter = (self.block_angle(b) / std::f64::consts::FRAC_PI_2).round();
+        let angle = quarter * std::f64::consts::FRAC_PI_2;
+        let swapped = (quarter as i64).rem_euclid(2) == 1;
+        (angle, if swapped { [half[1], half[0]] } else { half })
     }
 
     fn block_angle(&self, b: usize) -> f64 {
@@ -533,7 +534,7 @@ impl Table {
     /// Takes hold of block `b`: square it to the fingers, centre it between them, make it
     /// kinematic so it rides with the carriage.
     fn grasp(&mut self, b: usize, new_cmd: [i32; 3]) -> Result<(), Stall> {
-        let half = self.block_half_squared(b);
+        let (angle, half) = self.block_squared(b);
         let width = 2.0 * half[0] * PULSES_PER_INCH;
         if width - f64::from(new_cmd[2]) > MAX_OVERSHOOT_PULSES {
             return Err(Stall::Squeeze);
@@ -542,8 +543,8 @@ impl Table {
         let cx = f64::from(new_cmd[0]) / PULSES_PER_INCH;
         let placed = Obb {
             c: [cx, cur.c[1]],
-            half,
-            angle: 0.0,
+            half: self.blocks[b].half,
+            angle,
         };
         let jammed = self
             .walls
@@ -564,6 +565,7 @@ impl Table {
             block: b,
             offset_y: cur.c[1] - f64::from(new_cmd[1]) / PULSES_PER_INCH,
             width,
+            angle,
         });
         self.phys[2] = width;
         Ok(())
@@ -650,7 +652,22 @@ impl Table {
                     (*body.position(), body.linvel(), body.angvel())
                 })
                 .collect();
-            let before = self.worst_overlap(&fingers, held.map(|h| h.0));
+            let was = [self.kinematic_poses[0], self.kinematic_poses[1]];
+            let before = self.overlaps(&was, held.map(|h| h.0));
+            // rapier may leave a sleeping block asleep for a few steps while a kinematic finger
+            // moves into it; wake every block the jaws are near.
+            for bi in 0..self.blocks.len() {
+                if held.map(|h| h.0) != Some(bi) {
+                    let o = self.block_obb(bi);
+                    if fingers
+                        .iter()
+                        .chain(held.as_ref().map(|h| &h.1))
+                        .any(|k| k.near(&o, NEAR_MARGIN_IN))
+                    {
+                        self.world.bodies[self.blocks[bi].body].wake_up(true);
+                    }
+                }
+            }
             for (f, o) in fingers.iter().enumerate() {
                 self.world.bodies[self.fingers[f]].set_next_kinematic_position(o.pose());
             }
@@ -659,7 +676,7 @@ impl Table {
             }
             self.apply_table_friction();
             self.world.step();
-            if self.worst_overlap(&fingers, held.map(|h| h.0)) > before.max(OVERLAP_LIMIT_IN) {
+            if Self::got_worse(&before, &self.overlaps(&fingers, held.map(|h| h.0))) {
                 self.roll_back(&saved, phys_before);
                 return;
             }
@@ -685,35 +702,49 @@ impl Table {
         self.filter.push(self.raw_pressure);
     }
 
-    /// The deepest overlap (inches) of any free block with a wall, the table edge, another
-    /// block or a finger.
-    fn worst_overlap(&self, fingers: &[Obb; 2], held: Option<usize>) -> f64 {
+    /// Every overlap (inches) of a free block with a wall, the table edge, another block or
+    /// a finger, keyed by the pair (block, other): walls are 1_000 + k, edges 2_000 + k,
+    /// fingers 3_000 + f, blocks their index.
+    fn overlaps(&self, fingers: &[Obb; 2], held: Option<usize>) -> Vec<((usize, usize), f64)> {
         let n = self.blocks.len();
         let obbs: Vec<Obb> = (0..n).map(|b| self.block_obb(b)).collect();
-        let mut worst = 0.0f64;
-        let mut see = |a: &Obb, o: &Obb| {
+        let mut out = Vec::new();
+        let mut see = |key: (usize, usize), a: &Obb, o: &Obb| {
             if a.near(o, 0.0) {
-                worst = worst.max(-a.signed_distance(o));
+                let d = -a.signed_distance(o);
+                if d > 0.0 {
+                    out.push((key, d));
+                }
             }
         };
         for (b, o) in obbs.iter().enumerate() {
             if Some(b) == held {
                 continue;
             }
-            for (_, w) in &self.walls {
-                see(o, w);
+            for (k, (_, w)) in self.walls.iter().enumerate() {
+                see((b, 1_000 + k), o, w);
             }
-            for e in &self.edges {
-                see(o, e);
+            for (k, e) in self.edges.iter().enumerate() {
+                see((b, 2_000 + k), o, e);
             }
-            for f in fingers {
-                see(o, f);
+            for (f, fo) in fingers.iter().enumerate() {
+                see((b, 3_000 + f), o, fo);
             }
-            for other in obbs.iter().skip(b + 1) {
-                see(o, other);
+            for (j, other) in obbs.iter().enumerate().skip(b + 1) {
+                if Some(j) != held {
+                    see((b, j), o, other);
+                }
             }
         }
-        worst
+        out
+    }
+
+    /// True if some pair overlaps by more than the limit and more than it did before.
+    fn got_worse(before: &[((usize, usize), f64)], after: &[((usize, usize), f64)]) -> bool {
+        after.iter().any(|(key, d)| {
+            let was = before.iter().find(|(k, _)| k == key).map_or(0.0, |x| x.1);
+            *d > OVERLAP_LIMIT_IN && *d > was + 1e-5
+        })
     }
 
     /// The solver let something be driven into something else (a kinematic pusher wedged a

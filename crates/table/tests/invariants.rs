@@ -115,7 +115,7 @@ to = [3.0, 4.8]
 fn check(t: &Table) -> Result<(), TestCaseError> {
     // Not passing through: a finger is 0.25 in thick and a block 0.5 or more; the solver and
     // the jaw-closing stall rule leave overlaps of a few hundredths at worst (see docs).
-    const TOL: f64 = 0.1;
+    const TOL: f64 = 0.005;
     let truth = t.truth();
     let blocks: Vec<_> = truth
         .blocks
