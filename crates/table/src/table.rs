@@ -77,6 +77,9 @@ pub const STALL_TOLERANCE_IN: f64 = 0.001;
 const REST_SPEED: f32 = 1e-3;
 /// Kinematic bodies further than this (inches) from every block move without a physics step.
 const NEAR_MARGIN_IN: f64 = 0.05;
+/// A step that leaves any free block overlapping anything by more than this (inches), and
+/// deeper than before the step, is undone (see `roll_back`).
+const OVERLAP_LIMIT_IN: f64 = 0.003;
 
 const WALL_GROUP: Group = Group::GROUP_1;
 const BLOCK_GROUP: Group = Group::GROUP_2;
@@ -97,6 +100,8 @@ struct Grip {
     offset_y: f64,
     /// The block's extent along x, pulses: the opening at which both fingers touch it.
     width: f64,
+    /// The block's rotation while held: its angle on grasp squared to a quarter turn.
+    angle: f64,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -111,6 +116,10 @@ struct Mover {
     old: Obb,
     new: Obb,
     kind: Kind,
+    /// The motion that started the chain (inches): a pushed block is also tried moved by
+    /// this much, because friction and rotation can carry it along the motion as well as
+    /// along the contact normal.
+    drive: [f64; 2],
     /// Which fingers this motion started from (bit 0 west, bit 1 east).
     origin: u8,
 }
@@ -142,6 +151,7 @@ pub struct Table {
     raw_pressure: [f32; PRESSURE_CHANNELS],
     kinematic_poses: [Obb; 3],
     blocks_moving: bool,
+    rolled_back: u64,
     time_ns: u64,
     steps: u64,
     physics_steps: u64,
@@ -243,7 +253,10 @@ impl Table {
                     (finger_size[0] / 2.0) as f32,
                     (finger_size[1] / 2.0) as f32,
                 )
-                .friction(0.3)
+                .friction(0.0)
+                // Frictionless fingers: a finger sliding along a block must not drag it (into
+                // a wall, say); holding is kinematic, so the grip needs no friction.
+                .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(InteractionGroups::new(
                     FINGER_GROUP,
                     BLOCK_GROUP,
@@ -281,6 +294,7 @@ impl Table {
             raw_pressure: [0.0; PRESSURE_CHANNELS],
             kinematic_poses: [Obb::axis([0.0; 2], [0.0; 2]); 3],
             blocks_moving: false,
+            rolled_back: 0,
             time_ns: 0,
             steps: 0,
             physics_steps: 0,
@@ -311,20 +325,19 @@ impl Table {
     fn held_obb(&self, p: [f64; 3], g: &Grip) -> Obb {
         Obb {
             c: [p[0] / PULSES_PER_INCH, p[1] / PULSES_PER_INCH + g.offset_y],
-            half: self.block_half_squared(g.block),
-            angle: 0.0,
+            half: self.blocks[g.block].half,
+            angle: g.angle,
         }
     }
 
-    fn block_half_squared(&self, b: usize) -> [f64; 2] {
+    /// Block `b`'s rotation squared to the nearest quarter turn, and its world half extents
+    /// at that rotation.
+    fn block_squared(&self, b: usize) -> (f64, [f64; 2]) {
         let half = self.blocks[b].half;
-        let a = self.block_angle(b);
-        let quarter = (a / std::f64::consts::FRAC_PI_2).round() as i64;
-        if quarter.rem_euclid(2) == 1 {
-            [half[1], half[0]]
-        } else {
-            half
-        }
+        let quarter = (self.block_angle(b) / std::f64::consts::FRAC_PI_2).round();
+        let angle = quarter * std::f64::consts::FRAC_PI_2;
+        let swapped = (quarter as i64).rem_euclid(2) == 1;
+        (angle, if swapped { [half[1], half[0]] } else { half })
     }
 
     fn block_angle(&self, b: usize) -> f64 {
@@ -418,6 +431,7 @@ impl Table {
                     old: fo[f],
                     new: fnew[f],
                     kind: Kind::Finger(f),
+                    drive: [fnew[f].c[0] - fo[f].c[0], fnew[f].c[1] - fo[f].c[1]],
                     origin: 1 << f,
                 });
             }
@@ -429,6 +443,7 @@ impl Table {
                     old: ho,
                     new: hn,
                     kind: Kind::Held(g.block),
+                    drive: [hn.c[0] - ho.c[0], hn.c[1] - ho.c[1]],
                     origin: 3,
                 });
             }
@@ -490,6 +505,7 @@ impl Table {
                     old: actual[b],
                     new: moved,
                     kind: Kind::Pushed(b),
+                    drive: m.drive,
                     origin: m.origin,
                 });
             }
@@ -518,7 +534,7 @@ impl Table {
     /// Takes hold of block `b`: square it to the fingers, centre it between them, make it
     /// kinematic so it rides with the carriage.
     fn grasp(&mut self, b: usize, new_cmd: [i32; 3]) -> Result<(), Stall> {
-        let half = self.block_half_squared(b);
+        let (angle, half) = self.block_squared(b);
         let width = 2.0 * half[0] * PULSES_PER_INCH;
         if width - f64::from(new_cmd[2]) > MAX_OVERSHOOT_PULSES {
             return Err(Stall::Squeeze);
@@ -527,8 +543,8 @@ impl Table {
         let cx = f64::from(new_cmd[0]) / PULSES_PER_INCH;
         let placed = Obb {
             c: [cx, cur.c[1]],
-            half,
-            angle: 0.0,
+            half: self.blocks[b].half,
+            angle,
         };
         let jammed = self
             .walls
@@ -549,6 +565,7 @@ impl Table {
             block: b,
             offset_y: cur.c[1] - f64::from(new_cmd[1]) / PULSES_PER_INCH,
             width,
+            angle,
         });
         self.phys[2] = width;
         Ok(())
@@ -605,6 +622,7 @@ impl Table {
 
     fn step(&mut self) {
         self.steps += 1;
+        let phys_before = self.phys;
         for a in 0..3 {
             self.phys[a] = approach(self.phys[a], f64::from(self.cmd[a]), SLEW_PULSES_PER_STEP);
         }
@@ -626,6 +644,30 @@ impl Table {
         let mut push = [0.0f32; PRESSURE_CHANNELS];
         if need_physics {
             self.physics_steps += 1;
+            let saved: Vec<(Pose, Vector, f32)> = self
+                .blocks
+                .iter()
+                .map(|b| {
+                    let body = &self.world.bodies[b.body];
+                    (*body.position(), body.linvel(), body.angvel())
+                })
+                .collect();
+            let was = [self.kinematic_poses[0], self.kinematic_poses[1]];
+            let before = self.overlaps(&was, held.map(|h| h.0));
+            // rapier may leave a sleeping block asleep for a few steps while a kinematic finger
+            // moves into it; wake every block the jaws are near.
+            for bi in 0..self.blocks.len() {
+                if held.map(|h| h.0) != Some(bi) {
+                    let o = self.block_obb(bi);
+                    if fingers
+                        .iter()
+                        .chain(held.as_ref().map(|h| &h.1))
+                        .any(|k| k.near(&o, NEAR_MARGIN_IN))
+                    {
+                        self.world.bodies[self.blocks[bi].body].wake_up(true);
+                    }
+                }
+            }
             for (f, o) in fingers.iter().enumerate() {
                 self.world.bodies[self.fingers[f]].set_next_kinematic_position(o.pose());
             }
@@ -634,6 +676,10 @@ impl Table {
             }
             self.apply_table_friction();
             self.world.step();
+            if Self::got_worse(&before, &self.overlaps(&fingers, held.map(|h| h.0))) {
+                self.roll_back(&saved, phys_before);
+                return;
+            }
             self.blocks_moving = self.settle_slow_blocks();
             push = self.push_pressure(&fingers);
         } else if moved {
@@ -654,6 +700,91 @@ impl Table {
         self.contacts = contacts;
         self.raw_pressure = self.target_pressure(&push);
         self.filter.push(self.raw_pressure);
+    }
+
+    /// Every overlap (inches) of a free block with a wall, the table edge, another block or
+    /// a finger, keyed by the pair (block, other): walls are 1_000 + k, edges 2_000 + k,
+    /// fingers 3_000 + f, blocks their index.
+    fn overlaps(&self, fingers: &[Obb; 2], held: Option<usize>) -> Vec<((usize, usize), f64)> {
+        let n = self.blocks.len();
+        let obbs: Vec<Obb> = (0..n).map(|b| self.block_obb(b)).collect();
+        let mut out = Vec::new();
+        let mut see = |key: (usize, usize), a: &Obb, o: &Obb| {
+            if a.near(o, 0.0) {
+                let d = -a.signed_distance(o);
+                if d > 0.0 {
+                    out.push((key, d));
+                }
+            }
+        };
+        for (b, o) in obbs.iter().enumerate() {
+            if Some(b) == held {
+                continue;
+            }
+            for (k, (_, w)) in self.walls.iter().enumerate() {
+                see((b, 1_000 + k), o, w);
+            }
+            for (k, e) in self.edges.iter().enumerate() {
+                see((b, 2_000 + k), o, e);
+            }
+            for (f, fo) in fingers.iter().enumerate() {
+                see((b, 3_000 + f), o, fo);
+            }
+            for (j, other) in obbs.iter().enumerate().skip(b + 1) {
+                if Some(j) != held {
+                    see((b, j), o, other);
+                }
+            }
+        }
+        out
+    }
+
+    /// True if some pair overlaps by more than the limit and more than it did before.
+    fn got_worse(before: &[((usize, usize), f64)], after: &[((usize, usize), f64)]) -> bool {
+        after.iter().any(|(key, d)| {
+            let was = before.iter().find(|(k, _)| k == key).map_or(0.0, |x| x.1);
+            *d > OVERLAP_LIMIT_IN && *d > was + 1e-5
+        })
+    }
+
+    /// The solver let something be driven into something else (a kinematic pusher wedged a
+    /// block by rotation, say): undo the step and lose the pulses not yet travelled, as a
+    /// stalled stepper would.
+    fn roll_back(&mut self, saved: &[(Pose, Vector, f32)], phys_before: [f64; 3]) {
+        for (b, (pose, v, w)) in self.blocks.iter().zip(saved) {
+            let body = &mut self.world.bodies[b.body];
+            if body.is_dynamic() {
+                body.set_position(*pose, false);
+                body.set_linvel(*v * 0.0, false);
+                body.set_angvel(*w * 0.0, false);
+            }
+        }
+        for (a, &was) in phys_before.iter().enumerate() {
+            if was != self.phys[a] {
+                let back = if self.phys[a] > was {
+                    was.floor()
+                } else {
+                    was.ceil()
+                };
+                let lost = (f64::from(self.cmd[a]) - back).abs().round() as u64;
+                self.lost[a] += lost;
+                self.rolled_back += lost;
+                self.cmd[a] = back as i32;
+                self.phys[a] = was;
+            }
+        }
+        let fingers = self.finger_obbs(self.phys, self.grip.as_ref());
+        for (f, o) in fingers.iter().enumerate() {
+            self.world.bodies[self.fingers[f]].set_position(o.pose(), false);
+        }
+        if let Some(g) = self.grip {
+            let h = self.held_obb(self.phys, &g);
+            self.world.bodies[self.blocks[g.block].body].set_position(h.pose(), false);
+            self.kinematic_poses[2] = h;
+        }
+        self.kinematic_poses[0] = fingers[0];
+        self.kinematic_poses[1] = fingers[1];
+        self.blocks_moving = false;
     }
 
     /// Coulomb sliding friction against the table: each step, take away up to μ·g·dt of each
@@ -896,6 +1027,7 @@ impl Table {
             contact_counts: self.contact_counts.clone(),
             steps: self.steps,
             physics_steps: self.physics_steps,
+            rolled_back_pulses: self.rolled_back,
         }
     }
 
