@@ -425,3 +425,39 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn combined_and_empty_pulses_do_what_the_table_says() {
+    let mut b = bench(KinematicPlant::default());
+    // 6536: start (clears done), then read: the previous result (0 at power-up), AC replaced.
+    b.iot_op(ADSC, 6);
+    b.iot_op(ADST, 0);
+    b.spend(20_000);
+    assert!(b.device().state().ad_done);
+    let p = b.next_pulse_time();
+    assert_eq!(b.iot_op(0o6536, 0o7777), IotResult::unchanged(682));
+    assert!(!b.device().state().ad_done);
+    assert_eq!(b.due_time(TOKEN_CONVERSION), Some(p + 20_000));
+    // 6537 after the conversion: skip on done, start again, read the new result.
+    b.spend(20_000);
+    assert_eq!(
+        b.iot_op(0o6537, 0),
+        IotResult {
+            ac: 682,
+            skip: true
+        }
+    );
+    // 6307: skip on the flag (clear), clear it, load 3 (300 µs) and clear AC.
+    let p = b.next_pulse_time();
+    assert_eq!(b.iot_op(0o6307, 3), IotResult { ac: 0, skip: false });
+    assert_eq!(b.due_time(TOKEN_TICK), Some(p + 300_000));
+    // Pulses with no meaning change nothing (once 6537's conversion is over).
+    b.spend(20_000);
+    let before = *b.device().state();
+    for op in [
+        0o6300, 0o6310, 0o6332, 0o6330, 0o6542, 0o6544, 0o6540, 0o6320, 0o6530,
+    ] {
+        assert_eq!(b.iot_op(op, 0o1234), IotResult::unchanged(0o1234), "{op:o}");
+    }
+    assert_eq!(*b.device().state(), before);
+}
