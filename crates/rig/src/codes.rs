@@ -13,16 +13,28 @@ pub const MOTOR_CODE: u8 = 0o31;
 pub const CONTACT_CODE: u8 = 0o32;
 /// Limit switches device code.
 pub const LIMIT_CODE: u8 = 0o33;
+/// Corner sensors device code (only with [`crate::RigOptions::corner_sensors`]).
+pub const CORNER_CODE: u8 = 0o34;
 /// A/D converter device code.
 pub const AD_CODE: u8 = 0o53;
 /// A/D multiplexer device code.
 pub const MUX_CODE: u8 = 0o54;
-/// Every code the rig answers, in the order listed above.
+/// Every code the rig answers without the corner sensors.
 pub const RIG_CODES: [u8; 6] = [
     PULSE_CLOCK_CODE,
     MOTOR_CODE,
     CONTACT_CODE,
     LIMIT_CODE,
+    AD_CODE,
+    MUX_CODE,
+];
+/// Every code the rig answers with the corner sensors fitted.
+pub const RIG_CODES_WITH_CORNERS: [u8; 7] = [
+    PULSE_CLOCK_CODE,
+    MOTOR_CODE,
+    CONTACT_CODE,
+    LIMIT_CODE,
+    CORNER_CODE,
     AD_CODE,
     MUX_CODE,
 ];
@@ -49,6 +61,10 @@ pub const CSRD: u16 = 0o6324;
 pub const LSSK: u16 = 0o6331;
 /// OR the six limit switch bits into AC.
 pub const LSRD: u16 = 0o6334;
+/// Skip if any corner sensor is closed (corner option).
+pub const CCSK: u16 = 0o6341;
+/// OR the four corner sensor bits into AC bits 8–11 (corner option).
+pub const CCRD: u16 = 0o6344;
 /// Skip if the A/D done flag is set.
 pub const ADSF: u16 = 0o6531;
 /// Start an A/D conversion.

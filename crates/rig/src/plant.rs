@@ -52,6 +52,12 @@ pub enum Direction {
 pub const CONTACT_SENSORS: u32 = 10;
 /// The mask of the contact sensor bits (sensor `n` is `1 << n`).
 pub const CONTACT_MASK: u16 = (1 << CONTACT_SENSORS) - 1;
+/// The optional corner sensors, bits 10–13 of [`Plant::contacts`]: the west finger's
+/// north-west and south-west outer corners, then the east finger's north-east and south-east
+/// (the table's layout; the thesis says corner sensors "facing diagonally would help").
+pub const CORNER_MASK: u16 = 0o36000;
+/// How far the corner bits are shifted in [`Plant::contacts`] (to bits 8–11 of AC in 6344).
+pub const CORNER_SHIFT: u32 = 10;
 
 /// Limit switch bit: x carriage at its west end.
 pub const LIMIT_X_MINUS: u8 = 0o01;
@@ -90,7 +96,9 @@ pub trait Plant {
     /// Moves the world forward by `dt` nanoseconds of emulated time (one physics step).
     fn advance(&mut self, dt: Nanos);
 
-    /// The ten contact sensors as of the last step: sensor `n` closed is bit `1 << n`.
+    /// The contact sensors as of the last step: sensor `n` closed is bit `1 << n`; bits 0–9
+    /// the ten standard sensors, bits 10–13 the optional corner sensors ([`CORNER_MASK`]; 0
+    /// when not fitted).
     fn contacts(&self) -> u16;
 
     /// The six limit switches as of the last step ([`LIMIT_X_MINUS`] … [`LIMIT_JAW_WIDE`]).

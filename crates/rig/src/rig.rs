@@ -16,6 +16,7 @@
 //! | 31 motor register | — | clear register | OR AC bits 3–11 (mask 0333) into it |
 //! | 32 contacts | skip if flag | clear flag | OR sensor bits into AC |
 //! | 33 limits | skip if any closed | — | OR limit bits into AC |
+//! | 34 corners (option) | skip if any closed | — | OR corner bits into AC bits 8–11 |
 //! | 53 A/D | skip if done | start conversion | AC := result, clear done |
 //! | 54 multiplexer | select channel AC bits 9–11 | — | — |
 //!
@@ -43,11 +44,11 @@ use pdp8::device::{Bus, Device, IotResult, Pulses};
 use pdp8::time::{MILLISECOND, Nanos};
 
 use crate::codes::{
-    AD_CODE, CONTACT_CODE, CONVERSION_TIME, JAW_ENABLE, LIMIT_CODE, MOTOR_CODE,
-    MOTOR_REGISTER_MASK, MUX_CODE, PULSE_CLOCK_CODE, PULSE_CLOCK_UNIT, RIG_CODES, X_ENABLE,
-    Y_ENABLE, enabled_motors,
+    AD_CODE, CONTACT_CODE, CONVERSION_TIME, CORNER_CODE, JAW_ENABLE, LIMIT_CODE, MOTOR_CODE,
+    MOTOR_REGISTER_MASK, MUX_CODE, PULSE_CLOCK_CODE, PULSE_CLOCK_UNIT, RIG_CODES,
+    RIG_CODES_WITH_CORNERS, X_ENABLE, Y_ENABLE, enabled_motors,
 };
-use crate::plant::{CONTACT_MASK, Direction, LIMIT_MASK, Motor, Plant};
+use crate::plant::{CONTACT_MASK, CORNER_MASK, CORNER_SHIFT, Direction, LIMIT_MASK, Motor, Plant};
 
 const TOKEN_TICK: u32 = 0;
 const TOKEN_CONVERSION: u32 = 1;
@@ -59,8 +60,12 @@ pub struct RigOptions {
     /// The hardware "Touch" switch: while off, closing contact sensors do not set the flag
     /// (the sensors still read in 6324). On by default.
     pub touch_switch: bool,
-    /// Which contact sensors may set the flag (bit `n` = sensor `n`); all ten by default.
+    /// Which contact sensors may set the flag (bit `n` = sensor `n`, corners in bits 10–13);
+    /// all by default.
     pub contact_enable: u16,
+    /// Whether the four corner sensors are fitted: the rig then also answers code 34, and a
+    /// closing corner sensor sets the contact flag. Off by default (the apparatus had none).
+    pub corner_sensors: bool,
     /// The emulated interval between physics steps while the plant is active.
     pub physics_step: Nanos,
     /// Whether to keep a log of every tick, pulse, step, contact flag and conversion.
@@ -71,7 +76,8 @@ impl Default for RigOptions {
     fn default() -> Self {
         RigOptions {
             touch_switch: true,
-            contact_enable: CONTACT_MASK,
+            contact_enable: CONTACT_MASK | CORNER_MASK,
+            corner_sensors: false,
             physics_step: MILLISECOND,
             record_events: false,
         }
@@ -150,7 +156,8 @@ pub struct RigState {
     pub contact_flag: bool,
     /// When the contact flag was last set.
     pub contact_flag_at: Option<Nanos>,
-    /// The contact bits as of the last sample (the last step).
+    /// The contact bits as of the last sample (the last step), corners in bits 10–13 when
+    /// fitted.
     pub contacts: u16,
     /// Multiplexer channel (0–7).
     pub channel: u8,
@@ -186,7 +193,7 @@ pub struct Rig<P> {
 impl<P: Plant> Rig<P> {
     /// The rig at power-up around `plant`: clock stopped, motors off, flags clear, channel 0.
     pub fn new(plant: P, options: RigOptions) -> Self {
-        let contacts = plant.contacts() & CONTACT_MASK;
+        let contacts = plant.contacts() & Self::wired(&options);
         Rig {
             plant,
             options,
@@ -283,13 +290,22 @@ impl<P: Plant> Rig<P> {
 
     /// Samples the contacts at `at`; enabled sensors that closed set the flag (Touch on).
     fn sample(&mut self, at: Nanos) {
-        let contacts = self.plant.contacts() & CONTACT_MASK;
+        let contacts = self.plant.contacts() & Self::wired(&self.options);
         let closed = contacts & !self.state.contacts & self.options.contact_enable;
         self.state.contacts = contacts;
         if closed != 0 && self.options.touch_switch {
             self.state.contact_flag = true;
             self.state.contact_flag_at = Some(at);
             self.record(at, RigEventKind::ContactFlag { closed });
+        }
+    }
+
+    /// The contact bits wired to the interface.
+    fn wired(options: &RigOptions) -> u16 {
+        if options.corner_sensors {
+            CONTACT_MASK | CORNER_MASK
+        } else {
+            CONTACT_MASK
         }
     }
 
@@ -394,7 +410,11 @@ impl<P: Plant + 'static> Device for Rig<P> {
     }
 
     fn device_codes(&self) -> &[u8] {
-        &RIG_CODES
+        if self.options.corner_sensors {
+            &RIG_CODES_WITH_CORNERS
+        } else {
+            &RIG_CODES
+        }
     }
 
     fn iot(&mut self, code: u8, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
@@ -430,7 +450,7 @@ impl<P: Plant + 'static> Device for Rig<P> {
                     self.state.contact_flag = false;
                 }
                 if pulses.iop4() {
-                    r.ac |= self.state.contacts;
+                    r.ac |= self.state.contacts & CONTACT_MASK;
                 }
             }
             LIMIT_CODE => {
@@ -440,6 +460,15 @@ impl<P: Plant + 'static> Device for Rig<P> {
                 }
                 if pulses.iop4() {
                     r.ac |= limits;
+                }
+            }
+            CORNER_CODE if self.options.corner_sensors => {
+                let corners = (self.state.contacts & CORNER_MASK) >> CORNER_SHIFT;
+                if pulses.iop1() {
+                    r.skip = corners != 0;
+                }
+                if pulses.iop4() {
+                    r.ac |= corners;
                 }
             }
             AD_CODE => {

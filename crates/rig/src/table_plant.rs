@@ -7,8 +7,9 @@
 //! 6 the potentiometer (0–1.5 inch, rounded to 0–1023); the table is active until it has
 //! settled.
 //!
-//! The table's optional corner sensors (its bits 10–13) do not fit the 12-bit read of code 32
-//! beside the ten standard sensors and are not wired to the rig (see `docs/rig.md`).
+//! The table's optional corner sensors (its bits 10–13, present with the scenario option
+//! `corner_sensors`) are passed on as the rig's corner bits, read on code 34 when the rig has
+//! [`crate::RigOptions::corner_sensors`].
 //!
 //! The table steps its physics on its own absolute 1 ms grid of its own clock, and the rig
 //! keeps that clock equal to emulated time (the rig is built at time 0 with the table, steps
@@ -18,7 +19,9 @@
 use pdp8::time::Nanos;
 use table::{PulseOutcome, Table};
 
-use crate::plant::{CONTACT_MASK, Direction, LIMIT_MASK, Motor, POTENTIOMETER_CHANNEL, Plant};
+use crate::plant::{
+    CONTACT_MASK, CORNER_MASK, Direction, LIMIT_MASK, Motor, POTENTIOMETER_CHANNEL, Plant,
+};
 
 fn table_motor(motor: Motor) -> table::Motor {
     match motor {
@@ -47,7 +50,7 @@ impl Plant for Table {
     }
 
     fn contacts(&self) -> u16 {
-        self.sensors().contacts & CONTACT_MASK
+        self.sensors().contacts & (CONTACT_MASK | CORNER_MASK)
     }
 
     fn limits(&self) -> u8 {

@@ -219,3 +219,44 @@ fn collision_recovery_on_the_table_returns_to_the_start() {
         }
     );
 }
+
+/// The thesis's Figure 5b: the jaws move diagonally onto a block's corner. The east finger
+/// (x 2.0..2.25, y 1.125..1.875 at grid (2, 2), opening 1 inch) has its north-east corner
+/// 0.2 inch south-west of the block's south-west corner (block centre (2.825, 2.45)), exactly
+/// on the diagonal: no standard sensor faces it.
+const DIAGONAL: &str = "[options]
+corner_sensors = true
+
+[jaws]
+grid = [2, 2]
+opening = 1.0
+
+[[block]]
+name = \"corner\"
+at = [2.825, 2.45]
+";
+
+#[test]
+fn only_a_corner_sensor_sees_a_diagonal_collision() {
+    let asm = assemble("corner.pa", include_str!("programs/corner.pa"));
+    let options = RigOptions {
+        corner_sensors: true,
+        record_events: true,
+        ..RigOptions::default()
+    };
+    let mut sys = RigSystem::new(table(DIAGONAL), options);
+    sys.load_image(&asm.image);
+    sys.start(0o200);
+    assert_eq!(sys.run_until(2_000 * MS), StopReason::Halted);
+    // 20 diagonal pulses close the 0.2-inch gap; the corner sensor (north-east, AC 0004) closes
+    // while the carriage covers the 20th, before the 21st tick.
+    assert_eq!(word(&sys, &asm, "TICKS"), 20);
+    assert_eq!(word(&sys, &asm, "SENS"), 0, "no standard sensor");
+    assert_eq!(word(&sys, &asm, "CORN"), 0o0004);
+    let flag = sys.rig().state().contact_flag_at.expect("contact");
+    assert!(flag > LOAD + 20 * T && flag < LOAD + 21 * T, "{flag}");
+    // Tick 20 is at 100.01475 ms; the carriage covers 0.25 pulse per step on both axes, so
+    // after the steps at 101, 102, 103 ms the corners are (0.0025, 0.0025) inch apart, 0.0035
+    // inch on the diagonal, beyond the 0.003-inch tolerance: the step at 104 ms closes it.
+    assert_eq!(flag, 104 * MS);
+}

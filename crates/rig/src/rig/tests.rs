@@ -461,3 +461,70 @@ fn combined_and_empty_pulses_do_what_the_table_says() {
     }
     assert_eq!(*b.device().state(), before);
 }
+
+/// A plant whose sensors the test sets directly; a pulse makes it active for one step.
+#[derive(Debug, Default)]
+struct Scripted {
+    contacts: u16,
+    next_contacts: u16,
+    active: bool,
+}
+
+impl Plant for Scripted {
+    fn pulse(&mut self, _: Motor, _: Direction) -> bool {
+        self.active = true;
+        true
+    }
+    fn advance(&mut self, _: Nanos) {
+        if self.active {
+            self.contacts = self.next_contacts;
+        }
+        self.active = false;
+    }
+    fn contacts(&self) -> u16 {
+        self.contacts
+    }
+    fn limits(&self) -> u8 {
+        0
+    }
+    fn analog(&self, _: u8) -> u16 {
+        0
+    }
+    fn is_active(&self) -> bool {
+        self.active
+    }
+}
+
+#[test]
+fn corner_sensors_answer_code_34_only_when_fitted() {
+    let corners = RigOptions {
+        corner_sensors: true,
+        ..RigOptions::default()
+    };
+    assert_eq!(
+        Rig::new(Scripted::default(), RigOptions::default()).device_codes(),
+        &RIG_CODES
+    );
+    assert_eq!(
+        Rig::new(Scripted::default(), corners).device_codes(),
+        &RIG_CODES_WITH_CORNERS
+    );
+    for (options, flag, read) in [(corners, true, 0o0004), (RigOptions::default(), false, 0)] {
+        // The NE corner (bit 12) closes on the step after the first pulse; nothing else does.
+        let plant = Scripted {
+            next_contacts: 1 << 12,
+            ..Scripted::default()
+        };
+        let mut b = Bench::new(Rig::new(plant, options));
+        b.iot_op(MRLD, X_ENABLE | X_PLUS | Y_ENABLE | Y_PLUS);
+        b.iot_op(PCLI, 10);
+        b.spend(3 * MS);
+        assert_eq!(b.device().state().contact_flag, flag);
+        assert_eq!(b.device().state().contact_flag_at, flag.then_some(2 * MS));
+        // 6324 never shows the corners; 6344 shows them in AC bits 8-11 (0004 = north-east).
+        assert_eq!(b.iot_op(CSRD, 0).ac, 0);
+        let r = b.iot_op(0o6345, 0o4000);
+        assert_eq!(r.ac, 0o4000 | read, "{options:?}");
+        assert_eq!(r.skip, flag);
+    }
+}
