@@ -17,25 +17,42 @@ fn main() {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     detect_maindec(&manifest, "MANIP8_MAINDEC_DIR");
     embed_program(
-        &manifest.join("firmware/demo/demo.pa"),
+        &[manifest.join("firmware/demo/demo.pa")],
         "START",
         &out,
         "demo",
     );
+    // The rig demonstration, with the rig's IOT names in front (as `manip8 run` assembles
+    // every `.pa` firmware).
+    embed_program(
+        &[
+            manifest.join("firmware/rig-demo/rigdefs.pa"),
+            manifest.join("firmware/rig-demo/rigdemo.pa"),
+        ],
+        "START",
+        &out,
+        "rigdemo",
+    );
 }
 
-/// Assembles `source` and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
+/// Assembles `sources` (one program, in order) and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
 /// `<name>_start.rs` (the value of the label `start_label`) into `out`.
-fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
-    println!("cargo::rerun-if-changed={}", source.display());
-    let text = std::fs::read_to_string(source)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
-    let shown = source
-        .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
-        .unwrap_or(source)
-        .display()
-        .to_string();
-    let assembly = pal8::assemble(&[pal8::Source::new(shown, text)], &pal8::Options::default());
+fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str) {
+    let mut texts = Vec::new();
+    for source in sources {
+        println!("cargo::rerun-if-changed={}", source.display());
+        let text = std::fs::read_to_string(source)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
+        let shown = source
+            .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
+            .unwrap_or(source)
+            .display()
+            .to_string();
+        texts.push(pal8::Source::new(shown, text));
+    }
+    // Errors name the program by its last (main) file.
+    let source = sources.last().expect("at least one source");
+    let assembly = pal8::assemble(&texts, &pal8::Options::default());
     if assembly.has_errors() {
         let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
         panic!(

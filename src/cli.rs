@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use pdp8::model::Model;
 use pdp8::time::Nanos;
 
-use crate::octal::{parse_seconds, parse_word};
+use crate::octal::{parse_seconds, parse_speed, parse_word};
 
 /// manip8: a cycle-exact PDP-8/I, and Whitney's 1968 supervisory-controlled manipulator.
 ///
@@ -27,6 +27,8 @@ pub struct Cli {
 pub enum Command {
     /// Load paper tapes (BIN or RIM, detected) into core and run them on the console teletype.
     Tape(TapeArgs),
+    /// Boot a program on the manipulator rig with the plotting table of a scenario.
+    Run(RunCmdArgs),
 }
 
 /// The processor model to emulate.
@@ -107,4 +109,61 @@ pub struct DemoArgs {
     /// Run as fast as the host allows instead of at the real machine's speed.
     #[arg(long)]
     pub fast: bool,
+}
+
+/// A two-position switch on the rig's panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+/// `manip8 run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunCmdArgs {
+    /// The scenario: a built-in name (film, maze, doorway) or a TOML file.
+    #[arg(long, default_value = "film", value_name = "NAME|FILE")]
+    pub scenario: String,
+    /// The program: a paper tape (BIN or RIM, detected) or PAL-8 source (`.pa`, assembled with
+    /// the rig's IOT names predefined). Default: the built-in rig demonstration.
+    #[arg(long, value_name = "FILE")]
+    pub firmware: Option<PathBuf>,
+    /// Start address (octal). Default: the program's START label (PAL-8 source and the
+    /// built-in demonstration), else 0200.
+    #[arg(long, value_parser = parse_word, value_name = "OCTAL")]
+    pub start: Option<u16>,
+    /// Lines for the operator to type, one at a time, each when the program waits for input and
+    /// the teletype has been quiet for half a second. Without it the keyboard is the terminal,
+    /// or standard input (read the same way, a line at a time) when that is not a terminal.
+    #[arg(long, value_name = "FILE")]
+    pub script: Option<PathBuf>,
+    /// Switch register (octal).
+    #[arg(long, default_value = "0000", value_parser = parse_word, value_name = "OCTAL")]
+    pub sr: u16,
+    /// Pace emulated time to the wall clock (same as --speed 1).
+    #[arg(long, conflicts_with = "speed")]
+    pub realtime: bool,
+    /// Pace emulated time to N times real time (N > 0, decimal). Without it or --realtime the
+    /// run goes as fast as the host allows.
+    #[arg(long, value_name = "N", value_parser = parse_speed)]
+    pub speed: Option<f64>,
+    /// Write the truth at the end (machine, rig counters, jaws, blocks, sensors) as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub report: Option<PathBuf>,
+    /// Write every teletype character, printed and typed, with its emulated time, as JSON
+    /// lines.
+    #[arg(long, value_name = "FILE")]
+    pub transcript: Option<PathBuf>,
+    /// Stop after this much emulated time, in seconds (exit status 3).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub limit_time: Option<Nanos>,
+    /// The rig's Touch switch: off, closing contact sensors do not set the contact flag.
+    #[arg(long, value_enum, default_value_t = Switch::On, value_name = "on|off")]
+    pub touch: Switch,
+    /// Fit the optional corner sensors (device code 34; the table gets its four corner
+    /// sensors).
+    #[arg(long)]
+    pub corner_sensors: bool,
 }

@@ -1,12 +1,15 @@
 //! manip8: run the 1968 PDP-8/I and, in time, Whitney's supervisory-controlled manipulator.
 //!
 //! The binary is the only part of the project that touches the host: files, the terminal, the
-//! wall clock. Everything it runs lives in the library crates (`pdp8`, `pal8`).
+//! wall clock. Everything it runs lives in the library crates (`pdp8`, `pal8`,
+//! `rig`, `table`).
 
 mod cli;
 mod demo;
 mod input;
 mod octal;
+mod report;
+mod run_cmd;
 mod session;
 mod tape_cmd;
 mod terminal;
@@ -24,6 +27,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Tape(args)) => tape_cmd::run(&args),
+        Some(Command::Run(args)) => run_cmd::run(&args),
         None => demo::run(&cli.demo),
     };
     match result {

@@ -44,6 +44,18 @@ pub fn parse_seconds(text: &str) -> Result<Nanos, String> {
         .ok_or_else(|| format!("'{t}' seconds is too long"))
 }
 
+/// Parses a pacing factor (`1`, `0.5`, `50`): a finite decimal number above zero.
+pub fn parse_speed(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let value: f64 = t
+        .parse()
+        .map_err(|_| format!("'{t}' is not a number such as 1, 0.5 or 50"))?;
+    if !value.is_finite() || value <= 0.0 {
+        return Err(format!("'{t}': the speed must be a number above 0"));
+    }
+    Ok(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -67,11 +79,23 @@ mod tests {
         assert!(parse_seconds("99999999999999999999").is_err());
     }
 
+    #[test]
+    fn speeds_are_positive_and_finite() {
+        assert_eq!(parse_speed("50"), Ok(50.0));
+        assert_eq!(parse_speed("0.5"), Ok(0.5));
+        assert!(parse_speed("0").is_err());
+        assert!(parse_speed("-2").is_err());
+        assert!(parse_speed("inf").is_err());
+        assert!(parse_speed("NaN").is_err());
+        assert!(parse_speed("fast").is_err());
+    }
+
     proptest::proptest! {
         #[test]
         fn no_text_makes_the_parsers_panic(s in "\\PC{0,24}") {
             let _ = parse_word(&s);
             let _ = parse_seconds(&s);
+            let _ = parse_speed(&s);
         }
     }
 }

@@ -1,0 +1,325 @@
+//! `manip8 run`: boot a program on the rig (`rig::RigSystem`) with the plotting table of a
+//! scenario, let an operator (a script, standard input or the terminal) talk to it through the
+//! teletype, and at the end write what really happened.
+//!
+//! The loop is the rig's own session driver: the scripted operator types a line when the
+//! program waits for input and the teletype has been quiet for half a second
+//! (`RigSystem::run_script`), every printed and typed character goes into the rig's transcript
+//! with its emulated time. It does not reuse `session::run` (the console loop of `manip8 tape`)
+//! because that loop types the whole script ahead at once and does not record typed keys; here
+//! the terminal's keys go through `RigSystem::type_text`, so they are in the transcript too.
+//!
+//! The machine runs in slices of emulated time only so that the host can look in: 10 ms when
+//! pacing to the wall clock or reading the terminal, 1 s otherwise (output appears as it is
+//! printed). Slices never change what the machine does: the rig and the teletype act at exact
+//! emulated times, and the operator's decisions are taken at the moments the teletype signals.
+
+use std::io::{IsTerminal, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use pdp8::devices::teletype::CHARACTER_TIME;
+use pdp8::machine::StopReason;
+use pdp8::time::{MILLISECOND, Nanos, SECOND};
+use rig::{RigOptions, RigSystem, SessionStop};
+use table::{Scenario, Table};
+
+use crate::cli::{RunCmdArgs, Switch};
+use crate::report::{Report, transcript_json};
+use crate::session::{Ended, Outcome};
+use crate::tape_cmd::{exit_code, load_tape, report};
+use crate::terminal::{Key, RawTerminal};
+
+/// The built-in rig demonstration's memory image, assembled at build time (address, word).
+const RIGDEMO_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/rigdemo_image.rs"));
+/// Its start address.
+const RIGDEMO_START: u16 = include!(concat!(env!("OUT_DIR"), "/rigdemo_start.rs"));
+/// The rig's IOT names, assembled in front of every `.pa` firmware.
+const RIGDEFS: &str = include_str!("../firmware/rig-demo/rigdefs.pa");
+
+/// Emulated time per slice when the host must look in often (wall clock, terminal).
+const SHORT_SLICE: Nanos = 10 * MILLISECOND;
+/// Emulated time per slice otherwise.
+const LONG_SLICE: Nanos = SECOND;
+/// The control character that stops a terminal session (Ctrl-E, SIMH's WRU).
+const STOP_KEY: u8 = 0o005;
+
+/// Where the keyboard's characters come from.
+enum Keyboard {
+    /// Lines typed by the rig's scripted operator.
+    Script,
+    /// The host terminal in raw mode.
+    Terminal(RawTerminal),
+}
+
+/// The firmware once loaded.
+struct Firmware {
+    /// What to call it in the report.
+    label: String,
+    /// Where it starts unless `--start` says otherwise.
+    start: u16,
+}
+
+/// Runs `manip8 run`.
+pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
+    let (mut scenario, scenario_label) = load_scenario(&args.scenario)?;
+    if args.corner_sensors {
+        scenario.options.corner_sensors = true;
+    }
+    let table = Table::new(&scenario).map_err(anyhow::Error::new)?;
+    let options = RigOptions {
+        touch_switch: args.touch == Switch::On,
+        corner_sensors: args.corner_sensors,
+        ..RigOptions::default()
+    };
+    let mut rs = RigSystem::new(table, options);
+    let firmware = load_firmware(&mut rs, args.firmware.as_deref())?;
+    let script = match &args.script {
+        Some(path) => Some(
+            std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the script {}", path.display()))?,
+        ),
+        None => None,
+    };
+    // Open the output files before running, so that a bad path is bad input, not a lost run.
+    let report_file = args.report.as_deref().map(create).transpose()?;
+    let transcript_file = args.transcript.as_deref().map(create).transpose()?;
+
+    let keyboard = match script {
+        Some(text) => {
+            rs.script_lines(text.lines().map(str::to_string));
+            Keyboard::Script
+        }
+        None if std::io::stdin().is_terminal() => Keyboard::Terminal(RawTerminal::open()?),
+        None => {
+            let mut text = String::new();
+            std::io::stdin()
+                .read_to_string(&mut text)
+                .context("reading the operator's lines from standard input")?;
+            rs.script_lines(text.lines().map(str::to_string));
+            Keyboard::Script
+        }
+    };
+
+    // LOAD ADD takes the address from the switches, so set the switch register after it.
+    let m = rs.machine_mut();
+    m.load_address(args.start.unwrap_or(firmware.start));
+    m.set_switches(args.sr);
+    m.start();
+    let speed = if args.realtime { Some(1.0) } else { args.speed };
+    let ended = drive(&mut rs, &keyboard, speed, args.limit_time)?;
+    drop(keyboard);
+
+    let stop = match ended.outcome {
+        Outcome::Halted => "halted",
+        Outcome::InputUsedUp => "script done",
+        Outcome::TimeLimit => "time limit",
+        _ => "interrupted",
+    };
+    if let Some((path, mut file)) = transcript_file {
+        file.write_all(transcript_json(rs.transcript().entries()).as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some((path, mut file)) = report_file {
+        let report = Report::of(&rs, scenario_label, firmware.label, stop);
+        file.write_all(report.to_json().as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    report(&rs.system, ended);
+    Ok(exit_code(ended.outcome))
+}
+
+fn create(path: &Path) -> Result<(PathBuf, std::fs::File)> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+    Ok((path.to_path_buf(), file))
+}
+
+/// A built-in scenario by name, or a TOML file. A word that names no built-in and does not
+/// look like a path is reported as an unknown built-in (the message lists them).
+fn load_scenario(arg: &str) -> Result<(Scenario, String)> {
+    if table::scenario::BUILTIN_NAMES.contains(&arg) {
+        return Ok((Scenario::builtin(arg)?, arg.to_string()));
+    }
+    let path = Path::new(arg);
+    let looks_like_a_file = arg.contains(['/', '.', '\\']) || path.exists();
+    if !looks_like_a_file {
+        // Scenario::builtin's error names the built-ins.
+        return Err(Scenario::builtin(arg).err().map_or_else(
+            || anyhow::anyhow!("no scenario {arg:?}"),
+            anyhow::Error::new,
+        ));
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the scenario {}", path.display()))?;
+    let shown = path.display().to_string();
+    let scenario = Scenario::from_toml(&text, &shown)?;
+    Ok((scenario, shown))
+}
+
+/// Loads the firmware into core: PAL-8 source (assembled with the rig's IOT names in front), a
+/// BIN or RIM tape, or the built-in demonstration.
+#[allow(clippy::print_stderr)] // the assembler's warnings are for the user
+fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmware> {
+    let Some(file) = file else {
+        rs.machine_mut().load_image(RIGDEMO_IMAGE);
+        return Ok(Firmware {
+            label: "built-in rig demonstration".into(),
+            start: RIGDEMO_START,
+        });
+    };
+    let label = file.display().to_string();
+    let is_source = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("pa"));
+    if !is_source {
+        load_tape(&mut rs.system, file)?;
+        return Ok(Firmware {
+            label,
+            start: 0o200,
+        });
+    }
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
+    let sources = [
+        pal8::Source::new("rigdefs.pa", RIGDEFS),
+        pal8::Source::new(label.clone(), text),
+    ];
+    let assembly = pal8::assemble(&sources, &pal8::Options::default());
+    let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
+    if assembly.has_errors() {
+        bail!(
+            "{} does not assemble ({} error{}):\n{}",
+            file.display(),
+            assembly.error_count(),
+            if assembly.error_count() == 1 { "" } else { "s" },
+            messages.join("\n")
+        );
+    }
+    for message in &messages {
+        eprintln!("{message}");
+    }
+    if let Some(field) = assembly.image.fields().into_iter().find(|f| *f != 0) {
+        bail!(
+            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
+            file.display()
+        );
+    }
+    rs.load_image(&assembly.image);
+    let start = assembly.symbol("START").map_or(0o200, |s| s.value);
+    Ok(Firmware { label, start })
+}
+
+/// Runs the session to its end and says how it ended.
+fn drive(
+    rs: &mut RigSystem<Table>,
+    keyboard: &Keyboard,
+    speed: Option<f64>,
+    limit: Option<Nanos>,
+) -> Result<Ended> {
+    let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
+    let slice = if speed.is_some() || matches!(keyboard, Keyboard::Terminal(_)) {
+        SHORT_SLICE
+    } else {
+        LONG_SLICE
+    };
+    let wall_start = Instant::now();
+    let emulated_start = rs.now();
+    let mut shown = 0;
+    let mut printer = Printer::default();
+    let mut out = std::io::stdout().lock();
+
+    let outcome = loop {
+        // Slices end on an absolute grid of emulated time.
+        let slice_end = (rs.now() / slice + 1).saturating_mul(slice).min(deadline);
+        let stopped = match keyboard {
+            Keyboard::Script => match rs.run_script(slice_end) {
+                SessionStop::Halted => Some(Outcome::Halted),
+                SessionStop::ScriptDone => Some(Outcome::InputUsedUp),
+                SessionStop::Deadline | SessionStop::Breakpoint(_) => None,
+            },
+            Keyboard::Terminal(_) => match rs.run_until(slice_end) {
+                StopReason::Halted => Some(Outcome::Halted),
+                _ => None,
+            },
+        };
+        shown = printer.show(rs, shown, &mut out)?;
+        if let Some(outcome) = stopped {
+            break outcome;
+        }
+        if rs.now() >= deadline {
+            break Outcome::TimeLimit;
+        }
+        if let Keyboard::Terminal(terminal) = keyboard {
+            let mut stop = false;
+            for key in terminal.poll() {
+                match key {
+                    Key::Code(STOP_KEY) | Key::Closed => stop = true,
+                    Key::Code(code) => {
+                        rs.type_text(&char::from(code).to_string());
+                    }
+                }
+            }
+            if stop {
+                break Outcome::Interrupted;
+            }
+        }
+        if let Some(speed) = speed {
+            let emulated = (rs.now() - emulated_start) as f64 / 1e9 / speed;
+            let ahead = emulated - wall_start.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(Duration::from_secs_f64(ahead));
+            }
+        }
+    };
+
+    // Like the real teleprinter, let the character being printed finish (the processor stays
+    // stopped; the table keeps moving).
+    if rs.console().printer_busy() {
+        let t = rs.now() + CHARACTER_TIME;
+        rs.machine_mut().stop();
+        rs.run_until(t);
+        shown = printer.show(rs, shown, &mut out)?;
+    }
+    let _ = shown;
+    out.flush().context("writing the teleprinter output")?;
+    Ok(Ended {
+        outcome,
+        mid_line: printer.mid_line,
+    })
+}
+
+/// The host's view of the teleprinter.
+#[derive(Default)]
+struct Printer {
+    /// The last character shown was not a line feed.
+    mid_line: bool,
+}
+
+impl Printer {
+    /// Writes the transcript's printed characters from entry `from` on to `out` (parity
+    /// stripped; NUL and RUBOUT, which the ASR-33 does not print, dropped); returns the number
+    /// of entries now shown.
+    fn show(&mut self, rs: &RigSystem<Table>, from: usize, out: &mut dyn Write) -> Result<usize> {
+        let entries = rs.transcript().entries();
+        let mut bytes = Vec::new();
+        for entry in &entries[from..] {
+            if let rig::TranscriptEntry::Printed { code, .. } = entry {
+                let c = code & 0o177;
+                if c != 0 && c != 0o177 {
+                    bytes.push(c);
+                    self.mid_line = c != b'\n';
+                }
+            }
+        }
+        if !bytes.is_empty() {
+            out.write_all(&bytes)
+                .and_then(|()| out.flush())
+                .context("writing the teleprinter output")?;
+        }
+        Ok(entries.len())
+    }
+}
