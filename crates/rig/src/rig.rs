@@ -188,6 +188,10 @@ pub struct Rig<P> {
     options: RigOptions,
     state: RigState,
     log: Vec<RigEvent>,
+    /// The time the step event is scheduled for, as far as the rig knows (the scheduler's
+    /// `due_time` is a search; an IOT every few microseconds would pay for it each time).
+    /// Cleared when the event is delivered and when initialize cancels every event.
+    step_scheduled: Option<Nanos>,
 }
 
 impl<P: Plant> Rig<P> {
@@ -202,6 +206,7 @@ impl<P: Plant> Rig<P> {
                 ..RigState::default()
             },
             log: Vec::new(),
+            step_scheduled: None,
         }
     }
 
@@ -334,12 +339,14 @@ impl<P: Plant> Rig<P> {
     /// Brings the step event and the interrupt line up to date.
     fn finish(&mut self, bus: &mut Bus<'_>) {
         if self.state.stepping {
-            if bus.due_time(TOKEN_STEP) != Some(self.state.next_step) {
+            if self.step_scheduled != Some(self.state.next_step) {
                 bus.schedule_at(self.state.next_step, TOKEN_STEP);
+                self.step_scheduled = Some(self.state.next_step);
             }
-        } else if bus.due_time(TOKEN_STEP).is_some() {
+        } else if self.step_scheduled.take().is_some() {
             bus.cancel(TOKEN_STEP);
         }
+        debug_assert_eq!(bus.due_time(TOKEN_STEP), self.step_scheduled);
         bus.set_interrupt_request(self.interrupt_condition());
     }
 
@@ -491,6 +498,10 @@ impl<P: Plant + 'static> Device for Rig<P> {
     }
 
     fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
+        if token == TOKEN_STEP {
+            // Delivered, so no longer pending.
+            self.step_scheduled = None;
+        }
         let at = bus.now();
         self.sync(at);
         match token {
@@ -517,9 +528,9 @@ impl<P: Plant + 'static> Device for Rig<P> {
         s.conversion_due = None;
         bus.cancel(TOKEN_TICK);
         bus.cancel(TOKEN_CONVERSION);
-        if self.state.stepping {
-            bus.schedule_at(self.state.next_step, TOKEN_STEP);
-        }
+        // The machine has cancelled every event of ours; `finish` schedules the next step
+        // again if the plant is still moving.
+        self.step_scheduled = None;
         self.finish(bus);
     }
 }
