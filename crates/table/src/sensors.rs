@@ -162,12 +162,17 @@ impl Sensors {
     }
 }
 
-/// The pressure channels' signal path: a median of the last five raw samples (removes the
-/// one- or two-step impulse spikes the solver gives on impact), then a first-order low-pass
-/// with time constant [`PRESSURE_TAU_STEPS`] physics steps (the rubber's lag).
+/// Samples in the pressure channels' moving average (1 ms each).
+pub const PRESSURE_AVERAGE_STEPS: usize = 20;
+
+/// The pressure channels' signal path: the mean of the last [`PRESSURE_AVERAGE_STEPS`] raw
+/// samples (the solver pushes a block in bursts and gives a one-step spike on impact; the mean
+/// turns both into the force they carry on average), then a first-order low-pass with time
+/// constant [`PRESSURE_TAU_STEPS`] physics steps (the rubber's lag).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PressureFilter {
-    history: [[f32; 5]; PRESSURE_CHANNELS],
+    history: Vec<[f32; PRESSURE_CHANNELS]>,
+    next: usize,
     out: [f32; PRESSURE_CHANNELS],
 }
 
@@ -175,22 +180,31 @@ pub(crate) struct PressureFilter {
 pub const PRESSURE_TAU_STEPS: f32 = 5.0;
 
 impl PressureFilter {
-    /// Feeds one step's raw readings; returns true while any output is still changing.
-    pub(crate) fn push(&mut self, raw: [f32; PRESSURE_CHANNELS]) -> bool {
-        let mut busy = false;
-        for ((h, out), &sample) in self.history.iter_mut().zip(self.out.iter_mut()).zip(&raw) {
-            h.rotate_left(1);
-            h[4] = sample;
-            let mut s = *h;
-            s.sort_by(f32::total_cmp);
-            let target = s[2];
-            let next = *out + (target - *out) / PRESSURE_TAU_STEPS;
-            // Snap when within a hundredth of a gram-force so the filter settles exactly.
-            let settled = (next - target).abs() < 0.01 && h.iter().all(|&x| x == target);
-            *out = if settled { target } else { next };
-            busy |= !settled;
+    /// Feeds one step's raw readings.
+    pub(crate) fn push(&mut self, raw: [f32; PRESSURE_CHANNELS]) {
+        if self.history.len() < PRESSURE_AVERAGE_STEPS {
+            self.history
+                .resize(PRESSURE_AVERAGE_STEPS, [0.0; PRESSURE_CHANNELS]);
         }
-        busy
+        self.history[self.next] = raw;
+        self.next = (self.next + 1) % PRESSURE_AVERAGE_STEPS;
+        for ch in 0..PRESSURE_CHANNELS {
+            let same = self.history.iter().all(|h| h[ch] == raw[ch]);
+            // Summed in a fixed order, so the result is the same on every run.
+            let mean = if same {
+                raw[ch]
+            } else {
+                self.history.iter().map(|h| h[ch]).sum::<f32>() / PRESSURE_AVERAGE_STEPS as f32
+            };
+            let out = &mut self.out[ch];
+            let next = *out + (mean - *out) / PRESSURE_TAU_STEPS;
+            // Snap when within a hundredth of a gram-force of a steady input, so it settles.
+            *out = if same && (next - mean).abs() < 0.01 {
+                mean
+            } else {
+                next
+            };
+        }
     }
 
     /// The filtered readings, clamped to full scale.
@@ -198,9 +212,9 @@ impl PressureFilter {
         self.out.map(|v| v.clamp(0.0, PRESSURE_FULL_SCALE_GF))
     }
 
-    /// True when every channel has settled on a constant input.
+    /// True when every channel has settled on the constant input `raw`.
     pub(crate) fn is_settled(&self, raw: [f32; PRESSURE_CHANNELS]) -> bool {
         (0..PRESSURE_CHANNELS)
-            .all(|ch| self.out[ch] == raw[ch] && self.history[ch].iter().all(|&x| x == raw[ch]))
+            .all(|ch| self.out[ch] == raw[ch] && self.history.iter().all(|h| h[ch] == raw[ch]))
     }
 }

@@ -708,6 +708,14 @@ impl Table {
     fn overlaps(&self, fingers: &[Obb; 2], held: Option<usize>) -> Vec<((usize, usize), f64)> {
         let n = self.blocks.len();
         let obbs: Vec<Obb> = (0..n).map(|b| self.block_obb(b)).collect();
+        // Only a block that rapier is moving, or that the jaws are near, can change its
+        // overlaps in a step; pairs of two resting, far-off blocks are skipped.
+        let active: Vec<bool> = (0..n)
+            .map(|b| {
+                !self.world.bodies[self.blocks[b].body].is_sleeping()
+                    || fingers.iter().any(|f| f.near(&obbs[b], NEAR_MARGIN_IN))
+            })
+            .collect();
         let mut out = Vec::new();
         let mut see = |key: (usize, usize), a: &Obb, o: &Obb| {
             if a.near(o, 0.0) {
@@ -721,6 +729,14 @@ impl Table {
             if Some(b) == held {
                 continue;
             }
+            for (j, other) in obbs.iter().enumerate().skip(b + 1) {
+                if Some(j) != held && (active[b] || active[j]) {
+                    see((b, j), o, other);
+                }
+            }
+            if !active[b] {
+                continue;
+            }
             for (k, (_, w)) in self.walls.iter().enumerate() {
                 see((b, 1_000 + k), o, w);
             }
@@ -729,11 +745,6 @@ impl Table {
             }
             for (f, fo) in fingers.iter().enumerate() {
                 see((b, 3_000 + f), o, fo);
-            }
-            for (j, other) in obbs.iter().enumerate().skip(b + 1) {
-                if Some(j) != held {
-                    see((b, j), o, other);
-                }
             }
         }
         out
@@ -832,6 +843,16 @@ impl Table {
                     body.set_linvel(Vector::ZERO, false);
                     body.set_angvel(0.0, false);
                 }
+                // A block at rest away from the jaws goes to sleep now rather than after
+                // rapier's timer, so later steps cost less; the jaws wake it when near.
+                let t = body.translation();
+                let o = Obb::axis([f64::from(t.x), f64::from(t.y)], b.half);
+                let far = self.kinematic_poses[..2]
+                    .iter()
+                    .all(|k| !k.near(&o, 2.0 * NEAR_MARGIN_IN));
+                if far {
+                    body.sleep();
+                }
             } else {
                 any = true;
             }
@@ -841,7 +862,8 @@ impl Table {
 
     /// Force (gf) each inner-face pressure channel feels from blocks the fingers push (not a
     /// held block, whose squeeze comes from the grip spring), from the solver's contact
-    /// impulses; spikes are removed later by the filter's median.
+    /// impulses. The solver pushes in bursts (the finger catches the block up every few steps),
+    /// so these raw values only mean something averaged: the filter does that.
     fn push_pressure(&self, fingers: &[Obb; 2]) -> [f32; PRESSURE_CHANNELS] {
         let mut out = [0.0f32; PRESSURE_CHANNELS];
         let west_inner = fingers[0].c[0] + fingers[0].half[0];

@@ -231,3 +231,32 @@ fn a_diagonal_approach_can_miss_every_sensor_unless_corners_are_fitted() {
         "the north-east corner sensor did: {seen:b}"
     );
 }
+
+/// Open jaws around a block, moved east: the west finger's inner face pushes it. The push
+/// force is the block's sliding friction, μ·m = 0.3 × 50 g = 15 gf, and each of the west
+/// finger's three sensors covers a quarter of the 0.75-in contact: 3.75 gf each, with the
+/// impact spike filtered out.
+#[test]
+fn pushing_with_the_inner_face_reads_the_sliding_friction() {
+    let mut t =
+        table("[jaws]\nat = [7.5, 7.5]\nopening = 1.0\n[[block]]\nname = \"b\"\nat = [7.5, 7.5]\n");
+    let mut peak = 0.0f32;
+    let mut during = Vec::new();
+    for n in 0..100 {
+        t.pulse(Motor::X, Positive);
+        for _ in 0..5 {
+            t.advance(1_000_000);
+            let p = t.sensors().pressure_gf;
+            peak = peak.max(p[0]).max(p[1]).max(p[2]);
+            assert_eq!(&p[3..], &[0.0; 3], "the east finger touches nothing");
+            if n >= 40 {
+                during.push(p[1]);
+            }
+        }
+    }
+    let mean = during.iter().sum::<f32>() / during.len() as f32;
+    assert!((mean - 3.75).abs() < 0.75, "mean push reading {mean} gf");
+    assert!(peak < 4.0 * 3.75, "impact spike filtered: peak {peak} gf");
+    settle(&mut t, 200);
+    assert_eq!(t.sensors().pressure_gf, [0.0; 6], "no push, no pressure");
+}
