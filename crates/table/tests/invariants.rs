@@ -71,6 +71,13 @@ fn two_runs_of_one_script_give_bit_identical_truth() {
 }
 
 #[test]
+fn a_table_can_move_between_threads() {
+    fn send<T: Send>() {}
+    send::<Table>();
+    send::<table::Truth>();
+}
+
+#[test]
 fn an_idle_table_takes_no_steps() {
     let mut t = Table::new(&Scenario::builtin("maze").unwrap()).unwrap();
     assert!(t.is_settled());

@@ -65,11 +65,19 @@ fn driving_into_a_block_closes_the_east_sensors_on_the_expected_pulse() {
     let mut closed_at = None;
     for n in 1..=120 {
         assert_eq!(t.pulse(Motor::X, Positive), PulseOutcome::Moved);
-        t.advance(common::PULSE_NS);
+        let change = t.advance(common::PULSE_NS);
         let c = t.sensors().contacts;
         if c != 0 && closed_at.is_none() {
             closed_at = Some(n);
             assert_eq!(c, 0b111 << 5, "the east finger's three outer-face sensors");
+            // Reported at the end of the 1 ms step in which they closed, within this pulse.
+            let at = change.expect("advance reports the change");
+            assert!(
+                at.is_multiple_of(1_000_000) && (1_000_000..=5_000_000).contains(&at),
+                "{at}"
+            );
+        } else if closed_at.is_none() {
+            assert_eq!(change, None);
         }
     }
     let n = closed_at.expect("sensor closed");
@@ -259,4 +267,23 @@ fn pushing_with_the_inner_face_reads_the_sliding_friction() {
     assert!(peak < 4.0 * 3.75, "impact spike filtered: peak {peak} gf");
     settle(&mut t, 200);
     assert_eq!(t.sensors().pressure_gf, [0.0; 6], "no push, no pressure");
+}
+
+/// A held block carried east towards a wall at x = 9: the east finger's outer face starts at
+/// 7.5 + 0.375 + 0.25 = 8.125 in (fingers on the block's faces), so 87 pulses bring it to
+/// 0.005 in from the wall and the 88th would enter it by 0.005 in: lost.
+#[test]
+fn carrying_a_held_block_into_a_wall_stalls() {
+    let mut t = table(&format!(
+        "{STRADDLE}[[wall]]\nfrom = [9.0, 6.0]\nto = [10.0, 9.0]\n"
+    ));
+    run(&mut t, Motor::Jaw, Negative, 27);
+    assert_eq!(t.truth().grasped.as_deref(), Some("b"));
+    let (moved, lost) = run(&mut t, Motor::X, Positive, 100);
+    assert_eq!((moved, lost), (87, 13));
+    assert_eq!(t.pulse(Motor::X, Positive), PulseOutcome::Lost(Stall::Wall));
+    settle(&mut t, 100);
+    let [_, east] = t.finger_rects();
+    assert!((east.0[0] + east.1[0] - 8.995).abs() < 1e-6);
+    assert!((t.truth().blocks[0].x_in - 8.37).abs() < 1e-5);
 }
