@@ -73,7 +73,7 @@ pub const LENGTH_UNIT_IN: f32 = 0.2;
 /// A pulse is refused if it would push something more than this (inches) further into a wall,
 /// block or table edge than it already is.
 pub const STALL_TOLERANCE_IN: f64 = 0.001;
-/// Below these speeds (in/s, rad/s) a block counts as stopped and is stopped exactly.
+/// Below this speed (in/s) a block always counts as stopped (frictionless blocks included).
 const REST_SPEED: f32 = 1e-3;
 /// Kinematic bodies further than this (inches) from every block move without a physics step.
 const NEAR_MARGIN_IN: f64 = 0.05;
@@ -536,6 +536,11 @@ impl Table {
     fn grasp(&mut self, b: usize, new_cmd: [i32; 3]) -> Result<(), Stall> {
         let (angle, half) = self.block_squared(b);
         let width = 2.0 * half[0] * PULSES_PER_INCH;
+        // Squared up, the block must fit the opening the fingers had before this pulse: a
+        // block caught askew, or across the fingers' ends, jams the jaws instead.
+        if width > f64::from(self.cmd[2]) + 1.0 {
+            return Err(Stall::Block);
+        }
         if width - f64::from(new_cmd[2]) > MAX_OVERSHOOT_PULSES {
             return Err(Stall::Squeeze);
         }
@@ -760,7 +765,7 @@ impl Table {
 
     /// The solver let something be driven into something else (a kinematic pusher wedged a
     /// block by rotation, say): undo the step and lose the pulses not yet travelled, as a
-    /// stalled stepper would.
+    /// stalled stepper would; the mechanism stops at the last whole pulse behind it.
     fn roll_back(&mut self, saved: &[(Pose, Vector, f32)], phys_before: [f64; 3]) {
         for (b, (pose, v, w)) in self.blocks.iter().zip(saved) {
             let body = &mut self.world.bodies[b.body];
@@ -781,7 +786,9 @@ impl Table {
                 self.lost[a] += lost;
                 self.rolled_back += lost;
                 self.cmd[a] = back as i32;
-                self.phys[a] = was;
+                // Stop at that whole pulse at once: slewing there could be blocked too (a
+                // finger wedged both ways) and the carriage would never settle.
+                self.phys[a] = back;
             }
         }
         let fingers = self.finger_obbs(self.phys, self.grip.as_ref());
@@ -838,7 +845,12 @@ impl Table {
             if !body.is_dynamic() || body.is_sleeping() {
                 continue;
             }
-            if body.linvel().length() < REST_SPEED && body.angvel().abs() < REST_SPEED {
+            // Static friction: a block the solver leaves slower than one step of sliding
+            // friction takes away (μ·g·dt, at its centre or its corners) was only nudged by
+            // penetration correction, which real friction would resist: it is at rest.
+            let stop = ((b.friction * G_IN_PER_S2 * STEP_S) as f32).max(REST_SPEED);
+            let radius = (b.half[0].hypot(b.half[1])) as f32;
+            if body.linvel().length() < stop && body.angvel().abs() * radius < stop {
                 if body.linvel() != Vector::ZERO || body.angvel() != 0.0 {
                     body.set_linvel(Vector::ZERO, false);
                     body.set_angvel(0.0, false);

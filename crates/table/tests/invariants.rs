@@ -204,7 +204,35 @@ proptest! {
             play(&mut t, &[step], PULSE_NS);
             check(&t)?;
         }
-        t.advance(500_000_000);
+        t.advance(2_000_000_000);
         check(&t)?;
+        // Whatever happened, the table comes to rest (so idling is free again).
+        prop_assert!(t.is_settled(), "still moving 2 s after the last pulse");
+    }
+
+    /// The same with the arena's blocks nudged and the jaws' opening varied.
+    #[test]
+    fn random_scenes_and_pulses_keep_the_invariants(
+        seed in any::<u64>(),
+        nudges in proptest::collection::vec((-0.08f64..0.08, -0.08f64..0.08), 4),
+        opening in 0u32..=150,
+    ) {
+        let mut text = format!("[jaws]\nat = [2.0, 2.0]\nopening = {}\n", f64::from(opening) / 100.0);
+        for (k, (name, x, y)) in [("w", 0.5, 2.0), ("s", 2.0, 0.4), ("e", 3.3, 2.1), ("n", 2.2, 3.3)].iter().enumerate() {
+            let (dx, dy) = nudges[k];
+            text.push_str(&format!("[[block]]\nname = \"{name}\"\nat = [{:.2}, {:.2}]\n", (x + dx).max(0.38), (y + dy).max(0.38)));
+        }
+        text.push_str("[[wall]]\nfrom = [4.0, 0.0]\nto = [4.3, 4.0]\n");
+        let Ok(scenario) = Scenario::from_toml(&text, "p") else {
+            return Ok(()); // a nudge put a block on the fingers: not a scene
+        };
+        let mut t = Table::new(&scenario).unwrap();
+        for step in script(seed, 20) {
+            play(&mut t, &[step], PULSE_NS);
+            check(&t)?;
+        }
+        t.advance(2_000_000_000);
+        check(&t)?;
+        prop_assert!(t.is_settled(), "still moving 2 s after the last pulse");
     }
 }
