@@ -1,0 +1,263 @@
+//! Pulses and the stall rule: what a pulse would push, and whether it may.
+
+use super::*;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Finger(usize),
+    Held(usize),
+    Pushed(usize),
+}
+
+#[derive(Clone, Copy)]
+struct Mover {
+    old: Obb,
+    new: Obb,
+    kind: Kind,
+    /// The motion that started the chain (inches): a pushed block is also tried moved by
+    /// this much, because friction and rotation can carry it along the motion as well as
+    /// along the contact normal.
+    drive: [f64; 2],
+    /// Which fingers this motion started from (bit 0 west, bit 1 east).
+    origin: u8,
+}
+
+enum Plan {
+    Go,
+    Grasp(usize),
+    Stop(Stall),
+}
+
+impl Table {
+    // ----- pulses -----
+
+    /// Sends one pulse to a motor. The motor steps unless that would drive something through a
+    /// wall, a jammed block, the table edge, past the end of travel, or squeeze harder than the
+    /// jaw motor can; then the pulse is lost and counted.
+    pub fn pulse(&mut self, motor: Motor, direction: Direction) -> PulseOutcome {
+        let axis = match motor {
+            Motor::X => 0,
+            Motor::Y => 1,
+            Motor::Jaw => 2,
+        };
+        let delta = match direction {
+            Direction::Positive => 1,
+            Direction::Negative => -1,
+        };
+        let outcome = self.try_pulse(axis, delta);
+        if let PulseOutcome::Lost(_) = outcome {
+            self.lost[axis] += 1;
+        }
+        outcome
+    }
+
+    fn try_pulse(&mut self, axis: usize, delta: i32) -> PulseOutcome {
+        let mut new_cmd = self.cmd;
+        new_cmd[axis] += delta;
+        if !(0..=self.travel[axis]).contains(&new_cmd[axis]) {
+            return PulseOutcome::Lost(Stall::Limit);
+        }
+        let mut grip_after = self.grip;
+        if axis == 2
+            && let Some(g) = self.grip
+        {
+            if delta < 0 {
+                if g.width - f64::from(new_cmd[2]) > MAX_OVERSHOOT_PULSES + 1e-9 {
+                    return PulseOutcome::Lost(Stall::Squeeze);
+                }
+                self.cmd = new_cmd;
+                return PulseOutcome::Moved;
+            }
+            if f64::from(new_cmd[2]) < g.width {
+                self.cmd = new_cmd;
+                return PulseOutcome::Moved;
+            }
+            grip_after = None;
+        }
+        let closing = axis == 2 && delta < 0 && self.grip.is_none();
+        match self.plan(self.cmd, new_cmd, grip_after, closing) {
+            Plan::Stop(s) => PulseOutcome::Lost(s),
+            Plan::Go => {
+                if self.grip.is_some() && grip_after.is_none() {
+                    self.release();
+                }
+                self.cmd = new_cmd;
+                PulseOutcome::Moved
+            }
+            Plan::Grasp(b) => match self.grasp(b, new_cmd) {
+                Ok(()) => {
+                    self.cmd = new_cmd;
+                    PulseOutcome::Moved
+                }
+                Err(s) => PulseOutcome::Lost(s),
+            },
+        }
+    }
+
+    fn movers(&self, old: [i32; 3], new: [i32; 3], grip_after: Option<Grip>) -> Vec<Mover> {
+        let o = old.map(f64::from);
+        let n = new.map(f64::from);
+        let fo = self.finger_obbs(o, self.grip.as_ref());
+        let fnew = self.finger_obbs(n, grip_after.as_ref());
+        let mut v = Vec::new();
+        for f in 0..2 {
+            if fo[f] != fnew[f] {
+                v.push(Mover {
+                    old: fo[f],
+                    new: fnew[f],
+                    kind: Kind::Finger(f),
+                    drive: [fnew[f].c[0] - fo[f].c[0], fnew[f].c[1] - fo[f].c[1]],
+                    origin: 1 << f,
+                });
+            }
+        }
+        if let (Some(g), Some(_)) = (self.grip, grip_after) {
+            let (ho, hn) = (self.held_obb(o, &g), self.held_obb(n, &g));
+            if ho != hn {
+                v.push(Mover {
+                    old: ho,
+                    new: hn,
+                    kind: Kind::Held(g.block),
+                    drive: [hn.c[0] - ho.c[0], hn.c[1] - ho.c[1]],
+                    origin: 3,
+                });
+            }
+        }
+        v
+    }
+
+    /// The stall rule: follow the motion through everything it would push, and refuse it if
+    /// any pushed thing would go further into a wall, the table edge, or a jam.
+    fn plan(&self, old: [i32; 3], new: [i32; 3], grip_after: Option<Grip>, closing: bool) -> Plan {
+        let fingers_new = self.finger_obbs(new.map(f64::from), grip_after.as_ref());
+        let held = grip_after.map(|g| g.block);
+        let mut movers = self.movers(old, new, grip_after);
+        let n = self.blocks.len();
+        let actual: Vec<Obb> = (0..n).map(|b| self.block_obb(b)).collect();
+        let mut displaced: Vec<Option<Obb>> = vec![None; n];
+        let mut touched: Vec<u8> = vec![0; n];
+        let mut squeezed: Option<usize> = None;
+        let deeper = |m: &Mover, other: &Obb| -> Option<(f64, [f64; 2])> {
+            let (dn, normal) = m.new.contact(other)?;
+            if dn >= -STALL_TOLERANCE_IN {
+                return None;
+            }
+            let d_old = m.old.signed_distance(other);
+            (dn < d_old - 1e-6).then_some((dn, normal))
+        };
+        let mut i = 0;
+        while i < movers.len() {
+            let m = movers[i];
+            i += 1;
+            if self.walls.iter().any(|(_, w)| deeper(&m, w).is_some()) {
+                return Plan::Stop(Stall::Wall);
+            }
+            if !matches!(m.kind, Kind::Finger(_))
+                && self.edges.iter().any(|e| deeper(&m, e).is_some())
+            {
+                return Plan::Stop(Stall::Edge);
+            }
+            for b in 0..n {
+                if Some(b) == held || m.kind == Kind::Pushed(b) {
+                    continue;
+                }
+                let Some((dist, normal)) = deeper(&m, &displaced[b].unwrap_or(actual[b])) else {
+                    continue;
+                };
+                if displaced[b].is_some() {
+                    if closing && (touched[b] | m.origin) == 3 {
+                        touched[b] = 3;
+                        squeezed = Some(b);
+                        continue;
+                    }
+                    return Plan::Stop(Stall::Block);
+                }
+                let push = [normal[0] * -dist, normal[1] * -dist];
+                let moved = actual[b].translated(push);
+                displaced[b] = Some(moved);
+                touched[b] |= m.origin;
+                movers.push(Mover {
+                    old: actual[b],
+                    new: moved,
+                    kind: Kind::Pushed(b),
+                    drive: m.drive,
+                    origin: m.origin,
+                });
+            }
+            if let Kind::Pushed(b) = m.kind {
+                for (f, finger) in fingers_new.iter().enumerate() {
+                    if m.origin & (1 << f) != 0 {
+                        continue;
+                    }
+                    if m.new.signed_distance(finger) < -STALL_TOLERANCE_IN {
+                        if closing {
+                            touched[b] = 3;
+                            squeezed = Some(b);
+                        } else {
+                            return Plan::Stop(Stall::Block);
+                        }
+                    }
+                }
+            }
+        }
+        match squeezed {
+            Some(b) => Plan::Grasp(b),
+            None => Plan::Go,
+        }
+    }
+
+    /// Takes hold of block `b`: square it to the fingers, centre it between them, make it
+    /// kinematic so it rides with the carriage.
+    fn grasp(&mut self, b: usize, new_cmd: [i32; 3]) -> Result<(), Stall> {
+        let (angle, half) = self.block_squared(b);
+        let width = 2.0 * half[0] * PULSES_PER_INCH;
+        // Squared up, the block must fit the opening the fingers had before this pulse: a
+        // block caught askew, or across the fingers' ends, jams the jaws instead.
+        if width > f64::from(self.cmd[2]) + 1.0 {
+            return Err(Stall::Block);
+        }
+        if width - f64::from(new_cmd[2]) > MAX_OVERSHOOT_PULSES {
+            return Err(Stall::Squeeze);
+        }
+        let cur = self.block_obb(b);
+        let cx = f64::from(new_cmd[0]) / PULSES_PER_INCH;
+        let placed = Obb {
+            c: [cx, cur.c[1]],
+            half: self.blocks[b].half,
+            angle,
+        };
+        let jammed = self
+            .walls
+            .iter()
+            .any(|(_, w)| placed.signed_distance(w) < -STALL_TOLERANCE_IN)
+            || (0..self.blocks.len()).any(|o| {
+                o != b && placed.signed_distance(&self.block_obb(o)) < -STALL_TOLERANCE_IN
+            });
+        if jammed {
+            return Err(Stall::Block);
+        }
+        let body = &mut self.world.bodies[self.blocks[b].body];
+        body.set_body_type(RigidBodyType::KinematicPositionBased, true);
+        body.set_linvel(Vector::ZERO, false);
+        body.set_angvel(0.0, false);
+        body.set_position(placed.pose(), true);
+        self.grip = Some(Grip {
+            block: b,
+            offset_y: cur.c[1] - f64::from(new_cmd[1]) / PULSES_PER_INCH,
+            width,
+            angle,
+        });
+        self.phys[2] = width;
+        Ok(())
+    }
+
+    fn release(&mut self) {
+        if let Some(g) = self.grip.take() {
+            let body = &mut self.world.bodies[self.blocks[g.block].body];
+            body.set_body_type(RigidBodyType::Dynamic, true);
+            body.set_linvel(Vector::ZERO, true);
+            body.set_angvel(0.0, true);
+            self.phys[2] = g.width;
+        }
+    }
+}
