@@ -131,6 +131,10 @@ pub struct Table {
     kinematic_poses: [Obb; 3],
     blocks_moving: bool,
     rolled_back: u64,
+    /// Per axis: slewing back to a whole pulse after a rolled-back step.
+    retreating: [bool; 3],
+    /// Per axis: wedged between pulses (blocked both ways) until pulsed again.
+    stuck: [bool; 3],
     time_ns: u64,
     steps: u64,
     physics_steps: u64,
@@ -274,6 +278,8 @@ impl Table {
             kinematic_poses: [Obb::axis([0.0; 2], [0.0; 2]); 3],
             blocks_moving: false,
             rolled_back: 0,
+            retreating: [false; 3],
+            stuck: [false; 3],
             time_ns: 0,
             steps: 0,
             physics_steps: 0,

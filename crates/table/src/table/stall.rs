@@ -45,6 +45,10 @@ impl Table {
             Direction::Negative => -1,
         };
         let outcome = self.try_pulse(axis, delta);
+        if outcome == PulseOutcome::Moved {
+            self.stuck[axis] = false;
+            self.retreating[axis] = false;
+        }
         if let PulseOutcome::Lost(_) = outcome {
             self.lost[axis] += 1;
         }

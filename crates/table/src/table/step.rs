@@ -31,9 +31,8 @@ impl Table {
 
     /// True when nothing moves and no reading is still changing: advancing costs nothing.
     pub fn is_settled(&self) -> bool {
-        let axes_done = self.phys[0] == f64::from(self.cmd[0])
-            && self.phys[1] == f64::from(self.cmd[1])
-            && (self.grip.is_some() || self.phys[2] == f64::from(self.cmd[2]));
+        let done = |a: usize| self.stuck[a] || self.phys[a] == f64::from(self.cmd[a]);
+        let axes_done = done(0) && done(1) && (self.grip.is_some() || done(2));
         axes_done
             && !self.blocks_moving
             && self
@@ -46,7 +45,13 @@ impl Table {
         self.steps += 1;
         let phys_before = self.phys;
         for a in 0..3 {
+            if self.stuck[a] {
+                continue;
+            }
             self.phys[a] = approach(self.phys[a], f64::from(self.cmd[a]), SLEW_PULSES_PER_STEP);
+            if self.phys[a] == f64::from(self.cmd[a]) {
+                self.retreating[a] = false;
+            }
         }
         if let Some(g) = self.grip {
             self.phys[2] = g.width;
@@ -200,20 +205,28 @@ impl Table {
             }
         }
         for (a, &was) in phys_before.iter().enumerate() {
-            if was != self.phys[a] {
-                let back = if self.phys[a] > was {
-                    was.floor()
-                } else {
-                    was.ceil()
-                };
-                let lost = (f64::from(self.cmd[a]) - back).abs().round() as u64;
-                self.lost[a] += lost;
-                self.rolled_back += lost;
-                self.cmd[a] = back as i32;
-                // Stop at that whole pulse at once: slewing there could be blocked too (a
-                // finger wedged both ways) and the carriage would never settle.
-                self.phys[a] = back;
+            if was == self.phys[a] {
+                continue;
             }
+            // The mechanism stays where it was at the start of the step (no jump: jumping
+            // back could push a finger into what the other one had just pushed).
+            self.phys[a] = was;
+            if self.retreating[a] {
+                // Blocked going back as well: wedged both ways. It stalls here, between
+                // pulses, until the motor is pulsed again.
+                self.stuck[a] = true;
+                continue;
+            }
+            let back = if self.phys[a] < f64::from(self.cmd[a]) {
+                was.floor()
+            } else {
+                was.ceil()
+            };
+            let lost = (f64::from(self.cmd[a]) - back).abs().round() as u64;
+            self.lost[a] += lost;
+            self.rolled_back += lost;
+            self.cmd[a] = back as i32;
+            self.retreating[a] = true;
         }
         let fingers = self.finger_obbs(self.phys, self.grip.as_ref());
         for (f, o) in fingers.iter().enumerate() {
