@@ -230,13 +230,22 @@ impl Table {
             half: self.blocks[b].half,
             angle,
         };
-        let jammed = self
-            .walls
-            .iter()
-            .any(|(_, w)| placed.signed_distance(w) < -STALL_TOLERANCE_IN)
-            || (0..self.blocks.len()).any(|o| {
-                o != b && placed.signed_distance(&self.block_obb(o)) < -STALL_TOLERANCE_IN
-            });
+        let grip = Grip {
+            block: b,
+            offset_y: cur.c[1] - f64::from(new_cmd[1]) / PULSES_PER_INCH,
+            width,
+            angle,
+        };
+        // The squared block, and the fingers closed onto its faces (a block caught askew is
+        // narrower squared than the opening was), must not land in anything else.
+        let fingers = self.finger_obbs(new_cmd.map(f64::from), Some(&grip));
+        let jammed = [placed, fingers[0], fingers[1]].iter().any(|o| {
+            self.walls
+                .iter()
+                .any(|(_, w)| o.signed_distance(w) < -STALL_TOLERANCE_IN)
+                || (0..self.blocks.len())
+                    .any(|k| k != b && o.signed_distance(&self.block_obb(k)) < -STALL_TOLERANCE_IN)
+        });
         if jammed {
             return Err(Stall::Block);
         }
@@ -245,12 +254,7 @@ impl Table {
         body.set_linvel(Vector::ZERO, false);
         body.set_angvel(0.0, false);
         body.set_position(placed.pose(), true);
-        self.grip = Some(Grip {
-            block: b,
-            offset_y: cur.c[1] - f64::from(new_cmd[1]) / PULSES_PER_INCH,
-            width,
-            angle,
-        });
+        self.grip = Some(grip);
         self.phys[2] = width;
         Ok(())
     }
