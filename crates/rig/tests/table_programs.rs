@@ -158,10 +158,13 @@ fn gripping_a_block_on_the_table_stops_on_pressure_and_reads_its_width() {
     assert_eq!(readings.len(), usize::from(ticks));
     assert!(readings.windows(2).all(|w| w[0] <= w[1]), "{readings:?}");
     assert!(readings[readings.len() - 2] < 512 && readings[readings.len() - 1] >= 512);
-    // The reading after tick k sees the first k - 1 pulses: nothing until 26 pulses (the first
-    // past the faces), then about a quarter of 100 gf = 51 counts per pulse, filtered.
-    assert_eq!(readings[..26], [0; 26]);
-    assert!(readings[26] > 0 && readings[26] <= 51, "{readings:?}");
+    // The reading after tick k sees the first k - 1 pulses: nothing while the fingers close
+    // (24 pulses), at most a trace at the faces themselves (pulse 25: the table counts contact
+    // within its tolerance of a thousandth of an inch, a few gram-force), then about a quarter
+    // of 100 gf = 51 counts per pulse, filtered.
+    assert_eq!(readings[..25], [0; 25]);
+    assert!(readings[25] <= 5, "{readings:?}");
+    assert!(readings[26] > readings[25] && readings[26] <= 51, "{readings:?}");
 }
 
 #[test]
