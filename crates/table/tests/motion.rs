@@ -65,11 +65,19 @@ fn driving_into_a_block_closes_the_east_sensors_on_the_expected_pulse() {
     let mut closed_at = None;
     for n in 1..=120 {
         assert_eq!(t.pulse(Motor::X, Positive), PulseOutcome::Moved);
-        t.advance(common::PULSE_NS);
+        let change = t.advance(common::PULSE_NS);
         let c = t.sensors().contacts;
         if c != 0 && closed_at.is_none() {
             closed_at = Some(n);
             assert_eq!(c, 0b111 << 5, "the east finger's three outer-face sensors");
+            // Reported at the end of the 1 ms step in which they closed, within this pulse.
+            let at = change.expect("advance reports the change");
+            assert!(
+                at.is_multiple_of(1_000_000) && (1_000_000..=5_000_000).contains(&at),
+                "{at}"
+            );
+        } else if closed_at.is_none() {
+            assert_eq!(change, None);
         }
     }
     let n = closed_at.expect("sensor closed");
@@ -230,4 +238,52 @@ fn a_diagonal_approach_can_miss_every_sensor_unless_corners_are_fitted() {
         1 << 12,
         "the north-east corner sensor did: {seen:b}"
     );
+}
+
+/// Open jaws around a block, moved east: the west finger's inner face pushes it. The push
+/// force is the block's sliding friction, μ·m = 0.3 × 50 g = 15 gf, and each of the west
+/// finger's three sensors covers a quarter of the 0.75-in contact: 3.75 gf each, with the
+/// impact spike filtered out.
+#[test]
+fn pushing_with_the_inner_face_reads_the_sliding_friction() {
+    let mut t =
+        table("[jaws]\nat = [7.5, 7.5]\nopening = 1.0\n[[block]]\nname = \"b\"\nat = [7.5, 7.5]\n");
+    let mut peak = 0.0f32;
+    let mut during = Vec::new();
+    for n in 0..100 {
+        t.pulse(Motor::X, Positive);
+        for _ in 0..5 {
+            t.advance(1_000_000);
+            let p = t.sensors().pressure_gf;
+            peak = peak.max(p[0]).max(p[1]).max(p[2]);
+            assert_eq!(&p[3..], &[0.0; 3], "the east finger touches nothing");
+            if n >= 40 {
+                during.push(p[1]);
+            }
+        }
+    }
+    let mean = during.iter().sum::<f32>() / during.len() as f32;
+    assert!((mean - 3.75).abs() < 0.75, "mean push reading {mean} gf");
+    assert!(peak < 4.0 * 3.75, "impact spike filtered: peak {peak} gf");
+    settle(&mut t, 200);
+    assert_eq!(t.sensors().pressure_gf, [0.0; 6], "no push, no pressure");
+}
+
+/// A held block carried east towards a wall at x = 9: the east finger's outer face starts at
+/// 7.5 + 0.375 + 0.25 = 8.125 in (fingers on the block's faces), so 87 pulses bring it to
+/// 0.005 in from the wall and the 88th would enter it by 0.005 in: lost.
+#[test]
+fn carrying_a_held_block_into_a_wall_stalls() {
+    let mut t = table(&format!(
+        "{STRADDLE}[[wall]]\nfrom = [9.0, 6.0]\nto = [10.0, 9.0]\n"
+    ));
+    run(&mut t, Motor::Jaw, Negative, 27);
+    assert_eq!(t.truth().grasped.as_deref(), Some("b"));
+    let (moved, lost) = run(&mut t, Motor::X, Positive, 100);
+    assert_eq!((moved, lost), (87, 13));
+    assert_eq!(t.pulse(Motor::X, Positive), PulseOutcome::Lost(Stall::Wall));
+    settle(&mut t, 100);
+    let [_, east] = t.finger_rects();
+    assert!((east.0[0] + east.1[0] - 8.995).abs() < 1e-6);
+    assert!((t.truth().blocks[0].x_in - 8.37).abs() < 1e-5);
 }
