@@ -3,8 +3,8 @@
 //!
 //! Run with `cargo bench -p rig --bench cosim`. Workloads, all on a 20-block table built here:
 //! - `moving`: the jaws sweep the table in a serpentine under the pulse clock at 200 pulses/s
-//!   (the program polls the clock flag), pushing the blocks along rows and into each other and
-//!   the table's edge (stalls, lost pulses);
+//!   (the program polls the clock flag), touching and nudging the blocks (a touch makes the
+//!   jaws dodge aside and sweep on);
 //! - `open`: the same program with no blocks (physics without rapier: the table skips rapier
 //!   when nothing is near the jaws), to separate the machine-plus-stepping cost from rapier's;
 //! - `clock idle`: the jaws still, the pulse clock ticking at 5 ms and the program polling it
@@ -22,34 +22,123 @@ use table::{Scenario, Table};
 
 const RIGDEFS: &str = include_str!("../tests/programs/rigdefs.pa");
 
-/// The serpentine: east 1100 pulses, north 300, west 1100, north 300, east, north, west,
-/// south 900, for ever, one pulse per 5 ms tick.
+/// The sweep: east until the x+ limit switch, north 300 pulses, west until the x- limit,
+/// north 300, and so on; from the y+ limit, south to the y- limit. One pulse per 5 ms tick. A
+/// touch (the contact flag) during a sweep makes the jaws go round the block (100 pulses
+/// aside, north or, on the way south, away from the edge; 275 on; 100 back) and sweep on, as
+/// a planner steps round an obstacle, so the jaws keep moving, back in the blocks' row.
 const SWEEP: &str = "
 *200
 START,  CLA CLL
         TAD INTVL
         PCLI            / 200 PULSES PER SECOND
-AGAIN,  TAD (LEGS-1
-        DCA 10
-NEXT,   TAD I 10        / MOTOR REGISTER; 0 ENDS THE TABLE
-        SNA
-        JMP AGAIN
+LOOP,   TAD K30         / SWEEP EAST, GOING ROUND BY THE NORTH
+        DCA DODGE
+        TAD K10
+        DCA BACK
+        TAD K2          / TO THE X+ LIMIT
+        DCA LIM
+        TAD K3
+        JMS SWEEP
+        JMS UP
+        TAD K30         / SWEEP WEST, GOING ROUND BY THE NORTH
+        DCA DODGE
+        TAD K10
+        DCA BACK
+        TAD K1          / TO THE X- LIMIT
+        DCA LIM
+        TAD K1
+        JMS SWEEP
+        JMS UP
+        JMP LOOP
+
+UP,     0               / NORTH 300; AT THE TOP, SOUTH TO THE BOTTOM
+        TAD M300
+        DCA COUNT
+        TAD K30
+        JMS MOVE
+        LSRD
+        AND K10         / Y+ LIMIT?
+        SNA CLA
+        JMP I UP
+        TAD LIM         / GO ROUND AWAY FROM THE SIDE WE ARE ON: 5 - 2 X LIM
+        CLL RAL
+        CIA
+        TAD K5
+        DCA DODGE
+        TAD LIM         / AND BACK: 2 X LIM - 1
+        CLL RAL
+        TAD M1
+        DCA BACK
+        TAD K4          / TO THE Y- LIMIT
+        DCA LIM
+        TAD K10         / SOUTH
+        JMS SWEEP
+        JMP I UP
+
+SWEEP,  0               / MOTOR WORD IN AC; UNTIL LIMIT SWITCH LIM; DODGE ON A TOUCH
+        DCA DIR
+        CSCF
+SWL,    TAD DIR
         MRLD
         CLA
-        TAD I 10        / MINUS THE LEG'S PULSES
+        PCCF
+SWT,    PCSF
+        JMP SWT
+        PCCF
+        LSRD
+        AND LIM
+        SZA CLA
+        JMP SWD         / THE LIMIT: DONE
+        CSSF
+        JMP SWT
+        CSCF            / A TOUCH: GO ROUND (100 ASIDE, 275 ON, 100 BACK), SWEEP ON
+        TAD M100
         DCA COUNT
+        TAD DODGE
+        JMS MOVE
+        TAD M275
+        DCA COUNT
+        TAD DIR
+        JMS MOVE
+        TAD M100
+        DCA COUNT
+        TAD BACK
+        JMS MOVE
+        CSCF
+        JMP SWL
+SWD,    MRCL
+        JMP I SWEEP
+
+MOVE,   0               / MOTOR WORD IN AC, MINUS THE PULSES IN COUNT
+        MRLD
+        CLA
         PCCF
-STEP,   PCSF
-        JMP STEP
+MVL,    PCSF
+        JMP MVL
         PCCF
-        CSCF            / THE TOUCHES ARE IGNORED: THE JAWS PUSH ON
         ISZ COUNT
-        JMP STEP
-        JMP NEXT
+        JMP MVL
+        MRCL
+        JMP I MOVE
+
 INTVL,  0062
+K1,     1
+K2,     2
+K3,     3
+K4,     4
+K5,     5
+K10,    10
+K30,    30
+M1,     -1
+M100,   -144
+M275,   -423
+M300,   -454
 COUNT,  0
-LEGS,   0003;5664;0030;7324;0001;5664;0030;7324
-        0003;5664;0030;7324;0001;5664;0010;6174;0
+DIR,    0
+LIM,    0
+DODGE,  0
+BACK,   0
 $
 ";
 
@@ -74,13 +163,14 @@ START,  KSF
 $
 ";
 
-/// A 15 x 15 in table with the jaws at grid (2, 3) and, unless `empty`, 20 blocks at grid
-/// columns 4, 6, 8, 10, 12 and rows 3, 6, 9, 12 (the rows the sweep runs along).
+/// A 15 x 15 in table with the jaws at grid (2, 2) and, unless `empty`, 20 blocks at grid
+/// columns 4, 7, 10, 13 and rows 2, 5, 8, 11, 14 (the rows the sweep runs along, 3 in apart so
+/// that the jaws fit between two blocks).
 fn scenario(empty: bool) -> Scenario {
-    let mut toml = String::from("[jaws]\ngrid = [2, 3]\nopening = 1.0\n");
+    let mut toml = String::from("[jaws]\ngrid = [2, 2]\nopening = 1.0\n");
     if !empty {
-        for j in [3, 6, 9, 12] {
-            for i in [4, 6, 8, 10, 12] {
+        for j in [2, 5, 8, 11, 14] {
+            for i in [4, 7, 10, 13] {
                 write!(
                     toml,
                     "\n[[block]]\nname = \"b{i}_{j}\"\ngrid = [{i}, {j}]\n"
@@ -113,6 +203,17 @@ fn measure(name: &str, program: &str, empty: bool, emulated_seconds: u64) {
     sys.load_image(&asm.image);
     sys.start(0o200);
 
+    if std::env::var_os("COSIM_TRACE").is_some() {
+        for k in 1..=emulated_seconds {
+            sys.run_until(k * SECOND);
+            let t = sys.plant().truth();
+            println!(
+                "{k:4} s: jaws at ({}, {}) pulses, contacts {:04o}, lost pulses {:?}",
+                t.jaws.x_pulses, t.jaws.y_pulses, t.contacts, t.lost_pulses
+            );
+        }
+        return;
+    }
     let t0 = Instant::now();
     let c0 = user_cpu_seconds();
     sys.run_until(emulated_seconds * SECOND);
@@ -134,11 +235,12 @@ fn measure(name: &str, program: &str, empty: bool, emulated_seconds: u64) {
         .unwrap_or_default();
     println!(
         "{name:10}: {emulated_seconds:>5} s emulated in {host:.3} s: {:.0}x real time{per_cpu}; \
-         {} instructions, {} table steps ({} with rapier), {} blocks moved, lost pulses x {} y {}",
+         {} instructions, {} table steps ({} with rapier), {} touches, {} blocks moved, lost pulses x {} y {}",
         emulated_seconds as f64 / host,
         sys.machine().instructions(),
         truth.steps,
         truth.physics_steps,
+        truth.contact_counts.iter().sum::<u64>(),
         moved.len(),
         lost.x,
         lost.y,
@@ -147,6 +249,8 @@ fn measure(name: &str, program: &str, empty: bool, emulated_seconds: u64) {
 
 /// `cargo bench -p rig --bench cosim [-- [--quick] [WORKLOAD...]]`: `--quick` runs a quarter
 /// of the emulated time; naming workloads (`moving`, `open`, `clock`, `ksf`) runs only those.
+/// With `COSIM_TRACE` set in the environment, each workload prints where the jaws are every
+/// emulated second instead of timing.
 fn main() {
     let args: Vec<String> = std::env::args()
         .skip(1)

@@ -164,7 +164,10 @@ fn gripping_a_block_on_the_table_stops_on_pressure_and_reads_its_width() {
     // of 100 gf = 51 counts per pulse, filtered.
     assert_eq!(readings[..25], [0; 25]);
     assert!(readings[25] <= 5, "{readings:?}");
-    assert!(readings[26] > readings[25] && readings[26] <= 51, "{readings:?}");
+    assert!(
+        readings[26] > readings[25] && readings[26] <= 51,
+        "{readings:?}"
+    );
 }
 
 #[test]
