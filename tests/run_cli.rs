@@ -434,3 +434,39 @@ fn bad_option_values_are_bad_input() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
     }
 }
+
+/// `--corner-sensors` fits the four corner sensors: the table then has 14 contact sensors
+/// (their closing counts are in the report) instead of 10. The program's CCSK does not skip
+/// either way (nothing is near the jaws; without the option code 34 is absent), so both runs
+/// halt at the first HLT.
+#[test]
+fn corner_sensors_are_fitted_on_request() {
+    let firmware = scratch("corners", "corners.pa");
+    std::fs::write(
+        &firmware,
+        "*200\nSTART,  CCSK\n        HLT\n        HLT\n$\n",
+    )
+    .expect("write");
+    for (option, sensors) in [(None, 10), (Some("--corner-sensors"), 14)] {
+        let report = scratch("corners", "report.json");
+        let mut args = vec![
+            "--firmware",
+            firmware.to_str().unwrap(),
+            "--limit-time",
+            "1",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend(option);
+        let out = manip8_run(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        assert!(
+            stderr(&out).contains("halted at PC=0202"),
+            "{}",
+            stderr(&out)
+        );
+        let r = json(&report);
+        let counts = r["table"]["contact_counts"].as_array().expect("counts");
+        assert_eq!(counts.len(), sensors, "{option:?}");
+    }
+}
