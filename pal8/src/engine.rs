@@ -833,12 +833,21 @@ impl<'a> Engine<'a> {
 
     pub(crate) fn origin_statement(&mut self) {
         let col = self.pos;
-        let Some(v) = self.eval_single() else {
+        // PAL8's STAR evaluates the whole expression, as a data word would be (so `*TAD
+        // FENT&177` is 1007); palbart takes one blank-free expression and assembles the rest
+        // of the line as another statement.
+        let v = if self.opts.palbart {
+            self.eval_single()
+        } else {
+            self.eval_list()
+        };
+        let Some(v) = v else {
             self.err("UO", col, "`*` needs an address");
             return;
         };
-        // Whatever follows the address on the line is another statement.
-        self.resume = true;
+        if self.opts.palbart {
+            self.resume = true;
+        }
         if !v.defined {
             self.uo_lines.insert((self.file, self.line_no));
             self.err("UO", col, "undefined symbol in origin");

@@ -1,9 +1,9 @@
 //! Expressions: operands, left-to-right operators, blank-separated lists, the MRI operand rule
 //! with page and link resolution, and the operate-group check (pal8's own `OC` error).
 
-use crate::SymbolKind;
 use crate::engine::{Engine, is_letter};
 use crate::permanent;
+use crate::{OperateCheck, SymbolKind};
 
 /// Operate/IOT classes of the permanent symbols in a term, for the combination check.
 const G1: u8 = 1;
@@ -11,7 +11,7 @@ const G2: u8 = 2;
 const G3: u8 = 4;
 const GIOT: u8 = 8;
 /// Any operate symbol, including the group-neutral NOP and CLA (only for the MRI check).
-const GOPR: u8 = 16;
+pub(crate) const GOPR: u8 = 16;
 
 /// How deeply literals may nest before error BE (also bounds the recursion).
 const MAX_LITERAL_DEPTH: u32 = 32;
@@ -21,18 +21,20 @@ const MAX_LITERAL_DEPTH: u32 = 32;
 pub(crate) struct Term {
     /// The value before masking to 12 bits (palbart computes in C ints and masks late; in
     /// PAL8 mode this is always already 12 bits).
-    value: i32,
-    defined: bool,
+    pub(crate) value: i32,
+    pub(crate) defined: bool,
     /// A lone symbol of MRI type (`TAD`, `I`, `Z`, a FIXMRI symbol).
-    mri: bool,
+    pub(crate) mri: bool,
     /// The lone symbol was `Z`.
-    zero: bool,
+    pub(crate) zero: bool,
+    /// The lone symbol was the permanent `I` or `Z` (which PAL8 flags as such, not as MRIs).
+    pub(crate) iz: bool,
     /// Operate/IOT classes of the permanent symbols used.
-    groups: u8,
+    pub(crate) groups: u8,
     /// Column of the first character.
-    col: usize,
+    pub(crate) col: usize,
     /// The operand was a literal `(…)` or `[…]`.
-    literal: bool,
+    pub(crate) literal: bool,
 }
 
 /// The value of an expression list.
@@ -66,7 +68,7 @@ fn group_of(v: u16) -> u8 {
     }
 }
 
-fn group_name(g: u8) -> &'static str {
+pub(crate) fn group_name(g: u8) -> &'static str {
     match g {
         G1 => "group 1 operate",
         G2 => "group 2 operate",
@@ -78,7 +80,7 @@ fn group_name(g: u8) -> &'static str {
 /// Apply a binary operator. PAL8 works in unsigned 12 bits throughout (division by zero gives
 /// 0); palbart works in C ints, so `%` of a negative difference is a signed division and a sum
 /// may carry past 12 bits until the value is used.
-fn apply(op: char, a: i32, b: i32, palbart: bool) -> i32 {
+pub(crate) fn apply(op: char, a: i32, b: i32, palbart: bool) -> i32 {
     let v = match op {
         '+' => a.wrapping_add(b),
         '-' => a.wrapping_sub(b),
@@ -96,18 +98,23 @@ fn apply(op: char, a: i32, b: i32, palbart: bool) -> i32 {
     }
 }
 
-fn mask(v: i32) -> u16 {
+pub(crate) fn mask(v: i32) -> u16 {
     (v & 0o7777) as u16
 }
 
-fn starts_operand(c: char) -> bool {
+pub(crate) fn starts_operand(c: char) -> bool {
     is_letter(c) || c.is_ascii_digit() || matches!(c, '.' | '"' | '(' | '[')
 }
 
 impl Engine<'_> {
-    /// Evaluate a blank-separated list of expressions up to a terminator (end of line, `/`,
+    /// Evaluate an expression: in palbart mode a blank-separated list of expressions ORed
+    /// together (palbart's model), in PAL8 mode [`Engine::eval_chain`]; up to a terminator (end of line, `/`,
     /// `;`, `)`, `]`, `<`, `=`). `None` when there is nothing to evaluate.
     pub(crate) fn eval_list(&mut self) -> Option<ListValue> {
+        if !self.opts.palbart {
+            // PAL8 has no lists: a blank is an operator in one chain.
+            return self.eval_chain();
+        }
         let mut terms: Vec<Term> = Vec::new();
         loop {
             self.skip_blanks();
@@ -154,15 +161,7 @@ impl Engine<'_> {
             // use such names as addresses on purpose (U/W FOCAL's `DCA CLA` stores into 7200),
             // so it is a warning; IOT names (`*RMF` ... `JMP I RMF`) pass silently.
             if let Some(bad) = terms[1..].iter().find(|t| t.groups & GOPR != 0) {
-                let v = mask(bad.value);
-                self.warn(
-                    "OC",
-                    bad.col,
-                    format!(
-                        "operate instruction {v:04o} used as the address of a memory reference \
-                         instruction"
-                    ),
-                );
+                self.operate_as_address(bad.col, mask(bad.value));
             }
             if !has_addr {
                 return Some(ListValue {
@@ -202,15 +201,7 @@ impl Engine<'_> {
                     seen & !mine
                 };
                 let other = other & other.wrapping_neg();
-                self.err(
-                    "OC",
-                    t.col,
-                    format!(
-                        "illegal combination: {} and {} microinstructions in one word",
-                        group_name(other),
-                        group_name(mine)
-                    ),
-                );
+                self.operate_clash(t.col, other, mine);
             }
             seen |= groups;
         }
@@ -222,8 +213,8 @@ impl Engine<'_> {
         })
     }
 
-    /// Evaluate one blank-free expression (for `*`, which takes only one: palbart assembles
-    /// the rest of `*TAD FENT&177` as a word at 1000).
+    /// Evaluate one blank-free expression (for `*` in palbart mode, which takes only one:
+    /// palbart assembles the rest of `*TAD FENT&177` as a word at 1000).
     pub(crate) fn eval_single(&mut self) -> Option<ListValue> {
         self.skip_blanks();
         let c = self.peek()?;
@@ -239,12 +230,46 @@ impl Engine<'_> {
         })
     }
 
+    /// Report an illegal operate combination (OC) as [`Options::operate_check`] says: an
+    /// error by default, a warning, or nothing.
+    ///
+    /// [`Options::operate_check`]: crate::Options::operate_check
+    pub(crate) fn operate_clash(&mut self, col: usize, other: u8, mine: u8) {
+        let message = format!(
+            "illegal combination: {} and {} microinstructions in one word",
+            group_name(other),
+            group_name(mine)
+        );
+        match self.opts.operate_check {
+            OperateCheck::Error => self.err("OC", col, message),
+            OperateCheck::Warn => self.warn("OC", col, message),
+            OperateCheck::Off => {}
+        }
+    }
+
+    /// An operate name used as an MRI's address (`TAD CLA`): a warning at most, since real
+    /// sources do it on purpose (U/W FOCAL's `DCA CLA` stores into 7200); silent with
+    /// `OperateCheck::Off`.
+    pub(crate) fn operate_as_address(&mut self, col: usize, v: u16) {
+        if self.opts.operate_check != OperateCheck::Off {
+            self.warn(
+                "OC",
+                col,
+                format!(
+                    "operate instruction {v:04o} used as the address of a memory reference \
+                     instruction"
+                ),
+            );
+        }
+    }
+
     fn zero_term(&self) -> Term {
         Term {
             value: 0,
             defined: true,
             mri: false,
             zero: false,
+            iz: false,
             groups: 0,
             col: self.pos,
             literal: false,
@@ -252,7 +277,13 @@ impl Engine<'_> {
     }
 
     /// Page-zero, current-page or linked addressing for an MRI.
-    fn resolve_mri(&mut self, op: u16, addr: u16, zero: bool, col: usize) -> (u16, bool) {
+    pub(crate) fn resolve_mri(
+        &mut self,
+        op: u16,
+        addr: u16,
+        zero: bool,
+        col: usize,
+    ) -> (u16, bool) {
         let addr = addr & 0o7777;
         let page = self.here() & 0o7600;
         if zero && addr >= 0o200 && !self.opts.palbart {
@@ -380,13 +411,14 @@ impl Engine<'_> {
     }
 
     /// A symbol, number, `.`, `"c` or literal.
-    fn operand(&mut self) -> Term {
+    pub(crate) fn operand(&mut self) -> Term {
         let col = self.pos;
         let mut t = Term {
             value: 0,
             defined: true,
             mri: false,
             zero: false,
+            iz: false,
             groups: 0,
             col,
             literal: false,
@@ -399,6 +431,7 @@ impl Engine<'_> {
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
+                        t.iz = s.perm && (name == "Z" || name == "I");
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
                             if s.value & 0o7000 == 0o7000 {

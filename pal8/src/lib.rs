@@ -16,11 +16,12 @@
 //!
 //! Module map: [`permanent`](crate) symbols, `pack` (TEXT/DEVICE/FILENAME/DUBL/FLTG words),
 //! `literals` (page pools), `engine` (the two passes and statements), `pseudo` (pseudo-ops), `expr`
-//! (expressions), `listing` (listing text). Tape records, images and the BIN/RIM writers are
+//! (expressions; `chain` is PAL8's left-to-right chain), `listing` (listing text). Tape records, images and the BIN/RIM writers are
 //! [`pdp8::tape`]'s.
 //!
 //! The library never prints and never reads files; the `pal8` binary does that.
 
+mod chain;
 mod engine;
 mod expr;
 mod listing;
@@ -62,6 +63,23 @@ pub struct Options {
     pub links: bool,
     /// Tab stops for palbart's tab expansion in TEXT (default 8).
     pub tab_width: usize,
+    /// What to do with an illegal operate combination (pal8's own check `OC`, which neither
+    /// PAL8 nor palbart makes): an error by default. DEC's own sources have a few genuine
+    /// ones that PAL8 assembled silently (CREF's `SZL CLL`), so they build with
+    /// [`OperateCheck::Warn`] or [`OperateCheck::Off`]. The word is the same in every case.
+    pub operate_check: OperateCheck,
+}
+
+/// How the illegal-operate-combination check (`OC`) reports what it finds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum OperateCheck {
+    /// Error OC (the default): the assembly has errors.
+    #[default]
+    Error,
+    /// Warning OC: reported, but the assembly is clean.
+    Warn,
+    /// No check at all (as PAL8 and palbart): not even the `TAD CLA` warning.
+    Off,
 }
 
 impl Default for Options {
@@ -70,6 +88,7 @@ impl Default for Options {
             palbart: false,
             links: true,
             tab_width: 8,
+            operate_check: OperateCheck::Error,
         }
     }
 }

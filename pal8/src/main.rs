@@ -36,6 +36,26 @@ struct Cli {
     /// Copy palbart 2.13's behaviour where it differs from DEC PAL8.
     #[arg(long)]
     palbart: bool,
+    /// Illegal operate combinations (OC, pal8's own check): an error (default), a warning,
+    /// or not checked (to build DEC sources with genuine ones, such as CREF's `SZL CLL`).
+    #[arg(
+        long,
+        value_enum,
+        value_name = "error|warn|off",
+        default_value = "error"
+    )]
+    oc: OcArg,
+}
+
+/// The `--oc` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum OcArg {
+    /// OC is an error.
+    Error,
+    /// OC is a warning.
+    Warn,
+    /// No OC check.
+    Off,
 }
 
 #[allow(clippy::print_stdout, clippy::print_stderr)]
@@ -63,6 +83,11 @@ fn run() -> Result<bool> {
     let options = pal8::Options {
         palbart: cli.palbart,
         links: !cli.no_links,
+        operate_check: match cli.oc {
+            OcArg::Error => pal8::OperateCheck::Error,
+            OcArg::Warn => pal8::OperateCheck::Warn,
+            OcArg::Off => pal8::OperateCheck::Off,
+        },
         ..pal8::Options::default()
     };
     let asm = pal8::assemble(&sources, &options);

@@ -105,3 +105,37 @@ fn rim_output_and_no_links() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("error[LG]"));
 }
+
+#[test]
+fn oc_option_makes_the_operate_check_a_warning_or_nothing() {
+    // CREF's genuine slip: SZL CLL = 7430|7100 = 7530 (SPA SZL), a group 2 + group 1 mix.
+    let dir = scratch("oc");
+    let src = dir.join("c.pa");
+    std::fs::write(&src, "*200\n\tSZL CLL\n$\n").expect("write");
+    let run = |oc: Option<&str>| {
+        let mut cmd = pal8();
+        cmd.arg(&src).arg("-o").arg(dir.join("c.bin"));
+        if let Some(oc) = oc {
+            cmd.arg("--oc").arg(oc);
+        }
+        let out = cmd.output().expect("run pal8");
+        let bin = std::fs::read(dir.join("c.bin")).expect("bin");
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+            bin,
+        )
+    };
+    let (ok, err, bin_error) = run(None);
+    assert!(!ok && err.contains("error[OC]"), "{err}");
+    let (ok, err, bin_warn) = run(Some("warn"));
+    assert!(ok && err.contains("warning[OC]"), "{err}");
+    let (ok, err, bin_off) = run(Some("off"));
+    assert!(ok && !err.contains("OC"), "{err}");
+    // The word is 7530 whatever the check says: data frames 75 30 after the two origins.
+    assert_eq!(&bin_error[244..246], &[0o75, 0o30]);
+    assert_eq!(bin_error, bin_warn);
+    assert_eq!(bin_error, bin_off);
+    let (ok, err, _) = run(Some("loud"));
+    assert!(!ok && err.contains("loud"), "{err}");
+}
