@@ -667,3 +667,156 @@ fn dubl_constants_inside_a_false_conditional_are_skipped() {
     assert_eq!(word(&a, 0o202), Some(7));
     assert_eq!(a.image.len(), 3);
 }
+
+// ----- PAL8's expression chain (default mode) ----------------------------------------------
+// PAL8.PA's EXP reads one left-to-right chain in which a blank is the OR operator (OPTABL sends
+// SPACE and `!` to OP5); palbart ORs blank-separated expressions instead.
+
+fn palbart() -> Options {
+    Options {
+        palbart: true,
+        ..Options::default()
+    }
+}
+
+#[test]
+fn blank_is_an_or_operator_inside_the_chain() {
+    // CDF 40-50: (6201!0040)-0050 = 6241-0050 = 6171 (DEC's FCOM45.BN); 1 2+3 = (1!2)+3 = 6;
+    // 4 3&1 = (4!3)&1 = 1. The literals: (SZA CLA-CLA = (7440!7200)-7200 = 7640-7200 = 0440
+    // and (SKP CLA-SZA = (7410!7200)-7440 = 7610-7440 = 0150 (DEC's SET.SV), at 0377, 0376.
+    let src = "*200\n\tCDF 40-50\n\t1 2+3\n\t4 3&1\n\tTAD (SZA CLA-CLA\n\tTAD (SKP CLA-SZA\n$\n";
+    let a = clean(src);
+    let words: Vec<_> = (0o200..0o205).map(|x| word(&a, x)).collect();
+    assert_eq!(
+        words,
+        [0o6171, 0o0006, 0o0001, 0o1377, 0o1376].map(Some).to_vec()
+    );
+    assert_eq!(word(&a, 0o377), Some(0o0440));
+    assert_eq!(word(&a, 0o376), Some(0o0150));
+    assert!(a.diagnostics.is_empty(), "{:?}", codes(&a));
+    // palbart: 6201|(40-50) = 6201|7770 = 7771; 1|(2+3) = 5; 4|(3&1) = 5; 7440|(7200-7200)
+    // = 7440 and 7410|(7200-7440) = 7410|7540 = 7550.
+    let b = asm_with(src, &palbart());
+    let words: Vec<_> = (0o200..0o203).map(|x| word(&b, x)).collect();
+    assert_eq!(words, [0o7771, 0o0005, 0o0005].map(Some).to_vec());
+    assert_eq!(word(&b, 0o377), Some(0o7440));
+    assert_eq!(word(&b, 0o376), Some(0o7550));
+}
+
+#[test]
+fn dot_minus_dot_after_a_blank_is_not_zero() {
+    // CDF .-. at 3610 (MUSIC.PA, overwritten at run time): (6201!3610)-3610 = 7611-3610
+    // = 4001 in PAL8, 6201|(3610-3610) = 6201 in palbart.
+    let src = "*3610\n\tCDF .-.\n$\n";
+    assert_eq!(clean(src).image.get(0, 0o3610), Some(0o4001));
+    assert_eq!(asm_with(src, &palbart()).image.get(0, 0o3610), Some(0o6201));
+}
+
+#[test]
+fn origin_takes_the_whole_expression() {
+    // U/W FOCAL's instruction origins. FENT&177 = 3007&0177 = 0007, on page 0: TAD 7 = 1007.
+    // CLA CLL RTL = 7200!7100!7006 = 7306. SM1 = CMA STL RAL = 7040!7120!7004 = 7164, and
+    // CLA SM1 = 7364.
+    let src = "FENT=3007\nSM1=CMA STL RAL\n*TAD FENT&177 /WIERD!\n\t1\n*CLA CLL RTL\n\t2\n\
+               *CLA SM1\n\t3\n$\n";
+    let a = clean(src);
+    assert_eq!(word(&a, 0o1007), Some(1));
+    assert_eq!(word(&a, 0o7306), Some(2));
+    assert_eq!(word(&a, 0o7364), Some(3));
+    assert_eq!(a.image.len(), 3);
+    // palbart takes one blank-free expression and assembles the rest as a word there:
+    // *TAD gives TAD's value 1000 as the origin, then FENT&177 = 0007 at 1000 and 1 at 1001.
+    let b = asm_with(src, &palbart());
+    assert_eq!(b.image.get(0, 0o1000), Some(0o0007));
+    assert_eq!(b.image.get(0, 0o1001), Some(1));
+    // *CLA: origin 7200, CLL RTL = 7106 at 7200, 2 at 7201; then *CLA again: SM1 = 7164 at
+    // 7200 and 3 at 7201, over them (palbart's U/W FOCAL loses FLEX's words this way).
+    assert_eq!(b.image.get(0, 0o7200), Some(0o7164));
+    assert_eq!(b.image.get(0, 0o7201), Some(3));
+    assert_eq!(b.image.get(0, 0o7306), None);
+}
+
+#[test]
+fn mri_rule_applies_only_at_the_start_of_the_chain() {
+    // At 0200. TAD I 10 = 1000|0400|0010 = 1410; TAD Z 10 = 1010; TAD 5 3: the address is
+    // the chain 5!3 = 7, so 1007; TAD 5-3 = 1002. TAD+1: no blank after TAD, so a plain sum
+    // 1001. A lone TAD is 1000. I and Z are no MRIs to PAL8: I 5 = 0405, Z 5 = 0005.
+    let v = from_200(
+        "\tTAD I 10\n\tTAD Z 10\n\tTAD 5 3\n\tTAD 5-3\n\tTAD+1\n\tTAD\n\tI 5\n\tZ 5\n$\n",
+        8,
+    );
+    assert_eq!(
+        v,
+        vec![
+            0o1410, 0o1010, 0o1007, 0o1002, 0o1001, 0o1000, 0o0405, 0o0005
+        ]
+    );
+    // Z with a current-page address is IZ; a current-page address gets the page bit:
+    // TAD Z 300 at 0200 = 1000|0200|0100 = 1300 (with IZ).
+    let a = asm("*200\n\tTAD Z 300\n$\n");
+    assert_eq!(error_codes(&a), vec!["IZ"]);
+    assert_eq!(word(&a, 0o200), Some(0o1300));
+    // An MRI later in the chain is a plain value, and PAL8 swallows the blank after it, so
+    // `1 TAD 5` is IC (the 5 is skipped): 0001!1000 = 1001.
+    let a = asm("*200\n\t1 TAD 5\n$\n");
+    assert_eq!(error_codes(&a), vec!["IC"]);
+    assert_eq!(word(&a, 0o200), Some(0o1001));
+    // An I with no address after it is IC; the word keeps the opcode and the I bit.
+    let a = asm("*200\n\tJMP I\n$\n");
+    assert_eq!(error_codes(&a), vec!["IC"]);
+    assert_eq!(word(&a, 0o200), Some(0o5400));
+}
+
+#[test]
+fn a_sign_after_a_blank_is_ic_in_pal8_mode() {
+    // A=5, B=2. PAL8 takes a sign only at the start of a chain: in `A -B` the `-` is IC and
+    // skipped, leaving A!B = 7; palbart reads A|(-B) = 5|7776 = 7777. The same holds in an
+    // MRI's address: TAD 5 -3 addresses 5!3 = 7 (1007, IC).
+    let src = "A=5\nB=2\n*200\n\tA -B\n\tTAD 5 -3\n$\n";
+    let a = asm(src);
+    assert_eq!(error_codes(&a), vec!["IC", "IC"]);
+    assert_eq!(word(&a, 0o200), Some(0o0007));
+    assert_eq!(word(&a, 0o201), Some(0o1007));
+    let b = asm_with(src, &palbart());
+    assert_eq!(b.image.get(0, 0o200), Some(0o7777));
+    // A leading sign is fine, in a literal too: -B = 7776, (-1 = 7777 at 0377.
+    assert_eq!(
+        from_200("B=2\n\t-B\n\tTAD (-1\n$\n", 2),
+        vec![0o7776, 0o1377]
+    );
+}
+
+#[test]
+fn chain_ends_at_brackets_and_an_operator_at_the_end_is_ic() {
+    // A trailing blank before a comment is harmless; a trailing + is IC (the value so far
+    // stays: 5). (3)+1: the literal's address 0377 plus 1 = 0400.
+    let a = asm("*200\n\t5 /x\n\t5+\n\t(3)+1\n$\n");
+    assert_eq!(error_codes(&a), vec!["IC"]);
+    assert_eq!(word(&a, 0o200), Some(5));
+    assert_eq!(word(&a, 0o201), Some(5));
+    assert_eq!(word(&a, 0o202), Some(0o0400));
+}
+
+#[test]
+fn operate_check_option() {
+    // SZL CLL = 7430!7100 = 7530 (SPA SZL: 0100 is SMA in group 2), CREF's genuine slip.
+    let src = "*200\n\tSZL CLL\n\tTAD CLA\n$\n";
+    let with = |operate_check| Options {
+        operate_check,
+        ..Options::default()
+    };
+    let e = asm_with(src, &with(pal8::OperateCheck::Error));
+    assert_eq!(error_codes(&e), vec!["OC"]);
+    let w = asm_with(src, &with(pal8::OperateCheck::Warn));
+    assert!(!w.has_errors());
+    assert_eq!(codes(&w), vec!["OC", "OC", "LG"]);
+    let o = asm_with(src, &with(pal8::OperateCheck::Off));
+    assert_eq!(codes(&o), vec!["LG"]);
+    for a in [&e, &w, &o] {
+        assert_eq!(word(a, 0o200), Some(0o7530));
+        assert_eq!(word(a, 0o201), Some(0o1777)); // TAD CLA via the link at 0377 (7200)
+    }
+    // Arithmetic makes a constant, not an instruction: no OC for SZA CLA-CLA or CDF 40-50.
+    let a = clean("*200\n\tSZA CLA-CLA\n\tCDF 40-50\n\tIAC-SKP RAL\n$\n");
+    assert!(a.diagnostics.is_empty(), "{:?}", codes(&a));
+}
