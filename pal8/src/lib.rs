@@ -1,7 +1,8 @@
 //! pal8: a PAL-8 assembler for the PDP-8.
 //!
-//! It reads DEC PAL8 sources (the OS/8 assembler's language) and produces the same memory
-//! image as palbart 2.13, together with the tape records (origins, data and field settings in
+//! It reads DEC PAL8 sources (the OS/8 assembler's language) and produces the memory image DEC's
+//! PAL8 does (checked against binaries DEC's PAL8 made) or, with [`Options::palbart`], exactly
+//! palbart 2.13's, together with the tape records (origins, data and field settings in
 //! palbart's order), a symbol table, a listing and diagnostics. Several sources assemble as one
 //! program, as PAL8 does with `PAL8 BIN<PARAM,PROG`.
 //!
@@ -54,8 +55,10 @@ impl Source {
 /// Assembly options.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Options {
-    /// Copy palbart 2.13 where it differs from DEC PAL8 (see docs/pal8.md): 16-bit signed
-    /// arithmetic, its nested-literal quirk, no literal dump at RELOC, TEXT needs its closing
+    /// Copy palbart 2.13 where it differs from DEC PAL8 (see docs/pal8.md): blank-separated
+    /// expressions ORed together instead of PAL8's one chain with blank as an OR operator
+    /// (`CDF 40-50` is 7771, not 6171), `*` taking one blank-free expression (the rest of the
+    /// line is a word at the new location), 16-bit signed arithmetic, its nested-literal quirk, no literal dump at RELOC, TEXT needs its closing
     /// delimiter and tabs become blanks first, no `IZ`/`RD` checks, ASCII/RIMPUN/BINPUN/SEGMNT
     /// are pseudo-ops, and pal8's extra permanent symbols (CAM, the EAE names) are absent.
     pub palbart: bool,
