@@ -1,7 +1,8 @@
 //! pal8: a PAL-8 assembler for the PDP-8.
 //!
-//! It reads DEC PAL8 sources (the OS/8 assembler's language) and produces the same memory
-//! image as palbart 2.13, together with the tape records (origins, data and field settings in
+//! It reads DEC PAL8 sources (the OS/8 assembler's language) and produces the memory image DEC's
+//! PAL8 does (checked against binaries DEC's PAL8 made) or, with [`Options::palbart`], exactly
+//! palbart 2.13's, together with the tape records (origins, data and field settings in
 //! palbart's order), a symbol table, a listing and diagnostics. Several sources assemble as one
 //! program, as PAL8 does with `PAL8 BIN<PARAM,PROG`.
 //!
@@ -16,11 +17,12 @@
 //!
 //! Module map: [`permanent`](crate) symbols, `pack` (TEXT/DEVICE/FILENAME/DUBL/FLTG words),
 //! `literals` (page pools), `engine` (the two passes and statements), `pseudo` (pseudo-ops), `expr`
-//! (expressions), `listing` (listing text). Tape records, images and the BIN/RIM writers are
+//! (expressions; `chain` is PAL8's left-to-right chain), `listing` (listing text). Tape records, images and the BIN/RIM writers are
 //! [`pdp8::tape`]'s.
 //!
 //! The library never prints and never reads files; the `pal8` binary does that.
 
+mod chain;
 mod engine;
 mod expr;
 mod listing;
@@ -53,8 +55,10 @@ impl Source {
 /// Assembly options.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Options {
-    /// Copy palbart 2.13 where it differs from DEC PAL8 (see docs/pal8.md): 16-bit signed
-    /// arithmetic, its nested-literal quirk, no literal dump at RELOC, TEXT needs its closing
+    /// Copy palbart 2.13 where it differs from DEC PAL8 (see docs/pal8.md): blank-separated
+    /// expressions ORed together instead of PAL8's one chain with blank as an OR operator
+    /// (`CDF 40-50` is 7771, not 6171), `*` taking one blank-free expression (the rest of the
+    /// line is a word at the new location), 16-bit signed arithmetic, its nested-literal quirk, no literal dump at RELOC, TEXT needs its closing
     /// delimiter and tabs become blanks first, no `IZ`/`RD` checks, ASCII/RIMPUN/BINPUN/SEGMNT
     /// are pseudo-ops, and pal8's extra permanent symbols (CAM, the EAE names) are absent.
     pub palbart: bool,
@@ -62,6 +66,23 @@ pub struct Options {
     pub links: bool,
     /// Tab stops for palbart's tab expansion in TEXT (default 8).
     pub tab_width: usize,
+    /// What to do with an illegal operate combination (pal8's own check `OC`, which neither
+    /// PAL8 nor palbart makes): an error by default. DEC's own sources have a few genuine
+    /// ones that PAL8 assembled silently (CREF's `SZL CLL`), so they build with
+    /// [`OperateCheck::Warn`] or [`OperateCheck::Off`]. The word is the same in every case.
+    pub operate_check: OperateCheck,
+}
+
+/// How the illegal-operate-combination check (`OC`) reports what it finds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum OperateCheck {
+    /// Error OC (the default): the assembly has errors.
+    #[default]
+    Error,
+    /// Warning OC: reported, but the assembly is clean.
+    Warn,
+    /// No check at all (as PAL8 and palbart): not even the `TAD CLA` warning.
+    Off,
 }
 
 impl Default for Options {
@@ -70,6 +91,7 @@ impl Default for Options {
             palbart: false,
             links: true,
             tab_width: 8,
+            operate_check: OperateCheck::Error,
         }
     }
 }
