@@ -386,9 +386,21 @@ fn decode_section(
         return Ok(None);
     };
     if check.origin {
-        return Err(TapeError::OriginAsChecksum {
-            origin: check.value,
+        // OS/8 PAL8 before its March 1975 patch ("fixed 7th level checksum bit") punched the
+        // checksum's high frame with channel 7 set. A loader knows the checksum only by the
+        // trailer after it, so DEC's BIN loader takes it all the same: accept it when the value
+        // matches, and say so. A mismatch is reported as the origin it looks like.
+        if check.value != sum & 0o7777 {
+            return Err(TapeError::OriginAsChecksum {
+                origin: check.value,
+                at: check.at,
+            });
+        }
+        notes.push(Note {
             at: check.at,
+            message: "the checksum's first frame has channel 7 set (as OS/8 PAL8 punched it \
+                      before March 1975); taken as the checksum"
+                .into(),
         });
     }
     records.append(&mut pending_fields);
@@ -666,6 +678,19 @@ mod tests {
                 at: 5
             }
         );
+    }
+
+    #[test]
+    fn a_checksum_punched_with_channel_7_is_accepted_when_it_matches() {
+        // Origin 0200, data 0101: the sum of the frames is 0102 + 0000 + 0001 + 0001 = 0104,
+        // punched as 0101 0004 (channel 7 on the high frame) the way old PAL8 did.
+        let mut t = leader(4);
+        t.extend([0o102, 0o000, 0o001, 0o001, 0o101, 0o004]);
+        t.extend(leader(4));
+        let tape = decode(&t).expect("accepted");
+        assert_eq!(tape.first.stored_checksum, 0o104);
+        assert!(tape.notes.iter().any(|n| n.message.contains("channel 7")));
+        assert_eq!(tape.image().get(0, 0o200), Some(0o101));
     }
 
     #[test]
