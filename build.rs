@@ -17,25 +17,48 @@ fn main() {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     detect_maindec(&manifest, "MANIP8_MAINDEC_DIR");
     embed_program(
-        &manifest.join("firmware/demo/demo.pa"),
+        &[manifest.join("firmware/demo/demo.pa")],
         "START",
         &out,
         "demo",
     );
+    // The planner (docs/firmware.md): its sources in the order of firmware/planner/order.txt.
+    let planner = manifest.join("firmware/planner");
+    let order = planner.join("order.txt");
+    println!("cargo::rerun-if-changed={}", order.display());
+    let order = std::fs::read_to_string(&order)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", order.display()));
+    let planner_sources: Vec<PathBuf> = order
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(|l| planner.join(l))
+        .collect();
+    embed_program(&planner_sources, "START", &out, "planner");
 }
 
-/// Assembles `source` and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
-/// `<name>_start.rs` (the value of the label `start_label`) into `out`.
-fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
-    println!("cargo::rerun-if-changed={}", source.display());
-    let text = std::fs::read_to_string(source)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
-    let shown = source
-        .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
-        .unwrap_or(source)
-        .display()
-        .to_string();
-    let assembly = pal8::assemble(&[pal8::Source::new(shown, text)], &pal8::Options::default());
+/// Assembles `sources` (one program, in order) and writes `<name>_image.rs` (a
+/// `&[(address, word)]` literal),
+/// `<name>_start.rs` (the value of the label `start_label`), `<name>.bin` (the BIN tape) and
+/// `<name>.lst` (the listing) into `out`.
+fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str) {
+    let mut texts = Vec::new();
+    for source in sources {
+        println!("cargo::rerun-if-changed={}", source.display());
+        let text = std::fs::read_to_string(source)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
+        let shown = source
+            .strip_prefix(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default())
+            .unwrap_or(source)
+            .display()
+            .to_string();
+        texts.push(pal8::Source::new(shown, text));
+    }
+    let source = sources
+        .first()
+        .map(PathBuf::as_path)
+        .unwrap_or(Path::new(name));
+    let assembly = pal8::assemble(&texts, &pal8::Options::default());
     if assembly.has_errors() {
         let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
         panic!(
@@ -59,6 +82,13 @@ fn embed_program(source: &Path, start_label: &str, out: &Path, name: &str) {
         writeln!(image, "    (0o{:04o}, 0o{word:04o}),", location.address).expect("string write");
     }
     image.push(']');
+    // The tape and the listing too, for loading elsewhere (SIMH, a real machine).
+    std::fs::write(out.join(format!("{name}.bin")), assembly.bin())
+        .unwrap_or_else(|e| panic!("cannot write {name}.bin: {e}"));
+    write_file(
+        &out.join(format!("{name}.lst")),
+        &assembly.listing_text(false),
+    );
     write_file(&out.join(format!("{name}_image.rs")), &image);
     write_file(
         &out.join(format!("{name}_start.rs")),

@@ -1,0 +1,327 @@
+//! The planner firmware (`firmware/planner/*.pa`, the thesis's program as PAL-8) assembled by
+//! pal8 and run on the rig with the rapier table: what the end-to-end tests share.
+//!
+//! Also the independent reference the tests check the firmware's paths against: the same
+//! 15 × 15 8-connected grid, the same edge rule and costs, and Dijkstra's algorithm over it
+//! (the firmware uses Ford's; nothing here is derived from the PAL-8 code's own output).
+
+use std::collections::BinaryHeap;
+
+use pdp8::time::Nanos;
+use rig::{RigOptions, RigSystem, SessionStop};
+use table::{Scenario, Table};
+
+/// The planner's sources in assembly order (`firmware/planner/order.txt`).
+pub const SOURCES: &[(&str, &str)] = &[
+    ("defs.pa", include_str!("../../../firmware/planner/defs.pa")),
+    (
+        "page0.pa",
+        include_str!("../../../firmware/planner/page0.pa"),
+    ),
+    (
+        "cmdint.pa",
+        include_str!("../../../firmware/planner/cmdint.pa"),
+    ),
+    (
+        "algrtm.pa",
+        include_str!("../../../firmware/planner/algrtm.pa"),
+    ),
+    ("isfs.pa", include_str!("../../../firmware/planner/isfs.pa")),
+    ("gotp.pa", include_str!("../../../firmware/planner/gotp.pa")),
+    (
+        "clock.pa",
+        include_str!("../../../firmware/planner/clock.pa"),
+    ),
+    (
+        "gtpath.pa",
+        include_str!("../../../firmware/planner/gtpath.pa"),
+    ),
+    ("nmcg.pa", include_str!("../../../firmware/planner/nmcg.pa")),
+    (
+        "setgr.pa",
+        include_str!("../../../firmware/planner/setgr.pa"),
+    ),
+    (
+        "mesage.pa",
+        include_str!("../../../firmware/planner/mesage.pa"),
+    ),
+    (
+        "tables.pa",
+        include_str!("../../../firmware/planner/tables.pa"),
+    ),
+    (
+        "manual.pa",
+        include_str!("../../../firmware/planner/manual.pa"),
+    ),
+    ("diag.pa", include_str!("../../../firmware/planner/diag.pa")),
+    ("misc.pa", include_str!("../../../firmware/planner/misc.pa")),
+    (
+        "start.pa",
+        include_str!("../../../firmware/planner/start.pa"),
+    ),
+    ("end.pa", include_str!("../../../firmware/planner/end.pa")),
+];
+
+/// `firmware/planner/order.txt`, the same order for other assemblers (the build script).
+pub const ORDER: &str = include_str!("../../../firmware/planner/order.txt");
+
+/// The maze option: WALTBL preloaded with the `maze` scenario's 96 wall cells.
+pub const MAZE: (&str, &str) = ("maze.pa", include_str!("../../../firmware/planner/maze.pa"));
+
+/// Fixed addresses of the memory map (docs/firmware.md).
+pub mod addr {
+    /// Ford passes of the last IS.
+    pub const PASSES: u16 = 0o20;
+    /// The switching criterion (64).
+    pub const CRIT: u16 = 0o21;
+    /// Costs of the moves N, NE, E, SE, S, SW, W, NW (then OPEN, CLOSE).
+    pub const COSTS: u16 = 0o22;
+    /// The initial state's index.
+    pub const STRTK: u16 = 0o34;
+    /// Walls in WALTBL.
+    pub const WALCNT: u16 = 0o36;
+    /// Objects in OBTABL.
+    pub const OBCNT: u16 = 0o37;
+    /// The switch-register bit for one sweep order.
+    pub const SWMASK: u16 = 0o40;
+    /// D(A, alpha) of the 225 states.
+    pub const DTAB: u16 = 0o2000;
+    /// Edge masks and arrows of the 225 states.
+    pub const MTAB: u16 = 0o2400;
+    /// The path, three digits a word.
+    pub const PATH: u16 = 0o3300;
+    /// OBTABL: (name, 16x+y) pairs.
+    pub const OBTABL: u16 = 0o3600;
+    /// WALTBL: 16x+y words.
+    pub const WALTBL: u16 = 0o3620;
+    /// The start address.
+    pub const START: u16 = 0o5000;
+}
+
+/// D of a state the planner has not reached.
+pub const INF: u16 = 0o3777;
+
+/// The compass directions of the path digits 0-7 as (dx, dy): N, NE, E, SE, S, SW, W, NW.
+pub const DIRS: [(i32, i32); 8] = [
+    (0, 1),
+    (1, 1),
+    (1, 0),
+    (1, -1),
+    (0, -1),
+    (-1, -1),
+    (-1, 0),
+    (-1, 1),
+];
+
+/// The firmware's default costs of the eight moves (orthogonal 2, diagonal 3).
+pub const DEFAULT_COSTS: [u32; 8] = [2, 3, 2, 3, 2, 3, 2, 3];
+
+/// Assembles the planner, with `options` (such as [`MAZE`]) placed just before `end.pa`.
+pub fn assemble(options: &[(&str, &str)]) -> pal8::Assembly {
+    let mut sources: Vec<pal8::Source> = Vec::new();
+    for (name, text) in SOURCES {
+        if *name == "end.pa" {
+            sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
+        }
+        sources.push(pal8::Source::new(*name, *text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// The state index the firmware uses for grid point (x, y), 1-based: 15(y-1) + (x-1).
+pub fn index(x: i32, y: i32) -> usize {
+    usize::try_from(15 * (y - 1) + (x - 1)).unwrap_or(usize::MAX)
+}
+
+/// The grid of the planner's graph: which of the 15 × 15 points are held (walls, objects).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Grid {
+    held: [[bool; 15]; 15],
+}
+
+impl Grid {
+    /// A grid with `cells` (1-based (x, y)) held.
+    pub fn with_held(cells: &[(i32, i32)]) -> Self {
+        let mut g = Grid::default();
+        for &(x, y) in cells {
+            if Self::on_grid(x, y) {
+                g.held[(x - 1) as usize][(y - 1) as usize] = true;
+            }
+        }
+        g
+    }
+
+    fn on_grid(x: i32, y: i32) -> bool {
+        (1..=15).contains(&x) && (1..=15).contains(&y)
+    }
+
+    /// Whether (x, y) is on the grid and held.
+    pub fn held(&self, x: i32, y: i32) -> bool {
+        Self::on_grid(x, y) && self.held[(x - 1) as usize][(y - 1) as usize]
+    }
+
+    /// Where the move in direction `dir` from (x, y) leads, if it is an edge of the graph: the
+    /// target is on the grid and not held, and a diagonal does not cut the corner of a held
+    /// point (both points beside it free). The move's origin may be held (the jaws may start
+    /// on an object's point).
+    pub fn step(&self, (x, y): (i32, i32), dir: usize) -> Option<(i32, i32)> {
+        let (dx, dy) = *DIRS.get(dir)?;
+        let (tx, ty) = (x + dx, y + dy);
+        if !Self::on_grid(tx, ty) || self.held(tx, ty) {
+            return None;
+        }
+        if dx != 0 && dy != 0 && (self.held(x + dx, y) || self.held(x, y + dy)) {
+            return None;
+        }
+        Some((tx, ty))
+    }
+
+    /// Dijkstra from `start` with `costs` per direction: the shortest cost to every state,
+    /// by [`index`].
+    pub fn dijkstra(&self, start: (i32, i32), costs: &[u32; 8]) -> Vec<Option<u32>> {
+        let mut dist: Vec<Option<u32>> = vec![None; 225];
+        let mut heap = BinaryHeap::new();
+        dist[index(start.0, start.1)] = Some(0);
+        heap.push(std::cmp::Reverse((0u32, start)));
+        while let Some(std::cmp::Reverse((d, p))) = heap.pop() {
+            if dist[index(p.0, p.1)].is_some_and(|best| best < d) {
+                continue;
+            }
+            for (dir, cost) in costs.iter().enumerate() {
+                if let Some(q) = self.step(p, dir) {
+                    let nd = d + cost;
+                    let slot = &mut dist[index(q.0, q.1)];
+                    if slot.is_none_or(|old| nd < old) {
+                        *slot = Some(nd);
+                        heap.push(std::cmp::Reverse((nd, q)));
+                    }
+                }
+            }
+        }
+        dist
+    }
+}
+
+/// The maze scenario's wall cells as 1-based (x, y), read from the scenario itself (not from
+/// maze.pa).
+pub fn maze_cells() -> Vec<(i32, i32)> {
+    let text = Scenario::builtin_text("maze").unwrap_or_default();
+    let mut cells = Vec::new();
+    for line in text.lines() {
+        let Some(rest) = line.trim().strip_prefix("cells = [[") else {
+            continue;
+        };
+        let nums: Vec<i32> = rest
+            .split(|c: char| !c.is_ascii_digit())
+            .filter(|s| !s.is_empty())
+            .filter_map(|s| s.parse().ok())
+            .collect();
+        if let [x0, y0, x1, y1] = nums[..] {
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    cells.push((x, y));
+                }
+            }
+        }
+    }
+    cells
+}
+
+/// One session: the planner loaded and started at 5000 on the rig with a table.
+#[derive(Debug)]
+pub struct Session {
+    /// The machine, rig and table.
+    pub sys: RigSystem<Table>,
+    /// The assembled planner (for its symbols).
+    pub asm: pal8::Assembly,
+}
+
+impl Session {
+    /// The planner (with `options`) on the built-in scenario `scenario`, started at 5000.
+    pub fn new(scenario: &str, options: &[(&str, &str)]) -> Self {
+        let scenario = Scenario::builtin(scenario).expect("a built-in scenario");
+        Self::with_scenario(&scenario, options)
+    }
+
+    /// The planner (with `options`) on `scenario`, started at 5000.
+    pub fn with_scenario(scenario: &Scenario, options: &[(&str, &str)]) -> Self {
+        Self::with_rig_options(scenario, options, RigOptions::default())
+    }
+
+    /// Like [`Session::with_scenario`] with the rig built with `rig_options`.
+    pub fn with_rig_options(
+        scenario: &Scenario,
+        options: &[(&str, &str)],
+        rig_options: RigOptions,
+    ) -> Self {
+        let asm = assemble(options);
+        assert!(!asm.has_errors(), "the planner assembles");
+        let table = Table::new(scenario).expect("the scenario builds");
+        let mut sys = RigSystem::new(table, rig_options);
+        sys.load_image(&asm.image);
+        sys.start(addr::START);
+        Session { sys, asm }
+    }
+
+    /// Types `lines` as the scripted operator and runs until the script is used up (the
+    /// program waits for the next line), or `limit` more nanoseconds have passed.
+    pub fn dialogue<S: Into<String>>(
+        &mut self,
+        lines: impl IntoIterator<Item = S>,
+        limit: Nanos,
+    ) -> SessionStop {
+        self.sys.script_lines(lines);
+        let deadline = self.sys.now() + limit;
+        self.sys.run_script(deadline)
+    }
+
+    /// The printout so far.
+    pub fn text(&self) -> String {
+        self.sys.transcript().text()
+    }
+
+    /// The value of a label of the planner.
+    pub fn symbol(&self, name: &str) -> u16 {
+        self.asm
+            .symbol(name)
+            .map(|s| s.value)
+            .expect("a planner label")
+    }
+
+    /// A memory word.
+    pub fn word(&self, address: u16) -> u16 {
+        self.sys.machine().read(address)
+    }
+
+    /// The path in 3300-3377 as digits, up to the end mark (at most 192).
+    pub fn path(&self) -> Vec<u8> {
+        let mut digits = Vec::new();
+        for w in 0..64u16 {
+            let word = self.word(addr::PATH + w);
+            for shift in [8, 4, 0] {
+                let d = ((word >> shift) & 0o17) as u8;
+                if d == 0o17 {
+                    return digits;
+                }
+                digits.push(d);
+            }
+        }
+        digits
+    }
+
+    /// D(A, alpha) of every state as the planner left it.
+    pub fn distances(&self) -> Vec<Option<u32>> {
+        (0..225u16)
+            .map(|k| {
+                let d = self.word(addr::DTAB + k);
+                (d != INF).then_some(u32::from(d))
+            })
+            .collect()
+    }
+
+    /// The jaws' commanded position in pulses (x, y).
+    pub fn jaws(&self) -> (i32, i32) {
+        let t = self.sys.plant().truth();
+        (t.jaws.x_pulses, t.jaws.y_pulses)
+    }
+}
