@@ -275,6 +275,21 @@ impl Session {
         self.sys.run_script(deadline)
     }
 
+    /// Runs until the printout ends with `READY` (the command loop is back) or `limit` more
+    /// nanoseconds have passed; returns whether it got there. The scripted operator's
+    /// [`Session::dialogue`] may end while the program still works (planning, motion): the
+    /// operator would type the next line as type-ahead.
+    pub fn until_ready(&mut self, limit: Nanos) -> bool {
+        let deadline = self.sys.now() + limit;
+        while self.sys.now() < deadline {
+            if self.text().ends_with("READY\n") && !self.sys.console().printer_busy() {
+                return true;
+            }
+            self.sys.run_for(10 * pdp8::time::MILLISECOND);
+        }
+        false
+    }
+
     /// The printout so far.
     pub fn text(&self) -> String {
         self.sys.transcript().text()
