@@ -1,0 +1,68 @@
+//! Keyboard abuse: random bytes typed at every prompt never hang or crash the planner; a
+//! bad character (X) always brings it back to READY, and it then answers a command.
+
+use firmware_tests::Session;
+use pdp8::time::{Nanos, SECOND};
+use proptest::prelude::*;
+use rig::SessionStop;
+use table::Scenario;
+
+const S: Nanos = SECOND;
+
+/// Lines that lead to each prompt: the command loop, the coordinates of IS, FS and NM, the
+/// name of NM, and after a plan (so GO, TP, CN have something to do).
+const PREFIXES: &[&[&str]] = &[
+    &[],
+    &["IS"],
+    &["IS", "03,03", "FS"],
+    &["NM"],
+    &["NM", "07,07"],
+    &["IS", "03,03", "FS", "04,05"],
+    &["IS", "03,03", "FS", "09,09", "GO"],
+];
+
+fn line() -> impl Strategy<Value = String> {
+    // Any 7-bit code, with the command letters and digits made likely.
+    let byte = prop_oneof![
+        3 => (0u8..128).prop_map(char::from),
+        2 => proptest::sample::select(
+            "ISFGOTPHCNMRWEL0123456789,W ".chars().collect::<Vec<_>>()
+        ),
+    ];
+    proptest::collection::vec(byte, 0..12).prop_map(|v| v.into_iter().collect())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn random_bytes_at_every_prompt_come_back_to_ready(
+        prefix in 0..PREFIXES.len(),
+        lines in proptest::collection::vec(line(), 1..4),
+    ) {
+        let scenario = Scenario::from_toml("[jaws]\ngrid = [3, 3]\nopening = 0.5\n", "abuse")
+            .expect("scenario");
+        let mut s = Session::with_scenario(&scenario, &[]);
+        let stop = s.dialogue(PREFIXES[prefix].iter().copied(), 300 * S);
+        prop_assert_eq!(stop, SessionStop::ScriptDone);
+        let stop = s.dialogue(lines.iter().cloned(), 300 * S);
+        prop_assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
+        // Whatever prompt it is at, an X is bad input there.
+        let mut tries = 0;
+        while !(s.until_ready(60 * S) && s.sys.console().input_wanted()) || tries == 0 {
+            prop_assert!(tries < 4, "never back to READY:\n{}", s.text());
+            let stop = s.dialogue(["X"], 300 * S);
+            prop_assert_eq!(stop, SessionStop::ScriptDone);
+            tries += 1;
+        }
+        prop_assert!(s.text().ends_with("READY\n"));
+        let stop = s.dialogue(["PC"], 300 * S);
+        prop_assert_eq!(stop, SessionStop::ScriptDone);
+        prop_assert!(s.until_ready(10 * S));
+        let text = s.text();
+        let tail: Vec<&str> = text.lines().rev().take(4).collect();
+        prop_assert_eq!(tail[0], "READY", "{}", text);
+        prop_assert!(tail[1].starts_with("PASSES=") && tail[1].len() == 9, "{}", text);
+        prop_assert_eq!(tail[2], "PC", "{}", text);
+        prop_assert_eq!(tail[3], "READY", "{}", text);
+    }
+}
