@@ -138,3 +138,46 @@ proptest! {
         check_path(&mut s, &grid, start, fin);
     }
 }
+
+#[test]
+fn the_maze_dialogue_go_ends_at_the_goal_and_no_path_when_walled_off() {
+    let grid = Grid::with_held(&maze_cells());
+    let mut s = Session::new("maze", &[MAZE]);
+    let stop = s.dialogue(["IS", "01,01", "FS", "15,15", "TP", "GO"], 600 * S);
+    assert_eq!(stop, SessionStop::ScriptDone);
+    let steps = s.path().len() as u64;
+    s.sys.run_for(steps * S);
+    assert!(s.until_ready(10 * S));
+    let digits: String = s.path().iter().map(|d| char::from(b'0' + d)).collect();
+    assert_eq!(
+        s.text(),
+        format!(
+            "\nREADY\nIS\nINIT STATE=(01,01)\nGR AT EQ. FS?\nREADY\nFS\nFINAL STATE=(15,15)\n\
+             READY\nTP\n{digits}\nREADY\nGO\nREADY\n"
+        )
+    );
+    assert_eq!(s.jaws(), (1450, 1450));
+    let best = grid.dijkstra((1, 1), &DEFAULT_COSTS)[index(15, 15)].expect("reachable");
+    let cost: u32 = s
+        .path()
+        .iter()
+        .map(|&d| DEFAULT_COSTS[usize::from(d)])
+        .sum();
+    assert_eq!(cost, best);
+    // (14,14) is a maze wall; walls at (14,15) and (15,14) close the corner off.
+    let stop = s.dialogue(
+        [
+            "NM", "14,15", "W", "NM", "15,14", "W", "IS", "01,01", "FS", "15,15",
+        ],
+        600 * S,
+    );
+    assert_eq!(stop, SessionStop::ScriptDone);
+    assert!(s.until_ready(10 * S));
+    assert!(
+        s.text()
+            .ends_with("FS\nFINAL STATE=(15,15)\nNO PATH\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.word(firmware_tests::addr::WALCNT), 98);
+}
