@@ -33,10 +33,25 @@ fn main() {
         &out,
         "rigdemo",
     );
+    // The planner (docs/firmware.md): its sources in the order of firmware/planner/order.txt.
+    let planner = manifest.join("firmware/planner");
+    let order = planner.join("order.txt");
+    println!("cargo::rerun-if-changed={}", order.display());
+    let order = std::fs::read_to_string(&order)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", order.display()));
+    let planner_sources: Vec<PathBuf> = order
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(|l| planner.join(l))
+        .collect();
+    embed_program(&planner_sources, "START", &out, "planner");
 }
 
-/// Assembles `sources` (one program, in order) and writes `<name>_image.rs` (a `&[(address, word)]` literal) and
-/// `<name>_start.rs` (the value of the label `start_label`) into `out`.
+/// Assembles `sources` (one program, in order) and writes `<name>_image.rs` (a
+/// `&[(address, word)]` literal),
+/// `<name>_start.rs` (the value of the label `start_label`), `<name>.bin` (the BIN tape) and
+/// `<name>.lst` (the listing) into `out`.
 fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str) {
     let mut texts = Vec::new();
     for source in sources {
@@ -51,7 +66,7 @@ fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str)
         texts.push(pal8::Source::new(shown, text));
     }
     // Errors name the program by its last (main) file.
-    let source = sources.last().expect("at least one source");
+    let source = sources.last().map(PathBuf::as_path).unwrap_or(Path::new(name));
     let assembly = pal8::assemble(&texts, &pal8::Options::default());
     if assembly.has_errors() {
         let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();
@@ -76,6 +91,13 @@ fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str)
         writeln!(image, "    (0o{:04o}, 0o{word:04o}),", location.address).expect("string write");
     }
     image.push(']');
+    // The tape and the listing too, for loading elsewhere (SIMH, a real machine).
+    std::fs::write(out.join(format!("{name}.bin")), assembly.bin())
+        .unwrap_or_else(|e| panic!("cannot write {name}.bin: {e}"));
+    write_file(
+        &out.join(format!("{name}.lst")),
+        &assembly.listing_text(false),
+    );
     write_file(&out.join(format!("{name}_image.rs")), &image);
     write_file(
         &out.join(format!("{name}_start.rs")),
