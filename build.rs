@@ -66,7 +66,10 @@ fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str)
         texts.push(pal8::Source::new(shown, text));
     }
     // Errors name the program by its last (main) file.
-    let source = sources.last().map(PathBuf::as_path).unwrap_or(Path::new(name));
+    let source = sources
+        .last()
+        .map(PathBuf::as_path)
+        .unwrap_or(Path::new(name));
     let assembly = pal8::assemble(&texts, &pal8::Options::default());
     if assembly.has_errors() {
         let messages: Vec<String> = assembly.diagnostics.iter().map(|d| d.render()).collect();

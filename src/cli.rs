@@ -10,16 +10,15 @@ use crate::octal::{parse_seconds, parse_speed, parse_word};
 
 /// manip8: a cycle-exact PDP-8/I, and Whitney's 1968 supervisory-controlled manipulator.
 ///
-/// Without a subcommand it boots the built-in demonstration program on the console teletype.
+/// Without a subcommand it boots the planner at 5000 on the `film` scenario with the terminal as
+/// the teletype, at the real machine's speed: type IS, as Whitney did.
 #[derive(Debug, Parser)]
 #[command(version, about, long_about = None)]
 pub struct Cli {
-    /// What to do (default: the demonstration).
+    /// What to do (default: the planner on the rig, as `manip8 run` with its defaults, paced to
+    /// the wall clock at a terminal).
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// Options of the default demonstration.
-    #[command(flatten)]
-    pub demo: DemoArgs,
 }
 
 /// The subcommands.
@@ -29,6 +28,8 @@ pub enum Command {
     Tape(TapeArgs),
     /// Boot a program on the manipulator rig with the plotting table of a scenario.
     Run(RunCmdArgs),
+    /// The console-teletype demonstration: a banner, then an echo of what is typed.
+    Demo(DemoArgs),
 }
 
 /// The processor model to emulate.
@@ -103,7 +104,7 @@ pub struct TapeArgs {
     pub run: RunArgs,
 }
 
-/// Options of the default demonstration.
+/// Options of the teletype demonstration.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
     /// Run as fast as the host allows instead of at the real machine's speed.
@@ -120,14 +121,27 @@ pub enum Switch {
     Off,
 }
 
+/// When a scripted operator types the next line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Pacing {
+    /// The program waits for input, the teletype has been quiet and the jaws still for 0.5 s.
+    Settled,
+    /// The program waits for input and the teletype has been quiet for 0.5 s (the jaws may be
+    /// moving: a line `H` then stops them).
+    Quiet,
+    /// As soon as the program waits for input (type-ahead).
+    Immediate,
+}
+
 /// `manip8 run`.
 #[derive(Debug, Clone, Args)]
 pub struct RunCmdArgs {
     /// The scenario: a built-in name (film, maze, doorway) or a TOML file.
     #[arg(long, default_value = "film", value_name = "NAME|FILE")]
     pub scenario: String,
-    /// The program: a paper tape (BIN or RIM, detected) or PAL-8 source (`.pa`, assembled with
-    /// the rig's IOT names predefined). Default: the built-in rig demonstration.
+    /// The program: `planner` (the built-in planner firmware, the default), `rig-demo` (the
+    /// built-in rig demonstration), a paper tape (BIN or RIM, detected) or PAL-8 source (`.pa`,
+    /// assembled with the rig's IOT names predefined).
     #[arg(long, value_name = "FILE")]
     pub firmware: Option<PathBuf>,
     /// Start address (octal). Default: the program's START label (PAL-8 source and the
@@ -139,6 +153,9 @@ pub struct RunCmdArgs {
     /// or standard input (read the same way, a line at a time) when that is not a terminal.
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,
+    /// When the scripted operator types each line.
+    #[arg(long, value_enum, default_value_t = Pacing::Settled)]
+    pub pacing: Pacing,
     /// Switch register (octal).
     #[arg(long, default_value = "0000", value_parser = parse_word, value_name = "OCTAL")]
     pub sr: u16,

@@ -28,7 +28,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Tape(args)) => tape_cmd::run(&args),
         Some(Command::Run(args)) => run_cmd::run(&args),
-        None => demo::run(&cli.demo),
+        Some(Command::Demo(args)) => demo::run(&args),
+        None => run_cmd::run_default(),
     };
     match result {
         Ok(code) => code,

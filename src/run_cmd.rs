@@ -23,16 +23,21 @@ use anyhow::{Context, Result, bail};
 use pdp8::devices::teletype::CHARACTER_TIME;
 use pdp8::machine::StopReason;
 use pdp8::time::{MILLISECOND, Nanos, SECOND};
-use rig::{RigOptions, RigSystem, SessionStop};
+use rig::{OperatorPacing, RigOptions, RigSystem, SessionStop};
 use table::{Scenario, Table};
 
-use crate::cli::{RunCmdArgs, Switch};
+use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::report::{Report, transcript_json};
 use crate::session::{Ended, Outcome};
 use crate::tape_cmd::{exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
 
 /// The built-in rig demonstration's memory image, assembled at build time (address, word).
+/// The planner (docs/firmware.md), assembled at build time from `firmware/planner/`.
+const PLANNER_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
+/// Its start address (5000, as in the thesis).
+const PLANNER_START: u16 = include!(concat!(env!("OUT_DIR"), "/planner_start.rs"));
+/// The rig demonstration's image.
 const RIGDEMO_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/rigdemo_image.rs"));
 /// Its start address.
 const RIGDEMO_START: u16 = include!(concat!(env!("OUT_DIR"), "/rigdemo_start.rs"));
@@ -62,6 +67,29 @@ struct Firmware {
     start: u16,
 }
 
+/// The main job: `manip8 run` with its defaults (the planner on `film`), paced to the wall clock
+/// when the operator is at a terminal, so the teletype clatters at ten characters a second.
+pub fn run_default() -> Result<ExitCode> {
+    let mut args = <crate::cli::Cli as clap::Parser>::parse_from(["manip8", "run"]);
+    let Some(crate::cli::Command::Run(args)) = args.command.take() else {
+        unreachable!("parsing `manip8 run` gives the run command");
+    };
+    let interactive = std::io::stdin().is_terminal();
+    if interactive {
+        #[allow(clippy::print_stderr)]
+        {
+            eprint!(
+                "manip8: Whitney's planner at 5000 on the film table. Type IS, then FS, then GO \
+                 (docs/firmware.md); ^E stops.\r\n"
+            );
+        }
+    }
+    run(&RunCmdArgs {
+        realtime: interactive,
+        ..args
+    })
+}
+
 /// Runs `manip8 run`.
 pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     let (mut scenario, scenario_label) = load_scenario(&args.scenario)?;
@@ -75,6 +103,12 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
         ..RigOptions::default()
     };
     let mut rs = RigSystem::new(table, options);
+    let half_second = 500 * MILLISECOND;
+    rs.set_operator_pacing(match args.pacing {
+        Pacing::Settled => OperatorPacing::Settled(half_second),
+        Pacing::Quiet => OperatorPacing::Quiet(half_second),
+        Pacing::Immediate => OperatorPacing::Immediate,
+    });
     let firmware = load_firmware(&mut rs, args.firmware.as_deref())?;
     let script = match &args.script {
         Some(path) => Some(
@@ -163,13 +197,30 @@ fn load_scenario(arg: &str) -> Result<(Scenario, String)> {
 /// BIN or RIM tape, or the built-in demonstration.
 #[allow(clippy::print_stderr)] // the assembler's warnings are for the user
 fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmware> {
-    let Some(file) = file else {
-        rs.machine_mut().load_image(RIGDEMO_IMAGE);
-        return Ok(Firmware {
-            label: "built-in rig demonstration".into(),
-            start: RIGDEMO_START,
-        });
+    // The built-in programs by name (a file of that name, if there is one, wins).
+    let builtin = match file {
+        None => Some("planner"),
+        Some(f) if !f.exists() => f.to_str().filter(|n| ["planner", "rig-demo"].contains(n)),
+        Some(_) => None,
     };
+    match builtin {
+        Some("planner") => {
+            rs.machine_mut().load_image(PLANNER_IMAGE);
+            return Ok(Firmware {
+                label: "built-in planner".into(),
+                start: PLANNER_START,
+            });
+        }
+        Some(_) => {
+            rs.machine_mut().load_image(RIGDEMO_IMAGE);
+            return Ok(Firmware {
+                label: "built-in rig demonstration".into(),
+                start: RIGDEMO_START,
+            });
+        }
+        None => {}
+    }
+    let file = file.expect("a file when no built-in is named");
     let label = file.display().to_string();
     let is_source = file
         .extension()

@@ -282,7 +282,14 @@ fn two_runs_write_byte_identical_reports_and_transcripts() {
 #[test]
 fn the_builtin_demonstration_touches_block_a() {
     let report = scratch("demo", "report.json");
-    let out = manip8_run(&["--limit-time", "60", "--report", report.to_str().unwrap()]);
+    let out = manip8_run(&[
+        "--firmware",
+        "rig-demo",
+        "--limit-time",
+        "60",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("\r\nNT 0400 00\r\n"), "{text}");
@@ -292,12 +299,48 @@ fn the_builtin_demonstration_touches_block_a() {
     assert_eq!(r["table"]["contact_counts"][8], 1);
 }
 
+/// The default program is the planner: it boots at 5000 and types READY; a script of the
+/// Appendix III dialogue moves the jaws to the final state.
+#[test]
+fn the_default_firmware_is_the_planner_and_the_dialogue_moves_the_jaws() {
+    let script = scratch("planner", "script.txt");
+    // The film table's jaws start at grid point (2,2); nothing stands between there and (5,3).
+    std::fs::write(&script, "IS\n02,02\nFS\n05,03\nGO\n").unwrap();
+    let report = scratch("planner", "report.json");
+    let out = manip8_run(&[
+        "--script",
+        script.to_str().unwrap(),
+        "--limit-time",
+        "120",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).replace('\r', "");
+    assert!(
+        text.contains("INIT STATE=(02,02)\nGR AT EQ. FS?\nREADY\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("FINAL STATE=(05,03)\nREADY\nGO\nREADY\n"),
+        "{text}"
+    );
+    let r = json(&report);
+    assert_eq!(r["firmware"], "built-in planner");
+    // Grid point (i, j) is at (100 i - 50, 100 j - 50) pulses.
+    assert_eq!(r["table"]["jaws"]["x_pulses"], 450);
+    assert_eq!(r["table"]["jaws"]["y_pulses"], 250);
+    assert_eq!(r["rig"]["x"]["lost"], 0);
+}
+
 /// With the Touch switch off nothing sets the contact flag, so the north leg runs its full
 /// 800 pulses (pushing block A) instead of stopping on the touch.
 #[test]
 fn touch_off_lets_the_jaws_push_on() {
     let report = scratch("touch", "report.json");
     let out = manip8_run(&[
+        "--firmware",
+        "rig-demo",
         "--touch",
         "off",
         "--limit-time",

@@ -20,7 +20,7 @@ use pdp8::system::System;
 use pdp8::tape::Image;
 use pdp8::time::Nanos;
 
-use crate::plant::Plant;
+use crate::plant::{Motor, Plant};
 use crate::rig::{Rig, RigOptions};
 
 /// One line of the session's transcript.
@@ -105,6 +105,9 @@ pub struct RigSystem<P: Plant + 'static> {
     wanted_since: Option<Nanos>,
     /// When the last character finished printing.
     last_print: Option<Nanos>,
+    /// Motor pulses issued so far, as the operator last saw them, and when they last changed:
+    /// an operator waits for the jaws to come to rest, not only for the teletype to fall silent.
+    seen_pulses: (u64, Option<Nanos>),
 }
 
 /// When the scripted operator types its next line.
@@ -115,8 +118,12 @@ pub enum OperatorPacing {
     /// a program that reads a line and then answers gets the next line as type-ahead).
     Immediate,
     /// Once the program has been waiting for input and the teletype has printed nothing for
-    /// this long, as an operator who reads the answer before typing. The default is 0.5 s.
+    /// this long, as an operator who reads the answer before typing (and may type `H` while
+    /// the jaws move). The default is 0.5 s.
     Quiet(Nanos),
+    /// As [`OperatorPacing::Quiet`], and the jaws have not moved for that long either: an
+    /// operator who watches the motion finish before typing the next command.
+    Settled(Nanos),
 }
 
 impl Default for OperatorPacing {
@@ -165,6 +172,7 @@ impl<P: Plant + 'static> RigSystem<P> {
             transcript: Transcript::default(),
             pacing: OperatorPacing::default(),
             wanted_since: None,
+            seen_pulses: (0, None),
             last_print: None,
         }
     }
@@ -337,14 +345,28 @@ impl<P: Plant + 'static> RigSystem<P> {
             return Operator::Wait;
         }
         let since = *self.wanted_since.get_or_insert(now);
-        let OperatorPacing::Quiet(quiet) = self.pacing else {
-            return Operator::Ready;
+        let (quiet, settled) = match self.pacing {
+            OperatorPacing::Immediate => return Operator::Ready,
+            OperatorPacing::Quiet(q) => (q, false),
+            OperatorPacing::Settled(q) => (q, true),
         };
         let quiet = quiet.max(1);
         if self.console().printer_busy() {
             return Operator::LookAt(now + quiet);
         }
-        let ready_at = since.max(self.last_print.unwrap_or(0)) + quiet;
+        let pulses: u64 = [Motor::X, Motor::Y, Motor::Jaw]
+            .into_iter()
+            .map(|m| self.rig().pulses(m).issued)
+            .sum();
+        if pulses != self.seen_pulses.0 {
+            self.seen_pulses = (pulses, Some(now));
+        }
+        let last_motion = if settled {
+            self.seen_pulses.1.unwrap_or(0)
+        } else {
+            0
+        };
+        let ready_at = since.max(self.last_print.unwrap_or(0)).max(last_motion) + quiet;
         if now >= ready_at {
             Operator::Ready
         } else {
