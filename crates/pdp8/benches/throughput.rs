@@ -1,6 +1,12 @@
 //! Host-speed benchmark of the run loop: emulated instructions per host second.
 //!
 //! Run with `cargo bench -p pdp8 --bench throughput`. Programs are hand-assembled octal.
+//! Arguments not starting with `-` select workloads by name prefix (`isz`, `mix`, `iot`,
+//! `teletype`); a number sets how many rounds to run (3 by default). For example
+//! `cargo bench -p pdp8 --bench throughput -- mix 6`.
+//!
+//! Compare by user CPU (the second figure) on a shared machine: wall time also counts the time
+//! the host scheduler gave to other processes.
 #![allow(clippy::print_stdout)]
 
 use std::time::Instant;
@@ -90,6 +96,18 @@ fn user_cpu_seconds() -> Option<f64> {
     Some(utime / 100.0)
 }
 
+/// ", R M instr/s of user CPU (C s)" for `n` instructions in `cpu` user seconds, if known.
+fn per_user_cpu(n: u64, cpu: Option<f64>) -> String {
+    cpu.filter(|&c| c > 0.0)
+        .map(|c| {
+            format!(
+                ", {:.1} M instr/s of user CPU ({c:.2} s)",
+                n as f64 / c / 1e6
+            )
+        })
+        .unwrap_or_default()
+}
+
 fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     let mut m = Machine::new(Model::Pdp8I);
     m.add_device(Poller { flag: false })
@@ -104,15 +122,7 @@ fn measure(name: &str, image: &[(u16, u16)], emulated_seconds: u64) {
     let cpu = c0.and_then(|c0| Some(user_cpu_seconds()? - c0));
     assert_eq!(r, StopReason::TimeLimit);
     let n = m.instructions();
-    let per_cpu = cpu
-        .filter(|&c| c > 0.0)
-        .map(|c| {
-            format!(
-                ", {:.1} M instr/s of user CPU ({c:.2} s)",
-                n as f64 / c / 1e6
-            )
-        })
-        .unwrap_or_default();
+    let per_cpu = per_user_cpu(n, cpu);
     println!(
         "{name:8}: {n:>11} instructions, {emulated_seconds} s emulated, {host:.3} s wall: {:.1} M instr/s ({:.0}x real time){per_cpu}",
         n as f64 / host / 1e6,
@@ -141,6 +151,7 @@ fn measure_teletype(emulated_seconds: u64) {
     system.machine.load_address(0o200);
     system.machine.start();
     let t0 = Instant::now();
+    let c0 = user_cpu_seconds();
     let mut chars = 0usize;
     for chunk in 1..=emulated_seconds / 10 {
         let r = system.machine.run(RunLimit::until(chunk * 10 * SECOND));
@@ -152,9 +163,11 @@ fn measure_teletype(emulated_seconds: u64) {
             .len();
     }
     let host = t0.elapsed().as_secs_f64();
+    let cpu = c0.and_then(|c0| Some(user_cpu_seconds()? - c0));
     let n = system.machine.instructions();
+    let per_cpu = per_user_cpu(n, cpu);
     println!(
-        "teletype: {n:>11} instructions, {chars} characters, {emulated_seconds} s emulated, {host:.3} s wall: {:.1} M instr/s, {:.0} characters/s ({:.0}x real time)",
+        "teletype: {n:>11} instructions, {chars} characters, {emulated_seconds} s emulated, {host:.3} s wall: {:.1} M instr/s, {:.0} characters/s ({:.0}x real time){per_cpu}",
         n as f64 / host / 1e6,
         chars as f64 / host,
         emulated_seconds as f64 / host
@@ -162,10 +175,32 @@ fn measure_teletype(emulated_seconds: u64) {
 }
 
 fn main() {
-    for _ in 0..3 {
-        measure("isz/jmp", ISZ_JMP, 2_000);
-        measure("mix", MIX, 2_000);
-        measure("iot poll", POLL, 1_000);
-        measure_teletype(2_000);
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let rounds = args
+        .iter()
+        .find_map(|a| a.parse::<u32>().ok())
+        .unwrap_or(3);
+    let names: Vec<&str> = args
+        .iter()
+        .filter(|a| a.parse::<u32>().is_err())
+        .map(String::as_str)
+        .collect();
+    let wanted = |name: &str| names.is_empty() || names.iter().any(|n| name.starts_with(n));
+    for _ in 0..rounds {
+        if wanted("isz/jmp") {
+            measure("isz/jmp", ISZ_JMP, 2_000);
+        }
+        if wanted("mix") {
+            measure("mix", MIX, 2_000);
+        }
+        if wanted("iot poll") {
+            measure("iot poll", POLL, 1_000);
+        }
+        if wanted("teletype") {
+            measure_teletype(2_000);
+        }
     }
 }
