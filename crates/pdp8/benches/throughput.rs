@@ -179,10 +179,7 @@ fn main() {
         .skip(1)
         .filter(|a| !a.starts_with('-'))
         .collect();
-    let rounds = args
-        .iter()
-        .find_map(|a| a.parse::<u32>().ok())
-        .unwrap_or(3);
+    let rounds = args.iter().find_map(|a| a.parse::<u32>().ok()).unwrap_or(3);
     let names: Vec<&str> = args
         .iter()
         .filter(|a| a.parse::<u32>().is_err())

@@ -107,6 +107,9 @@ pub(crate) enum Flow {
     Iot(u16),
     /// The instruction was a HLT (the RUN flip-flop is cleared at its end).
     Halt,
+    /// Only from [`Regs`]: a group-3 (MQ/EAE) instruction with this word, which needs the
+    /// whole register set; its time has not been counted. [`Cpu::finish`] runs it.
+    Group3(u16),
 }
 
 /// The processor registers.
@@ -218,66 +221,33 @@ impl Cpu {
         f: Features,
         now: &mut Nanos,
     ) -> Flow {
-        let pc = self.pc & WORD_MASK;
-        let ir = mem[pc as usize];
-        self.pc = (pc + 1) & WORD_MASK;
-        let op = ir >> 9;
-        if op < 6 {
-            let mut ea = direct_address(ir, pc);
-            let mut time = t.fetch;
-            if ir & 0o400 != 0 {
-                let pointer = &mut mem[ea as usize];
-                if is_autoindex(ea) {
-                    *pointer = (*pointer + 1) & WORD_MASK;
-                    time += t.defer_autoindex;
-                } else {
-                    time += t.defer;
-                }
-                ea = *pointer;
-            }
-            if op == 5 {
-                self.pc = ea;
-            } else {
-                time += t.execute;
-                self.memory_execute(op, ea, mem);
-            }
-            *now += time;
-            Flow::Next
-        } else if op == 6 {
-            *now += t.iot;
-            Flow::Iot(ir)
-        } else {
-            self.operate(ir, pc, mem, t, f, now)
-        }
+        let mut regs = Regs::of(self);
+        let flow = regs.step(mem, t, f.model, self.sr, now);
+        regs.store(self);
+        self.finish(flow, mem, t, f, now)
     }
 
-    /// The EXECUTE cycle of AND (0), TAD (1), ISZ (2), DCA (3) or JMS (4) on address `ea`.
+    /// Completes what [`Regs::step`] or [`Regs::operate`] hands back: a group-3 instruction
+    /// runs here on the whole register set, and a HLT clears RUN.
     #[inline(always)]
-    fn memory_execute(&mut self, op: u16, ea: u16, mem: &mut [u16; FIELD_WORDS]) {
-        let ea = (ea & WORD_MASK) as usize;
-        match op {
-            0 => self.ac &= mem[ea],
-            1 => {
-                let sum = self.ac + mem[ea];
-                // A carry out of bit 0 complements the link (it does not set it).
-                self.link ^= sum > WORD_MASK;
-                self.ac = sum & WORD_MASK;
+    pub(crate) fn finish(
+        &mut self,
+        flow: Flow,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        f: Features,
+        now: &mut Nanos,
+    ) -> Flow {
+        match flow {
+            Flow::Group3(ir) => {
+                self.group3(ir, mem, t, f, now);
+                Flow::Next
             }
-            2 => {
-                let v = (mem[ea] + 1) & WORD_MASK;
-                mem[ea] = v;
-                if v == 0 {
-                    self.pc = (self.pc + 1) & WORD_MASK;
-                }
+            Flow::Halt => {
+                self.run = false;
+                Flow::Halt
             }
-            3 => {
-                mem[ea] = self.ac;
-                self.ac = 0;
-            }
-            _ => {
-                mem[ea] = self.pc;
-                self.pc = (ea as u16 + 1) & WORD_MASK;
-            }
+            other => other,
         }
     }
 
@@ -293,110 +263,10 @@ impl Cpu {
         f: Features,
         now: &mut Nanos,
     ) -> Flow {
-        if ir & 0o400 == 0 {
-            *now += t.fetch;
-            self.group1(ir, pc, f.model);
-            Flow::Next
-        } else if ir & 1 == 0 {
-            *now += t.fetch;
-            self.group2(ir)
-        } else {
-            self.group3(ir, mem, t, f, now);
-            Flow::Next
-        }
-    }
-
-    /// Group 1, in the order of its event times: CLA/CLL; CMA/CML; IAC; rotate.
-    #[inline(always)]
-    pub(crate) fn group1(&mut self, ir: u16, pc: u16, model: Model) {
-        if ir & 0o200 != 0 {
-            self.ac = 0;
-        }
-        if ir & 0o100 != 0 {
-            self.link = false;
-        }
-        if ir & 0o040 != 0 {
-            self.ac ^= WORD_MASK;
-        }
-        if ir & 0o020 != 0 {
-            self.link = !self.link;
-        }
-        if ir & 0o001 != 0 {
-            let v = self.ac + 1;
-            self.link ^= v > WORD_MASK;
-            self.ac = v & WORD_MASK;
-        }
-        if ir & 0o016 != 0 {
-            self.rotate(ir, pc, model);
-        }
-    }
-
-    /// The rotate field (bits 8–10) of group 1.
-    ///
-    /// The defined codes rotate L'AC: RAL 0004, RTL 0006, RAR 0010, RTR 0012. The other codes:
-    ///
-    /// - `0002` alone (the "twice" bit with no direction): BSW on the 8/E; on the 8/I the bit
-    ///   only doubles a rotate, so alone it does nothing.
-    /// - `0014` (RAL+RAR) and `0016` (RTL+RTR) on the **8/I**: no DEC document found here
-    ///   settles them. The one data point is a classiccmp test table reporting that on the
-    ///   8/I and 8/L `7354` (CLA CLL CMA RAL RAR) leaves AC = 3776. Of the simple models only
-    ///   "both shift paths gated onto the bus at once", which on the 8/I's negative-logic data
-    ///   paths ANDs them, gives that: RAL of 0'7777 is 1'7776, RAR is 1'3777, and their AND is
-    ///   1'3776. We therefore compute the AND of the left and right rotations of L'AC (for
-    ///   0016, of the double rotations), link included. AC = 3776 for 7354 matches the report;
-    ///   the link (1 there) follows from the model and is **unverified**.
-    /// - `0014`/`0016` on the **8/E**: the data-path side effects that SIMH reproduces:
-    ///   0014 ANDs AC with the instruction word, 0016 loads AC with the instruction's page
-    ///   bits and its low 7 bits; L is kept.
-    #[inline(always)]
-    fn rotate(&mut self, ir: u16, pc: u16, model: Model) {
-        let lac = (u16::from(self.link) << 12) | self.ac;
-        let lac = match ir & 0o016 {
-            0o002 => match model {
-                Model::Pdp8I => lac,
-                Model::Pdp8E => (lac & 0o10000) | ((self.ac >> 6) & 0o77) | ((self.ac & 0o77) << 6),
-            },
-            0o004 => rotl(lac, 1),
-            0o006 => rotl(lac, 2),
-            0o010 => rotr(lac, 1),
-            0o012 => rotr(lac, 2),
-            0o014 => match model {
-                Model::Pdp8I => rotl(lac, 1) & rotr(lac, 1),
-                Model::Pdp8E => (lac & 0o10000) | (self.ac & ir),
-            },
-            _ => match model {
-                Model::Pdp8I => rotl(lac, 2) & rotr(lac, 2),
-                Model::Pdp8E => (lac & 0o10000) | (pc & 0o7600) | (ir & 0o177),
-            },
-        };
-        self.link = lac & 0o10000 != 0;
-        self.ac = lac & WORD_MASK;
-    }
-
-    /// Group 2: the skip test on AC and L as they were, then CLA, then OSR, then HLT.
-    #[inline(always)]
-    pub(crate) fn group2(&mut self, ir: u16) -> Flow {
-        let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
-            || (ir & 0o040 != 0 && self.ac == 0)
-            || (ir & 0o020 != 0 && self.link);
-        // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
-        // SMA/SZA/SNL holds"; with no condition selected that is SKP.
-        let skip = any != (ir & 0o010 != 0);
-        if skip {
-            self.pc = (self.pc + 1) & WORD_MASK;
-        }
-        if ir & 0o200 != 0 {
-            self.ac = 0;
-        }
-        if ir & 0o004 != 0 {
-            self.ac |= self.sr & WORD_MASK;
-        }
-        if ir & 0o002 != 0 {
-            self.run = false;
-            Flow::Halt
-        } else {
-            Flow::Next
-        }
+        let mut regs = Regs::of(self);
+        let flow = regs.operate(ir, pc, t, f.model, self.sr, now);
+        regs.store(self);
+        self.finish(flow, mem, t, f, now)
     }
 
     /// Group 3 (MQ and EAE). Without an MQ only CLA acts (**unverified**: what an 8/I without
@@ -404,7 +274,11 @@ impl Cpu {
     ///
     /// Order: CLA; then MQA/MQL/SCA together (MQA ORs the MQ as it was before this
     /// instruction, so MQA MQL swaps AC and MQ); then the EAE operation in bits 8–10.
-    fn group3(
+    ///
+    /// Out of line: it is rare, and the hot loop must not inline code that takes the
+    /// registers' addresses (see [`Regs`]).
+    #[inline(never)]
+    pub(crate) fn group3(
         &mut self,
         ir: u16,
         mem: &mut [u16; FIELD_WORDS],
@@ -496,7 +370,9 @@ impl Cpu {
             }
             MajorState::Execute => {
                 *now += t.execute;
-                self.memory_execute(state.ir >> 9, state.ma, mem);
+                let mut regs = Regs::of(self);
+                regs.memory_execute(state.ir >> 9, usize::from(state.ma & WORD_MASK), mem);
+                regs.store(self);
                 state.mb = mem[state.ma as usize];
                 state.next = MajorState::Fetch;
                 Flow::Next
@@ -517,6 +393,285 @@ impl Cpu {
         self.ion = false;
         self.ion_delay = false;
         *now += t.interrupt;
+    }
+}
+
+/// The registers that all but the rare instructions use: AC, L and PC.
+///
+/// The hot loop holds these three in locals and leaves the rest of [`Cpu`] in memory. Keeping
+/// the loop's state this small lets the compiler give each one a host register for the whole
+/// loop; with all nine registers live it ran out and spilled PC and the clock to the stack,
+/// which put a store and a reload on the path from one instruction to the next. For the same
+/// reason nothing inlined into the loop may take the address of these locals or of the clock:
+/// IOT, group 3 and HLT hand the instruction back ([`Flow`]) and are finished on the whole
+/// [`Cpu`] by the caller.
+///
+/// Invariant: all three within their widths, and every word of memory within 12 bits
+/// (`Memory::write` masks, and so does every store below).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Regs {
+    /// Accumulator (12 bits).
+    pub(crate) ac: u16,
+    /// Link.
+    pub(crate) link: bool,
+    /// Program counter (12 bits).
+    pub(crate) pc: u16,
+}
+
+impl Regs {
+    /// AC, L and PC of `cpu`.
+    #[inline(always)]
+    pub(crate) fn of(cpu: &Cpu) -> Self {
+        Self {
+            ac: cpu.ac,
+            link: cpu.link,
+            pc: cpu.pc,
+        }
+    }
+
+    /// Puts AC, L and PC back into `cpu`.
+    #[inline(always)]
+    pub(crate) fn store(self, cpu: &mut Cpu) {
+        cpu.ac = self.ac;
+        cpu.link = self.link;
+        cpu.pc = self.pc;
+    }
+
+    /// Runs the instruction at PC to its end and adds its time to `now`, except IOT (returned
+    /// as [`Flow::Iot`], time counted), group 3 ([`Flow::Group3`], time not counted) and HLT
+    /// ([`Flow::Halt`]: RUN is the caller's to clear). `sr` is the switch register, for OSR.
+    ///
+    /// The dispatch is one `match` on the opcode so the compiler can make it a jump table,
+    /// and each memory-reference arm computes its own operand address and time: one indirect
+    /// jump per instruction instead of a chain of tests on the opcode.
+    #[inline(always)]
+    pub(crate) fn step(
+        &mut self,
+        mem: &mut [u16; FIELD_WORDS],
+        t: &Timing,
+        model: Model,
+        sr: u16,
+        now: &mut Nanos,
+    ) -> Flow {
+        let pc = self.pc & WORD_MASK;
+        let ir = mem[usize::from(pc)];
+        self.pc = (pc + 1) & WORD_MASK;
+        match ir >> 9 {
+            0 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time + t.execute;
+                self.ac &= mem[ea];
+            }
+            1 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time + t.execute;
+                self.tad(mem[ea]);
+            }
+            2 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time + t.execute;
+                self.isz(&mut mem[ea]);
+            }
+            3 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time + t.execute;
+                mem[ea] = self.ac;
+                self.ac = 0;
+            }
+            4 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time + t.execute;
+                self.jms(ea, mem);
+            }
+            5 => {
+                let (ea, time) = operand(ir, pc, mem, t);
+                *now += time;
+                self.pc = ea as u16;
+            }
+            6 => {
+                *now += t.iot;
+                return Flow::Iot(ir);
+            }
+            _ => return self.operate(ir, pc, t, model, sr, now),
+        }
+        Flow::Next
+    }
+
+    /// The EXECUTE cycle of AND (0), TAD (1), ISZ (2), DCA (3) or JMS (4) on address `ea`
+    /// (below 4096).
+    #[inline(always)]
+    pub(crate) fn memory_execute(&mut self, op: u16, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
+        let ea = ea & usize::from(WORD_MASK);
+        match op {
+            0 => self.ac &= mem[ea],
+            1 => self.tad(mem[ea]),
+            2 => self.isz(&mut mem[ea]),
+            3 => {
+                mem[ea] = self.ac;
+                self.ac = 0;
+            }
+            _ => self.jms(ea, mem),
+        }
+    }
+
+    /// TAD: a carry out of bit 0 complements the link (it does not set it).
+    #[inline(always)]
+    fn tad(&mut self, operand: u16) {
+        let sum = self.ac + operand;
+        self.link ^= sum > WORD_MASK;
+        self.ac = sum & WORD_MASK;
+    }
+
+    /// ISZ: increment the word, skip if it became 0.
+    #[inline(always)]
+    fn isz(&mut self, word: &mut u16) {
+        let v = (*word + 1) & WORD_MASK;
+        *word = v;
+        if v == 0 {
+            self.pc = (self.pc + 1) & WORD_MASK;
+        }
+    }
+
+    /// JMS: the return address into `ea`, continue after it.
+    #[inline(always)]
+    fn jms(&mut self, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
+        let ea = ea & usize::from(WORD_MASK);
+        mem[ea] = self.pc;
+        self.pc = (ea as u16 + 1) & WORD_MASK;
+    }
+
+    /// An operate instruction (7xxx). Groups 1 and 2 take one fetch cycle, counted here;
+    /// group 3 is handed back. `pc` is the address the instruction was fetched from.
+    #[inline(always)]
+    pub(crate) fn operate(
+        &mut self,
+        ir: u16,
+        pc: u16,
+        t: &Timing,
+        model: Model,
+        sr: u16,
+        now: &mut Nanos,
+    ) -> Flow {
+        if ir & 0o400 == 0 {
+            *now += t.fetch;
+            self.group1(ir, pc, model);
+            Flow::Next
+        } else if ir & 1 == 0 {
+            *now += t.fetch;
+            self.group2(ir, sr)
+        } else {
+            Flow::Group3(ir)
+        }
+    }
+
+    /// Group 1, in the order of its event times: CLA/CLL; CMA/CML; IAC; rotate.
+    #[inline(always)]
+    pub(crate) fn group1(&mut self, ir: u16, pc: u16, model: Model) {
+        if ir & 0o200 != 0 {
+            self.ac = 0;
+        }
+        if ir & 0o100 != 0 {
+            self.link = false;
+        }
+        if ir & 0o040 != 0 {
+            self.ac ^= WORD_MASK;
+        }
+        if ir & 0o020 != 0 {
+            self.link = !self.link;
+        }
+        if ir & 0o001 != 0 {
+            let v = self.ac + 1;
+            self.link ^= v > WORD_MASK;
+            self.ac = v & WORD_MASK;
+        }
+        if ir & 0o016 != 0 {
+            self.rotate(ir, pc, model);
+        }
+    }
+
+    /// The rotate field (bits 8–10) of group 1.
+    ///
+    /// The defined codes rotate L'AC: RAL 0004, RTL 0006, RAR 0010, RTR 0012. The other codes:
+    ///
+    /// - `0002` alone (the "twice" bit with no direction): BSW on the 8/E; on the 8/I the bit
+    ///   only doubles a rotate, so alone it does nothing.
+    /// - `0014` (RAL+RAR) and `0016` (RTL+RTR) on the **8/I**: no DEC document found here
+    ///   settles them. The one data point is a classiccmp test table reporting that on the
+    ///   8/I and 8/L `7354` (CLA CLL CMA RAL RAR) leaves AC = 3776. Of the simple models only
+    ///   "both shift paths gated onto the bus at once", which on the 8/I's negative-logic data
+    ///   paths ANDs them, gives that: RAL of 0'7777 is 1'7776, RAR is 1'3777, and their AND is
+    ///   1'3776. We therefore compute the AND of the left and right rotations of L'AC (for
+    ///   0016, of the double rotations), link included. AC = 3776 for 7354 matches the report;
+    ///   the link (1 there) follows from the model and is **unverified**.
+    /// - `0014`/`0016` on the **8/E**: the data-path side effects that SIMH reproduces:
+    ///   0014 ANDs AC with the instruction word, 0016 loads AC with the instruction's page
+    ///   bits and its low 7 bits; L is kept.
+    #[inline(always)]
+    fn rotate(&mut self, ir: u16, pc: u16, model: Model) {
+        let lac = (u16::from(self.link) << 12) | self.ac;
+        let lac = match ir & 0o016 {
+            0o002 => match model {
+                Model::Pdp8I => lac,
+                Model::Pdp8E => (lac & 0o10000) | ((self.ac >> 6) & 0o77) | ((self.ac & 0o77) << 6),
+            },
+            0o004 => rotl(lac, 1),
+            0o006 => rotl(lac, 2),
+            0o010 => rotr(lac, 1),
+            0o012 => rotr(lac, 2),
+            0o014 => match model {
+                Model::Pdp8I => rotl(lac, 1) & rotr(lac, 1),
+                Model::Pdp8E => (lac & 0o10000) | (self.ac & ir),
+            },
+            _ => match model {
+                Model::Pdp8I => rotl(lac, 2) & rotr(lac, 2),
+                Model::Pdp8E => (lac & 0o10000) | (pc & 0o7600) | (ir & 0o177),
+            },
+        };
+        self.link = lac & 0o10000 != 0;
+        self.ac = lac & WORD_MASK;
+    }
+
+    /// Group 2: the skip test on AC and L as they were, then CLA, then OSR (`sr` is the
+    /// switch register), then HLT (returned as [`Flow::Halt`]; the caller clears RUN).
+    #[inline(always)]
+    pub(crate) fn group2(&mut self, ir: u16, sr: u16) -> Flow {
+        let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
+            || (ir & 0o040 != 0 && self.ac == 0)
+            || (ir & 0o020 != 0 && self.link);
+        // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
+        // SMA/SZA/SNL holds"; with no condition selected that is SKP.
+        let skip = any != (ir & 0o010 != 0);
+        if skip {
+            self.pc = (self.pc + 1) & WORD_MASK;
+        }
+        if ir & 0o200 != 0 {
+            self.ac = 0;
+        }
+        if ir & 0o004 != 0 {
+            self.ac |= sr & WORD_MASK;
+        }
+        if ir & 0o002 != 0 {
+            Flow::Halt
+        } else {
+            Flow::Next
+        }
+    }
+}
+
+/// The operand address of memory-reference instruction `ir` fetched from `pc` (through the
+/// pointer, auto-indexing it, when indirect) and the time of its FETCH and DEFER cycles.
+#[inline(always)]
+fn operand(ir: u16, pc: u16, mem: &mut [u16; FIELD_WORDS], t: &Timing) -> (usize, Nanos) {
+    let direct = usize::from(direct_address(ir, pc & WORD_MASK));
+    if ir & 0o400 == 0 {
+        return (direct, t.fetch);
+    }
+    let slot = &mut mem[direct];
+    if is_autoindex(direct as u16) {
+        *slot = (*slot + 1) & WORD_MASK;
+        (usize::from(*slot & WORD_MASK), t.fetch + t.defer_autoindex)
+    } else {
+        (usize::from(*slot & WORD_MASK), t.fetch + t.defer)
     }
 }
 

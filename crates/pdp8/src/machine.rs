@@ -20,7 +20,7 @@ use std::marker::PhantomData;
 
 use thiserror::Error;
 
-use crate::cpu::{Cpu, CycleState, FIELD_WORDS, Features, Flow, Memory, WORD_MASK};
+use crate::cpu::{Cpu, CycleState, FIELD_WORDS, Features, Flow, Memory, Regs, WORD_MASK};
 use crate::device::{Bus, Device, DeviceId, InterruptRequests, MAX_DEVICES};
 use crate::model::{MajorState, Model, Timing};
 use crate::scheduler::Scheduler;
@@ -618,6 +618,11 @@ impl Machine {
     /// The hot loop: instructions until `stop_at`, the count limit (when `COUNTED`), a HLT, or
     /// an IOT after which an interrupt, a stop request or the ION delay needs the slow path.
     /// Entered only when no interrupt is takeable and the ION delay is over.
+    ///
+    /// Only AC, L, PC ([`Regs`]), the clock and the count live in locals; the other registers
+    /// stay in `self.cpu`, and the rare instructions that need them (IOT, group 3) put the three
+    /// back there first. No local's address is ever passed to out-of-line code, so all of them
+    /// stay in host registers (see [`Regs`] for what that is worth).
     #[inline(never)]
     fn fast<const COUNTED: bool>(
         &mut self,
@@ -627,11 +632,13 @@ impl Machine {
     ) {
         let t = self.timing;
         let f = self.features;
-        let mut cpu = self.cpu;
+        let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
         let mut count = self.instructions;
         let mem = self.memory.words_mut();
+        let cpu = &mut self.cpu;
         let io = &mut self.io;
+        let timing = &self.timing;
         loop {
             if now >= stop_at {
                 break;
@@ -640,26 +647,38 @@ impl Machine {
                 break;
             }
             let start = now;
-            let flow = cpu.execute(mem, &t, f, &mut now);
+            let flow = regs.step(mem, &t, f.model, cpu.sr, &mut now);
             count += 1;
             match flow {
                 Flow::Next => {}
-                Flow::Halt => break,
                 Flow::Iot(ir) => {
-                    io.iot(&mut cpu, ir, start + t.fetch, f);
+                    regs.store(cpu);
+                    io.iot(cpu, ir, start + t.fetch, f);
+                    regs = Regs::of(cpu);
                     if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
                         break;
                     }
                     stop_at = next_stop(io.scheduler.next_due(), until);
                 }
+                other => {
+                    // Group 3 or HLT. The clock goes through a copy: see above.
+                    regs.store(cpu);
+                    let mut clock = now;
+                    let flow = cpu.finish(other, mem, timing, f, &mut clock);
+                    now = clock;
+                    regs = Regs::of(cpu);
+                    if flow == Flow::Halt {
+                        break;
+                    }
+                }
             }
         }
-        self.cpu = cpu;
+        regs.store(cpu);
         self.now = now;
         self.instructions = count;
         // The lights as they would stand at the next fetch.
-        self.cycle.ma = cpu.pc;
-        self.cycle.mb = mem[usize::from(cpu.pc)];
+        self.cycle.ma = regs.pc;
+        self.cycle.mb = mem[usize::from(regs.pc & WORD_MASK)];
     }
 
     /// The I/O bus initialize pulse (START key, 8/E CAF): drops every interrupt request,
