@@ -652,9 +652,20 @@ impl Machine {
             match flow {
                 Flow::Next => {}
                 Flow::Iot(ir) => {
-                    regs.store(cpu);
-                    io.iot(cpu, ir, start + t.fetch, f);
-                    regs = Regs::of(cpu);
+                    let at = start + t.fetch;
+                    if ir & 0o770 != 0 {
+                        // A device: AC in, AC and skip out, by value (see `Io::device_iot`).
+                        let result = io.device_iot(ir, regs.ac, at);
+                        regs.ac = result.ac;
+                        if result.skip {
+                            regs.pc = (regs.pc + 1) & WORD_MASK;
+                        }
+                    } else {
+                        // Device 00, the interrupt system: on the whole register set.
+                        regs.store(cpu);
+                        io.iot(cpu, ir, at, f);
+                        regs = Regs::of(cpu);
+                    }
                     if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
                         break;
                     }

@@ -2,7 +2,7 @@
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
 use crate::cpu::{Cpu, Features};
-use crate::device::{Bus, Device, DeviceId, InterruptRequests, Pulses};
+use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses};
 use crate::model::Model;
 use crate::scheduler::Scheduler;
 use crate::time::Nanos;
@@ -100,28 +100,45 @@ impl Io {
 
     /// Executes IOT `ir` whose pulses start at `at`.
     pub(crate) fn iot(&mut self, cpu: &mut Cpu, ir: u16, at: Nanos, f: Features) {
-        let code = ((ir >> 3) & 0o77) as u8;
-        let pulses = Pulses((ir & 7) as u8);
-        if code == 0 {
+        if ir & 0o770 == 0 {
+            let pulses = Pulses((ir & 7) as u8);
             self.interrupt_iot(cpu, pulses, at, f.model);
             return;
         }
-        let Some(id) = self.device_for_code(code) else {
-            // An IOT to an absent device: no pulse is answered, AC kept, no skip.
-            return;
-        };
-        let ac = cpu.ac;
-        let result = self.with_bus(id, at, |d, bus| d.iot(code, pulses, ac, bus));
-        cpu.ac = result.ac & crate::cpu::WORD_MASK;
+        let result = self.device_iot(ir, cpu.ac, at);
+        cpu.ac = result.ac;
         if result.skip {
             cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+        }
+    }
+
+    /// Executes IOT `ir` for a device (code 01–77; the caller handles 00) with AC = `ac`, its
+    /// pulses starting at `at`: the new AC (masked to 12 bits) and whether to skip. An IOT to
+    /// an absent device is answered by no one: AC kept, no skip.
+    ///
+    /// Values in and out, and inlined, so the hot loop can keep AC and PC in host registers
+    /// through a device IOT (only the device itself is called out of line).
+    #[inline(always)]
+    pub(crate) fn device_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
+        let code = ((ir >> 3) & 0o77) as u8;
+        let pulses = Pulses((ir & 7) as u8);
+        let Some(id) = self.device_for_code(code) else {
+            return IotResult::unchanged(ac);
+        };
+        let result = self.with_bus(id, at, |d, bus| d.iot(code, pulses, ac, bus));
+        IotResult {
+            ac: result.ac & crate::cpu::WORD_MASK,
+            skip: result.skip,
         }
     }
 
     /// Device 00. On the 8/I only IOP1 = ION and IOP2 = IOF exist, applied in pulse order (so
     /// 6003 ends with interrupts off); IOP4 does nothing. The 8/E decodes the whole
     /// instruction: SKON, ION, IOF, SRQ, GTF, RTF, SGT, CAF.
-    fn interrupt_iot(&mut self, cpu: &mut Cpu, pulses: Pulses, at: Nanos, model: Model) {
+    ///
+    /// Out of line: it is rare next to device IOTs, and CAF pulls in the whole initialize.
+    #[inline(never)]
+    pub(crate) fn interrupt_iot(&mut self, cpu: &mut Cpu, pulses: Pulses, at: Nanos, model: Model) {
         match model {
             Model::Pdp8I => {
                 if pulses.iop1() {
