@@ -620,9 +620,10 @@ impl Machine {
     /// Entered only when no interrupt is takeable and the ION delay is over.
     ///
     /// Only AC, L, PC ([`Regs`]), the clock and the count live in locals; the other registers
-    /// stay in `self.cpu`, and the rare instructions that need them (IOT, group 3) put the three
-    /// back there first. No local's address is ever passed to out-of-line code, so all of them
-    /// stay in host registers (see [`Regs`] for what that is worth).
+    /// stay in `self.cpu`, and the rare instructions that need them (device-00 IOTs, group 3,
+    /// HLT) put the three back there first. A device IOT passes AC by value. No local's address
+    /// is ever passed to out-of-line code, so all of them stay in host registers (see [`Regs`]
+    /// for what that is worth).
     #[inline(never)]
     fn fast<const COUNTED: bool>(
         &mut self,

@@ -138,7 +138,7 @@ impl Io {
     ///
     /// Out of line: it is rare next to device IOTs, and CAF pulls in the whole initialize.
     #[inline(never)]
-    pub(crate) fn interrupt_iot(&mut self, cpu: &mut Cpu, pulses: Pulses, at: Nanos, model: Model) {
+    fn interrupt_iot(&mut self, cpu: &mut Cpu, pulses: Pulses, at: Nanos, model: Model) {
         match model {
             Model::Pdp8I => {
                 if pulses.iop1() {
