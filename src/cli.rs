@@ -30,6 +30,20 @@ pub enum Command {
     Run(RunCmdArgs),
     /// The console-teletype demonstration: a banner, then an echo of what is typed.
     Demo(DemoArgs),
+    /// Write the built-in planner's paper tape (BIN) and listing, to load it elsewhere (SIMH, a
+    /// real PDP-8/I with this rig) or to read it.
+    Firmware(FirmwareArgs),
+}
+
+/// `manip8 firmware`.
+#[derive(Debug, Clone, Args)]
+pub struct FirmwareArgs {
+    /// Write the BIN tape here.
+    #[arg(long, value_name = "FILE.bin")]
+    pub bin: Option<PathBuf>,
+    /// Write the assembly listing here.
+    #[arg(long, value_name = "FILE.lst")]
+    pub list: Option<PathBuf>,
 }
 
 /// The processor model to emulate.

@@ -6,6 +6,7 @@
 
 mod cli;
 mod demo;
+mod firmware_cmd;
 mod input;
 mod octal;
 mod report;
@@ -29,6 +30,7 @@ fn main() -> ExitCode {
         Some(Command::Tape(args)) => tape_cmd::run(&args),
         Some(Command::Run(args)) => run_cmd::run(&args),
         Some(Command::Demo(args)) => demo::run(&args),
+        Some(Command::Firmware(args)) => firmware_cmd::run(&args),
         None => run_cmd::run_default(),
     };
     match result {

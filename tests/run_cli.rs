@@ -513,3 +513,38 @@ fn corner_sensors_are_fitted_on_request() {
         assert_eq!(counts.len(), sensors, "{option:?}");
     }
 }
+
+/// `manip8 firmware --bin` writes the planner's tape: it loads with `manip8 tape`, starts at 5000
+/// and types READY.
+#[test]
+fn the_planner_tape_written_out_loads_and_boots() {
+    let bin = scratch("fwtape", "planner.bin");
+    let list = scratch("fwtape", "planner.lst");
+    let out = Command::new(env!("CARGO_BIN_EXE_manip8"))
+        .args([
+            "firmware",
+            "--bin",
+            bin.to_str().unwrap(),
+            "--list",
+            list.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(std::fs::read_to_string(&list).unwrap().contains("5000"));
+    let run = Command::new(env!("CARGO_BIN_EXE_manip8"))
+        .args([
+            "tape",
+            bin.to_str().unwrap(),
+            "--start",
+            "5000",
+            "--until",
+            "READY",
+        ])
+        .args(["--limit-time", "30"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("READY"));
+}
