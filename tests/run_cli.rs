@@ -542,7 +542,7 @@ fn the_planner_tape_written_out_loads_and_boots() {
             "READY",
         ])
         .args(["--limit-time", "30"])
-        .stdin(std::process::Stdio::null())
+        .stdin(Stdio::null())
         .output()
         .unwrap();
     assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
