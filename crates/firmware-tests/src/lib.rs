@@ -84,6 +84,10 @@ pub mod addr {
     pub const OBCNT: u16 = 0o37;
     /// The switch-register bit for one sweep order.
     pub const SWMASK: u16 = 0o40;
+    /// The jaw status SETGR reads: 0 empty, non-zero full (JF, JE).
+    pub const JAWS: u16 = 0o43;
+    /// 16x + y of the object in the jaws, 0 none (part 2's hook): SETGR skips it in OBTABL.
+    pub const HELD: u16 = 0o44;
     /// D(A, alpha) of the 225 states.
     pub const DTAB: u16 = 0o2000;
     /// Edge masks and arrows of the 225 states.
@@ -153,6 +157,20 @@ impl Grid {
 
     fn on_grid(x: i32, y: i32) -> bool {
         (1..=15).contains(&x) && (1..=15).contains(&y)
+    }
+
+    /// The grid the full-jaws graph is built on: every held point and its eight neighbours
+    /// held (the jaws with an object in them are a cell bigger all round), so that the
+    /// full-jaws graph is this grid's graph under the same edge rule as [`Grid::step`].
+    pub fn full_jaws(&self) -> Self {
+        let mut g = Grid::default();
+        for x in 1..=15 {
+            for y in 1..=15 {
+                let near = (-1..=1).any(|dx| (-1..=1).any(|dy| self.held(x + dx, y + dy)));
+                g.held[(x - 1) as usize][(y - 1) as usize] = near;
+            }
+        }
+        g
     }
 
     /// Whether (x, y) is on the grid and held.

@@ -52,6 +52,8 @@ fn the_documented_addresses_are_where_the_labels_are() {
     assert_eq!(at("WALCNT"), Some(addr::WALCNT));
     assert_eq!(at("OBCNT"), Some(addr::OBCNT));
     assert_eq!(at("SWMASK"), Some(addr::SWMASK));
+    assert_eq!(at("JAWS"), Some(addr::JAWS));
+    assert_eq!(at("HELD"), Some(addr::HELD));
     assert_eq!(at("DTAB"), Some(addr::DTAB));
     assert_eq!(at("MTAB"), Some(addr::MTAB));
     assert_eq!(at("PATH"), Some(addr::PATH));
@@ -79,6 +81,9 @@ fn the_documented_addresses_are_where_the_labels_are() {
     assert_eq!(costs, [2, 3, 2, 3, 2, 3, 2, 3].map(Some));
     assert_eq!(word(0o41), Some(50));
     assert_eq!(word(0o42), Some(0o10000 - 100));
+    // The jaws start empty, holding nothing.
+    assert_eq!(word(addr::JAWS), Some(0));
+    assert_eq!(word(addr::HELD), Some(0));
 }
 
 #[test]
