@@ -166,7 +166,7 @@ fn in_the_maze_full_jaws_distances_and_paths_are_dijkstras() {
 }
 
 #[test]
-fn in_a_maze_with_corridors_three_wide_full_jaws_still_get_through() {
+fn in_a_maze_with_wider_corridors_full_jaws_still_get_through() {
     // Walls along x = 5 (y 1-11) and x = 10 (y 5-15): full jaws close x 4-6 up to y 12 and
     // x 9-11 from y 4; open are x 1-3, 7-8 and 12-15, joined at y 13-15 and y 1-3. No
     // diagonal may cut a closed point's corner, so the gaps are entered and left straight.
