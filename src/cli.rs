@@ -163,7 +163,8 @@ pub struct RunCmdArgs {
     #[arg(long, value_parser = parse_word, value_name = "OCTAL")]
     pub start: Option<u16>,
     /// Lines for the operator to type, one at a time, each when the program waits for input and
-    /// the teletype has been quiet for half a second. Without it the keyboard is the terminal,
+    /// the teletype has been quiet (and, with the default --pacing settled, the jaws still) for
+    /// half a second. Without it the keyboard is the terminal,
     /// or standard input (read the same way, a line at a time) when that is not a terminal.
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,

@@ -1,14 +1,13 @@
-//! The default job (`cargo run --release`): boot the built-in demonstration program on the
-//! console teletype, at the real machine's speed.
+//! `manip8 demo`: boot the console-teletype demonstration program, at the real machine's speed.
 //!
 //! The program is PAL-8 source in `firmware/demo/`, assembled by pal8 when manip8 is built
-//! and embedded in the binary. Until the manipulator firmware exists it shows the machine
-//! itself: the teletype, the line clock, the processor's speed, all in emulated 1968 time.
+//! and embedded in the binary: a banner at ten characters a second, then an echo of what is
+//! typed, all in emulated 1968 time.
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
@@ -35,7 +34,8 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
         Keyboard::Terminal(RawTerminal::open()?)
     } else {
         let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)?;
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+            .context("reading the keyboard script from standard input (UTF-8 text)")?;
         Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
     };
     let options = SessionOptions {

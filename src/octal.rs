@@ -50,8 +50,12 @@ pub fn parse_speed(text: &str) -> Result<f64, String> {
     let value: f64 = t
         .parse()
         .map_err(|_| format!("'{t}' is not a number such as 1, 0.5 or 50"))?;
-    if !value.is_finite() || value <= 0.0 {
-        return Err(format!("'{t}': the speed must be a number above 0"));
+    // A thousandth of real time is an emulated millisecond a second, slow enough to watch single
+    // cycles; a million times is far beyond what the host can run, so "as fast as possible".
+    if !value.is_finite() || !(0.001..=1_000_000.0).contains(&value) {
+        return Err(format!(
+            "'{t}': the speed must be from 0.001 to 1000000 times real time"
+        ));
     }
     Ok(value)
 }
@@ -67,6 +71,15 @@ mod tests {
         assert!(parse_word("0208").unwrap_err().contains("'8'"));
         assert!(parse_word("10000").unwrap_err().contains("12 bits"));
         assert!(parse_word("").is_err());
+    }
+
+    #[test]
+    fn speeds_are_bounded() {
+        assert_eq!(parse_speed("10"), Ok(10.0));
+        assert_eq!(parse_speed("0.5"), Ok(0.5));
+        for bad in ["0", "-1", "1e-300", "1e300", "inf", "NaN", "fast"] {
+            assert!(parse_speed(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -198,10 +198,15 @@ fn load_scenario(arg: &str) -> Result<(Scenario, String)> {
 #[allow(clippy::print_stderr)] // the assembler's warnings are for the user
 fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmware> {
     // The built-in programs by name (a file of that name, if there is one, wins).
-    let builtin = match file {
-        None => Some("planner"),
-        Some(f) if !f.exists() => f.to_str().filter(|n| ["planner", "rig-demo"].contains(n)),
-        Some(_) => None,
+    let file = match file {
+        None => Path::new("planner"),
+        Some(f) => f,
+    };
+    let builtin = if file.exists() {
+        None
+    } else {
+        file.to_str()
+            .filter(|n| ["planner", "rig-demo"].contains(n))
     };
     match builtin {
         Some("planner") => {
@@ -220,7 +225,6 @@ fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmw
         }
         None => {}
     }
-    let file = file.expect("a file when no built-in is named");
     let label = file.display().to_string();
     let is_source = file
         .extension()
@@ -321,8 +325,9 @@ fn drive(
         if let Some(speed) = speed {
             let emulated = (rs.now() - emulated_start) as f64 / 1e9 / speed;
             let ahead = emulated - wall_start.elapsed().as_secs_f64();
+            // Bounded: a slice never asks for more than a second of sleep, whatever the speed.
             if ahead > 0.0 {
-                std::thread::sleep(Duration::from_secs_f64(ahead));
+                std::thread::sleep(Duration::from_secs_f64(ahead.min(1.0)));
             }
         }
     };
@@ -333,9 +338,8 @@ fn drive(
         let t = rs.now() + CHARACTER_TIME;
         rs.machine_mut().stop();
         rs.run_until(t);
-        shown = printer.show(rs, shown, &mut out)?;
+        printer.show(rs, shown, &mut out)?;
     }
-    let _ = shown;
     out.flush().context("writing the teleprinter output")?;
     Ok(Ended {
         outcome,

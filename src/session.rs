@@ -96,7 +96,18 @@ pub fn run(
         console.set_wake_on_output(true);
     }
     if let Keyboard::Script(text) = &options.keyboard {
-        system.type_text(text);
+        let accepted = system.type_text(text);
+        let total = text.chars().count();
+        if accepted < total {
+            // The ASR-33 has no key for them; say so rather than lose them silently.
+            writeln!(
+                trace_out,
+                "manip8: {} of the {total} characters to type are not ASR-33 characters \
+                 (7-bit ASCII) and were left out",
+                total - accepted
+            )
+            .context("writing a warning")?;
+        }
     }
     if options.trace {
         system.machine.enable_history(TRACE_SLICE as usize);

@@ -84,7 +84,7 @@ pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
         let mut text = String::new();
         std::io::stdin()
             .read_to_string(&mut text)
-            .context("reading the keyboard script from standard input")?;
+            .context("reading the keyboard script from standard input (UTF-8 text)")?;
         Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
     };
     let until = run

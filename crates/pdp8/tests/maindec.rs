@@ -154,15 +154,14 @@ maindec_test!(
 );
 
 maindec_test!(
-    /// 08-D07B: started at 0037, 07 CR LF per pass; then part 2 with SR = 4040.
+    /// 08-D07B: started at 0037 with SR = 4000, 07 CR LF per pass. (The tapes' README gives
+    /// SR = 4040 for a part 2, but a trace shows the program only ever tests SR bits 0003, 0100,
+    /// 0200 and 0400, so 4040 runs exactly as 4000 does; there is nothing more to test.)
     d07b_random_isz,
     {
         let mut s = boot("maindec-08-d07b-pb.bin", Model::Pdp8I, false);
         start(&mut s, 0o037, 0o4000);
         run_to_marker(&mut s, "07\r\n", None, 10_000_000);
-        let mut s = boot("maindec-08-d07b-pb.bin", Model::Pdp8I, false);
-        start(&mut s, 0o037, 0o4040);
-        run_to_marker(&mut s, "07\r\n", None, 20_000_000);
     }
 );
 
