@@ -193,6 +193,21 @@ pub trait Device: Any {
     /// Handles an IOT `6<code><pulses>` with the accumulator `ac`.
     fn iot(&mut self, code: u8, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult;
 
+    /// Whether issuing IOT `6<code><pulses>` again and again with AC = `ac`, with no event in
+    /// between, gives the same AC and skip each time and changes nothing (or only what the
+    /// issue just made already changed). Asked right after such an IOT ran and did not skip;
+    /// `ac` is the AC it left.
+    ///
+    /// The run loop uses it to fast-forward a wait loop `IOT; JMP .-1` exactly: once one
+    /// whole iteration has run for real, it moves time and the instruction count over the
+    /// iterations that would change nothing, up to (never across) the next event or limit.
+    /// Answer `true` only when sure; the default, `false`, always runs every iteration. The
+    /// answer may depend on the device's state (a skip IOT is pure while its flag is clear).
+    fn is_pure_poll(&self, code: u8, pulses: Pulses, ac: u16) -> bool {
+        let _ = (code, pulses, ac);
+        false
+    }
+
     /// Handles an event the device scheduled earlier. `bus.now()` is the scheduled time.
     fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
         let _ = (token, bus);

@@ -172,6 +172,8 @@ pub struct Machine {
     /// One bit per address.
     breakpoints: Box<[u64; FIELD_WORDS / 64]>,
     breakpoint_count: usize,
+    /// Whether the hot loop fast-forwards provably idle wait loops (see [`Machine::set_idle_skip`]).
+    idle_skip: bool,
 }
 
 impl std::fmt::Debug for Machine {
@@ -184,6 +186,22 @@ impl std::fmt::Debug for Machine {
             .field("devices", &self.io.devices.len())
             .finish_non_exhaustive()
     }
+}
+
+/// Whether `ir` is a direct JMP (no indirect bit) to `target` when fetched from `pc`.
+#[inline(always)]
+fn is_direct_jmp_to(ir: u16, pc: u16, target: u16) -> bool {
+    ir & 0o7400 == 0o5000 && crate::cpu::direct_address(ir, pc) == target
+}
+
+/// Whether the JMP at `pc`, which has just jumped to itself, will do so again with nothing
+/// changed: a direct JMP always; an indirect one unless its pointer is an auto-index register
+/// (which would move on at every pass).
+#[cold]
+fn self_jump_is_pure(mem: &[u16], pc: u16) -> bool {
+    let ir = mem[usize::from(pc & WORD_MASK)];
+    ir & 0o7000 == 0o5000
+        && (ir & 0o400 == 0 || !crate::cpu::is_autoindex(crate::cpu::direct_address(ir, pc)))
 }
 
 /// The earliest of an optional event time and an optional limit.
@@ -212,6 +230,7 @@ impl Machine {
             history: None,
             breakpoints: Box::new([0; FIELD_WORDS / 64]),
             breakpoint_count: 0,
+            idle_skip: true,
         }
     }
 
@@ -383,6 +402,27 @@ impl Machine {
     /// Whether the processor is running (its RUN flip-flop).
     pub fn is_running(&self) -> bool {
         self.cpu.run
+    }
+
+    /// Turns the idle fast-forward on (the default) or off.
+    ///
+    /// When on, the hot loop recognizes two wait loops that provably change nothing from one
+    /// iteration to the next: a `JMP` to its own address (direct, or indirect through a pointer
+    /// that is not an auto-index register), and `IOT; JMP .-1` where the IOT does not skip and
+    /// its device declares it a pure poll ([`Device::is_pure_poll`]). After one real iteration
+    /// (so the first issue's side effects happen, and its period is measured) it moves time and
+    /// the instruction count over every whole iteration the one-instruction loop would run
+    /// before the next event, time limit or instruction limit, and leaves the rest (less than
+    /// one iteration) to the ordinary loop. CPU state, memory, devices, time and count come out
+    /// identical to running every instruction; only the host time differs. Off is for checking
+    /// exactly that.
+    pub fn set_idle_skip(&mut self, on: bool) {
+        self.idle_skip = on;
+    }
+
+    /// Whether the idle fast-forward is on (see [`Machine::set_idle_skip`]).
+    pub fn idle_skip(&self) -> bool {
+        self.idle_skip
     }
 
     // --- history and breakpoints ------------------------------------------------------------------
@@ -602,9 +642,11 @@ impl Machine {
                 continue;
             }
             let stop_at = next_stop(self.io.scheduler.next_due(), until);
-            match count_limit {
-                Some(c) => self.fast::<true>(stop_at, until, c),
-                None => self.fast::<false>(stop_at, until, u64::MAX),
+            match (count_limit, self.idle_skip) {
+                (Some(c), true) => self.fast::<true, true>(stop_at, until, c),
+                (Some(c), false) => self.fast::<true, false>(stop_at, until, c),
+                (None, true) => self.fast::<false, true>(stop_at, until, u64::MAX),
+                (None, false) => self.fast::<false, false>(stop_at, until, u64::MAX),
             }
             if let Some(id) = self.io.take_stop() {
                 return StopReason::DeviceRequest(id);
@@ -624,8 +666,18 @@ impl Machine {
     /// HLT) put the three back there first. A device IOT passes AC by value. No local's address
     /// is ever passed to out-of-line code, so all of them stay in host registers (see [`Regs`]
     /// for what that is worth).
+    ///
+    /// With `IDLE` it also fast-forwards the idle loops described at [`Machine::set_idle_skip`].
+    /// Exactness rests on three facts: nothing but an event or an IOT changes an interrupt
+    /// request or a device, so up to `stop_at` (the next event or time limit) each iteration
+    /// of such a loop repeats the last one exactly, taking the same time; the skipped
+    /// iterations are only ones the ordinary loop would certainly run to the end (every
+    /// instruction of them starting before `stop_at` and within the count limit; for the
+    /// IOT loop every IOT pulse too, so a device never sees an IOT at or after its next
+    /// event); and the ordinary loop then carries on from the iteration boundary reached, so
+    /// it makes the final approach to the stop itself.
     #[inline(never)]
-    fn fast<const COUNTED: bool>(
+    fn fast<const COUNTED: bool, const IDLE: bool>(
         &mut self,
         mut stop_at: Nanos,
         until: Option<Nanos>,
@@ -640,6 +692,11 @@ impl Machine {
         let cpu = &mut self.cpu;
         let io = &mut self.io;
         let timing = &self.timing;
+        // The last pure-poll IOT seen (its address, start time and the count after it), for
+        // measuring one whole `IOT; JMP .-1` iteration before fast-forwarding.
+        let mut poll_pc = u16::MAX;
+        let mut poll_start: Nanos = 0;
+        let mut poll_count = 0u64;
         loop {
             if now >= stop_at {
                 break;
@@ -648,18 +705,48 @@ impl Machine {
                 break;
             }
             let start = now;
+            let pc0 = regs.pc;
             let flow = regs.step(mem, &t, f.model, cpu.sr, &mut now);
             count += 1;
             match flow {
-                Flow::Next => {}
+                Flow::Next => {
+                    // Only a JMP to its own address leaves PC where it was.
+                    if IDLE && regs.pc == pc0 && self_jump_is_pure(mem, pc0) {
+                        // Iteration j (j = 0, 1, ...) starts at now + j*period with count
+                        // count + j; the ordinary loop would run it while both are below
+                        // their limits, then stop exactly at the boundary reached.
+                        let period = now - start;
+                        if period > 0 && stop_at > now {
+                            let mut k = (stop_at - now - 1) / period + 1;
+                            if COUNTED {
+                                k = k.min(count_limit - count);
+                            }
+                            match k.checked_mul(period).and_then(|d| now.checked_add(d)) {
+                                Some(t) => {
+                                    now = t;
+                                    count += k;
+                                }
+                                None => {
+                                    // Only with no stop at all (stop_at = Nanos::MAX): a hang.
+                                    let k = (stop_at - now - 1) / period;
+                                    now += k * period;
+                                    count += k;
+                                }
+                            }
+                        }
+                    }
+                }
                 Flow::Iot(ir) => {
                     let at = start + t.fetch;
+                    let mut polled = false;
                     if ir & 0o770 != 0 {
                         // A device: AC in, AC and skip out, by value (see `Io::device_iot`).
                         let result = io.device_iot(ir, regs.ac, at);
                         regs.ac = result.ac;
                         if result.skip {
                             regs.pc = (regs.pc + 1) & WORD_MASK;
+                        } else {
+                            polled = IDLE;
                         }
                     } else {
                         // Device 00, the interrupt system: on the whole register set.
@@ -671,6 +758,34 @@ impl Machine {
                         break;
                     }
                     stop_at = next_stop(io.scheduler.next_due(), until);
+                    if polled
+                        && is_direct_jmp_to(mem[usize::from(regs.pc)], regs.pc, pc0)
+                        && io.is_pure_poll(ir, regs.ac)
+                    {
+                        if poll_pc == pc0 && poll_count + 2 == count {
+                            // One whole iteration (this IOT's predecessor, then the JMP) has
+                            // run since the last pure issue. From here (just after the IOT,
+                            // the JMP next) iteration j is JMP then IOT, starting at
+                            // now + j*period with count count + 2j. Skip the k iterations
+                            // that end, with their IOT pulses, before stop_at and within
+                            // the count limit.
+                            let period = start - poll_start;
+                            if period > 0 && stop_at > now {
+                                let mut k = (stop_at - now - 1) / period;
+                                if COUNTED {
+                                    k = k.min((count_limit - count) / 2);
+                                }
+                                now += k * period;
+                                count += 2 * k;
+                                poll_start = start + k * period;
+                                poll_count = count;
+                            }
+                        } else {
+                            poll_pc = pc0;
+                            poll_start = start;
+                            poll_count = count;
+                        }
+                    }
                 }
                 other => {
                     // Group 3 or HLT. The clock goes through a copy: see above.

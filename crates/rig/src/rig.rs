@@ -497,6 +497,19 @@ impl<P: Plant + 'static> Device for Rig<P> {
         r
     }
 
+    /// PCSF (6301) with the clock flag clear. Its only time-dependent work is `sync`, which
+    /// runs the physics steps due at or before the IOT; after the first issue none is, and
+    /// every pending step has its event scheduled (checked here: `finish` keeps
+    /// `step_scheduled` equal to `next_step`), and the machine never fast-forwards an IOT to
+    /// or past the next event. So a repeated PCSF runs no step, schedules nothing new and sets
+    /// the interrupt line to what it already is.
+    fn is_pure_poll(&self, code: u8, pulses: Pulses, _ac: u16) -> bool {
+        code == PULSE_CLOCK_CODE
+            && pulses.0 == 1
+            && !self.state.clock_flag
+            && (!self.state.stepping || self.step_scheduled == Some(self.state.next_step))
+    }
+
     fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
         if token == TOKEN_STEP {
             // Delivered, so no longer pending.

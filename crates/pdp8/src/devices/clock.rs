@@ -189,6 +189,11 @@ impl Device for LineClock {
         result
     }
 
+    /// CSCF (6133) with the flag clear: no skip, and clearing a clear flag changes nothing.
+    fn is_pure_poll(&self, _code: u8, pulses: Pulses, _ac: u16) -> bool {
+        pulses.0 == 3 && !self.flag
+    }
+
     fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
         if token != TOKEN_TICK || !self.clock_enable {
             return;

@@ -132,6 +132,16 @@ impl Io {
         }
     }
 
+    /// Whether device IOT `ir` (code 01–77) with AC = `ac` is a pure poll (see
+    /// [`Device::is_pure_poll`]). An absent device does nothing, so an IOT to it is pure.
+    pub(crate) fn is_pure_poll(&self, ir: u16, ac: u16) -> bool {
+        let code = ((ir >> 3) & 0o77) as u8;
+        match self.device_for_code(code) {
+            Some(id) => self.devices[id.0].is_pure_poll(code, Pulses((ir & 7) as u8), ac),
+            None => true,
+        }
+    }
+
     /// Device 00. On the 8/I only IOP1 = ION and IOP2 = IOF exist, applied in pulse order (so
     /// 6003 ends with interrupts off); IOP4 does nothing. The 8/E decodes the whole
     /// instruction: SKON, ION, IOF, SRQ, GTF, RTF, SGT, CAF.

@@ -612,6 +612,18 @@ impl Device for Teletype {
         result
     }
 
+    /// KSF and TSF (pulses IOP1 alone) while their flag is clear: they read the flag and
+    /// change nothing, except that a KSF notes the program is waiting (and may ask once to
+    /// stop); the first issue already did that, so issuing them again does nothing more.
+    fn is_pure_poll(&self, code: u8, pulses: Pulses, _ac: u16) -> bool {
+        pulses.0 == 1
+            && match code {
+                KEYBOARD_CODE => !self.keyboard_flag,
+                PRINTER_CODE => !self.printer_flag,
+                _ => false,
+            }
+    }
+
     fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
         match token {
             TOKEN_LINE => self.frame_arrived(bus),
