@@ -697,6 +697,9 @@ impl Machine {
         let mut poll_pc = u16::MAX;
         let mut poll_start: Nanos = 0;
         let mut poll_count = 0u64;
+        // An IOT address whose device refused (asked once per call: a refusal costs a
+        // virtual call per iteration otherwise, a third of a poll loop's speed).
+        let mut refused_pc = u16::MAX;
         loop {
             if now >= stop_at {
                 break;
@@ -759,12 +762,16 @@ impl Machine {
                     }
                     stop_at = next_stop(io.scheduler.next_due(), until);
                     if polled
+                        && pc0 != refused_pc
                         && is_direct_jmp_to(mem[usize::from(regs.pc)], regs.pc, pc0)
-                        && io.is_pure_poll(ir, regs.ac)
                     {
                         if poll_pc == pc0 && poll_count + 2 == count {
+                            if !io.is_pure_poll(ir, regs.ac) {
+                                refused_pc = pc0;
+                                continue;
+                            }
                             // One whole iteration (this IOT's predecessor, then the JMP) has
-                            // run since the last pure issue. From here (just after the IOT,
+                            // run since the previous issue. From here (just after the IOT,
                             // the JMP next) iteration j is JMP then IOT, starting at
                             // now + j*period with count count + 2j. Skip the k iterations
                             // that end, with their IOT pulses, before stop_at and within
@@ -778,6 +785,9 @@ impl Machine {
                                 now += k * period;
                                 count += 2 * k;
                                 poll_start = start + k * period;
+                                poll_count = count;
+                            } else {
+                                poll_start = start;
                                 poll_count = count;
                             }
                         } else {
