@@ -147,6 +147,9 @@ const PRINT: &[(u16, u16)] = &[
 /// instruction rate is that of a program spinning on TSF.
 fn measure_teletype(emulated_seconds: u64) {
     let mut system = pdp8::system::System::new(pdp8::machine::MachineOptions::default());
+    // The instruction rate of the TSF spin is what is compared with SIMH, so the exact idle
+    // fast-forward (which would skip the spin to the printer's completion) is off here.
+    system.machine.set_idle_skip(false);
     system.machine.load_image(PRINT);
     system.machine.load_address(0o200);
     system.machine.start();
