@@ -94,6 +94,26 @@ pub(crate) struct Engine<'a> {
     pub(crate) line_diags: usize,
     /// Current nesting of literals being evaluated.
     pub(crate) literal_depth: u32,
+    /// Equates whose value depends on a symbol that had no value when it was evaluated
+    /// (`A=B` with B never defined, or circular `A=B`, `B=A`). Kept across the passes: a
+    /// forward reference in pass 2 sees the pass-1 state.
+    pub(crate) unsound: HashSet<String>,
+    /// Set when the expression being evaluated reads an unsound symbol.
+    pub(crate) unsound_hit: bool,
+    /// Pass-2 forward references to equates: the pass-1 value they were given, checked when
+    /// the equate is defined in pass 2.
+    pub(crate) forward_uses: Vec<ForwardUse>,
+}
+
+/// A pass-2 use of an equate before its pass-2 definition (so with its pass-1 value).
+#[derive(Debug, Clone)]
+pub(crate) struct ForwardUse {
+    pub(crate) name: String,
+    pub(crate) value: u16,
+    pub(crate) file: usize,
+    pub(crate) line: usize,
+    pub(crate) col: usize,
+    pub(crate) text: String,
 }
 
 /// Run both passes and collect the result.
@@ -102,6 +122,15 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
     e.run_pass(1);
     e.run_pass(2);
     e.finish()
+}
+
+/// The number (1-based; 1 for an empty text) and text of a source's last line, as the pass
+/// splits it (a final newline does not start another line; a `\r` before it is dropped).
+pub(crate) fn last_line(text: &str) -> (usize, &str) {
+    let body = text.strip_suffix('\n').unwrap_or(text);
+    let n = body.split('\n').count().max(1);
+    let last = body.rsplit('\n').next().unwrap_or("");
+    (n, last.strip_suffix('\r').unwrap_or(last))
 }
 
 pub(crate) fn is_blank(c: char) -> bool {
@@ -167,6 +196,9 @@ impl<'a> Engine<'a> {
             last_expr: 0,
             literal_depth: 0,
             line_diags: 0,
+            unsound: HashSet::new(),
+            unsound_hit: false,
+            forward_uses: Vec::new(),
         }
     }
 
@@ -347,6 +379,14 @@ impl<'a> Engine<'a> {
                 self.line_no = s.line;
                 self.chars = s.text.chars().collect();
                 self.err("PH", s.col, "conditional `<` is never closed by `>`");
+            }
+            // The note belongs to the last source's last line (line 1 of an empty file), with
+            // that file's own text, whatever the loop or the PH report above left behind.
+            if let Some(last) = sources.len().checked_sub(1) {
+                let (line, text) = last_line(&sources[last].text);
+                self.file = last;
+                self.line_no = line;
+                self.chars = text.chars().collect();
             }
             // palbart makes this an error unless `-$`; the end of the input is a clear enough
             // end (PAL8 ends the pass there too), so it is only a warning.
@@ -769,6 +809,7 @@ impl<'a> Engine<'a> {
             }
         }
         self.labels_seen.insert(name.to_string());
+        self.unsound.remove(name);
         self.syms.insert(
             name.to_string(),
             Sym {
@@ -782,7 +823,10 @@ impl<'a> Engine<'a> {
     }
 
     pub(crate) fn assignment(&mut self, name: &str, col: usize) {
+        self.unsound_hit = false;
         let v = self.eval_list();
+        let unsound =
+            std::mem::take(&mut self.unsound_hit) || v.as_ref().is_some_and(|v| !v.defined);
         let Some(v) = v else {
             self.err("IE", col, format!("nothing after `{name}=`"));
             return;
@@ -819,6 +863,19 @@ impl<'a> Engine<'a> {
                 );
             }
         }
+        if self.pass == 2
+            && self
+                .syms
+                .get(name)
+                .is_some_and(|s| !s.perm && s.pass_seen == 1)
+        {
+            self.check_forward_uses(name, v.value);
+        }
+        if unsound {
+            self.unsound.insert(name.to_string());
+        } else {
+            self.unsound.remove(name);
+        }
         self.syms.insert(
             name.to_string(),
             Sym {
@@ -829,6 +886,67 @@ impl<'a> Engine<'a> {
                 pass_seen: self.pass,
             },
         );
+    }
+
+    /// Bookkeeping for reading symbol `name` (entry `s`) in an expression: an unsound value is
+    /// error US in pass 2 (it has no real value, PAL8 would have it undefined), and a pass-2
+    /// forward reference to an equate is remembered for [`Self::check_forward_uses`].
+    pub(crate) fn symbol_soundness(&mut self, name: &str, s: &Sym, col: usize) {
+        if s.perm {
+            return;
+        }
+        if self.unsound.contains(name) {
+            self.unsound_hit = true;
+            self.err(
+                "US",
+                col,
+                format!(
+                    "symbol {name} has no value: its definition depends on an undefined symbol \
+                     or on itself"
+                ),
+            );
+        } else if self.pass == 2 && s.kind == SymbolKind::Equate && s.pass_seen == 1 {
+            self.forward_uses.push(ForwardUse {
+                name: name.to_string(),
+                value: s.value & 0o7777,
+                file: self.file,
+                line: self.line_no,
+                col,
+                text: self.chars.iter().collect(),
+            });
+        }
+    }
+
+    /// `name` gets its first pass-2 value: every earlier pass-2 use of it had its pass-1
+    /// value, which must be this one, or what was assembled there is wrong (`A=B+1`,
+    /// `B=A+1`: A used B's pass-1 value). PAL8 has no phase-error code for an equate; it
+    /// flags an equate it cannot evaluate IE, so that is the code used.
+    fn check_forward_uses(&mut self, name: &str, value: u16) {
+        let (mine, rest): (Vec<ForwardUse>, Vec<ForwardUse>) =
+            std::mem::take(&mut self.forward_uses)
+                .into_iter()
+                .partition(|u| u.name == name);
+        self.forward_uses = rest;
+        for u in mine.into_iter().filter(|u| u.value != value) {
+            let file = self
+                .sources
+                .get(u.file)
+                .map(|s| s.name.clone())
+                .unwrap_or_default();
+            self.diags.push(Diagnostic {
+                code: "IE",
+                severity: Severity::Error,
+                file,
+                line: u.line,
+                column: u.col + 1,
+                message: format!(
+                    "{name} is used before its definition with its pass-1 value {:04o}, but it is \
+                     {value:04o} (circular or phase-dependent equate)",
+                    u.value
+                ),
+                source_line: u.text,
+            });
+        }
     }
 
     pub(crate) fn origin_statement(&mut self) {

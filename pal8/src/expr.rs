@@ -428,6 +428,8 @@ impl Engine<'_> {
                 let name = self.read_symbol();
                 match self.syms.get(&name) {
                     Some(s) => {
+                        let s = s.clone();
+                        self.symbol_soundness(&name, &s, col);
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;

@@ -70,9 +70,43 @@ fn main() -> ExitCode {
     }
 }
 
+/// Fail (exit 2) if an output would be written over one of the sources: `pal8 src.bin` (a
+/// source named .bin) would otherwise punch its tape over its own text. Paths are compared
+/// canonicalized, so `./a.pa`, `dir/../a.pa` and links are caught; an output that does not exist
+/// yet cannot be an input.
+fn refuse_overwriting_inputs<'a>(
+    inputs: &[PathBuf],
+    outputs: impl IntoIterator<Item = Option<&'a PathBuf>>,
+) -> Result<()> {
+    let inputs: Vec<PathBuf> = inputs
+        .iter()
+        .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()))
+        .collect();
+    for out in outputs.into_iter().flatten() {
+        let Ok(canon) = std::fs::canonicalize(out) else {
+            continue;
+        };
+        if inputs.contains(&canon) {
+            anyhow::bail!(
+                "refusing to write {} over one of the source files (choose another output with -o, --list or --json)",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 #[allow(clippy::print_stdout, clippy::print_stderr)]
 fn run() -> Result<bool> {
     let cli = Cli::parse();
+    let out = cli
+        .output
+        .clone()
+        .unwrap_or_else(|| cli.files[0].with_extension(if cli.rim { "rim" } else { "bin" }));
+    refuse_overwriting_inputs(
+        &cli.files,
+        [Some(&out), cli.list.as_ref(), cli.json.as_ref()],
+    )?;
     let mut sources = Vec::new();
     for f in &cli.files {
         let bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
@@ -94,10 +128,6 @@ fn run() -> Result<bool> {
     for d in &asm.diagnostics {
         eprintln!("{}", d.render());
     }
-    let out = cli
-        .output
-        .clone()
-        .unwrap_or_else(|| cli.files[0].with_extension(if cli.rim { "rim" } else { "bin" }));
     let tape = if cli.rim {
         asm.rim().context("cannot punch RIM")?
     } else {
