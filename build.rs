@@ -106,7 +106,22 @@ fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str)
         &out.join(format!("{name}_start.rs")),
         &format!("0o{start:04o}"),
     );
+    // The symbols the operator's console reads the firmware's beliefs through (docs/console.md),
+    // as a `&[(name, value)]` literal; names the program does not define are left out.
+    let mut symbols = String::from("&[\n");
+    for wanted in CONSOLE_SYMBOLS {
+        if let Some(symbol) = assembly.symbol(wanted) {
+            writeln!(symbols, "    ({wanted:?}, 0o{:04o}),", symbol.value).expect("string write");
+        }
+    }
+    symbols.push(']');
+    write_file(&out.join(format!("{name}_symbols.rs")), &symbols);
 }
+
+/// The symbols `manip8`'s console looks up in an embedded program (src/tui/belief.rs).
+const CONSOLE_SYMBOLS: [&str; 7] = [
+    "PATH", "OBTABL", "WALTBL", "OBCNT", "WALCNT", "STRTK", "PATHOK",
+];
 
 fn write_file(path: &Path, text: &str) {
     std::fs::write(path, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));

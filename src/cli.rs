@@ -197,4 +197,13 @@ pub struct RunCmdArgs {
     /// sensors).
     #[arg(long)]
     pub corner_sensors: bool,
+    /// Open the operator's console (docs/console.md): the table as it is and as the firmware
+    /// believes it, the teletype and the front panel. The default when standard input and
+    /// standard output are both terminals and no --script is given.
+    #[arg(long, conflicts_with = "no_tui")]
+    pub tui: bool,
+    /// The bare teletype even at a terminal (for scripts and for terminals the console does
+    /// not suit).
+    #[arg(long)]
+    pub no_tui: bool,
 }

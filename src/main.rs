@@ -14,6 +14,7 @@ mod run_cmd;
 mod session;
 mod tape_cmd;
 mod terminal;
+mod tui;
 
 use std::process::ExitCode;
 

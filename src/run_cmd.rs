@@ -34,9 +34,10 @@ use crate::terminal::{Key, RawTerminal};
 
 /// The built-in rig demonstration's memory image, assembled at build time (address, word).
 /// The planner (docs/firmware.md), assembled at build time from `firmware/planner/`.
-const PLANNER_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
+pub(crate) const PLANNER_IMAGE: &[(u16, u16)] =
+    include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
 /// Its start address (5000, as in the thesis).
-const PLANNER_START: u16 = include!(concat!(env!("OUT_DIR"), "/planner_start.rs"));
+pub(crate) const PLANNER_START: u16 = include!(concat!(env!("OUT_DIR"), "/planner_start.rs"));
 /// The rig demonstration's image.
 const RIGDEMO_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/rigdemo_image.rs"));
 /// Its start address.
@@ -75,7 +76,8 @@ pub fn run_default() -> Result<ExitCode> {
         unreachable!("parsing `manip8 run` gives the run command");
     };
     let interactive = std::io::stdin().is_terminal();
-    if interactive {
+    // At a terminal the console opens (it explains itself); the bare teletype gets a banner.
+    if interactive && !std::io::stdout().is_terminal() {
         #[allow(clippy::print_stderr)]
         {
             eprint!(
@@ -121,7 +123,18 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     let report_file = args.report.as_deref().map(create).transpose()?;
     let transcript_file = args.transcript.as_deref().map(create).transpose()?;
 
+    let tui = args.tui
+        || (!args.no_tui
+            && script.is_none()
+            && std::io::stdin().is_terminal()
+            && std::io::stdout().is_terminal());
+    let table_size = scenario.table_size;
     let keyboard = match script {
+        Some(text) if tui => {
+            rs.script_lines(text.lines().map(str::to_string));
+            Keyboard::Script
+        }
+        None if tui => Keyboard::Script,
         Some(text) => {
             rs.script_lines(text.lines().map(str::to_string));
             Keyboard::Script
@@ -143,7 +156,13 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     m.set_switches(args.sr);
     m.start();
     let speed = if args.realtime { Some(1.0) } else { args.speed };
-    let ended = drive(&mut rs, &keyboard, speed, args.limit_time)?;
+    let ended = if tui {
+        // The console starts at real time unless a speed is given; keys change it.
+        let speed = crate::tui::Speed::Times(speed.unwrap_or(1.0));
+        crate::tui::run(&mut rs, table_size, speed, args.limit_time)?
+    } else {
+        drive(&mut rs, &keyboard, speed, args.limit_time)?
+    };
     drop(keyboard);
 
     let stop = match ended.outcome {

@@ -1,0 +1,270 @@
+//! The console's state and what the operator's keys do to it and to the machine, kept apart
+//! from the terminal so tests can drive it.
+
+use std::time::{Duration, Instant};
+
+use pdp8::time::{MILLISECOND, Nanos};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use rig::RigSystem;
+use table::Table;
+
+use super::belief::Addresses;
+use super::paper::Paper;
+
+/// How fast emulated time runs against the wall clock.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// N times real time (1, 10, 100).
+    Times(f64),
+    /// As fast as the host allows (each frame runs for its host-time budget).
+    Max,
+}
+
+impl Speed {
+    /// The next speed in the cycle 1×, 10×, 100×, max.
+    pub fn next(self) -> Speed {
+        match self {
+            Speed::Times(n) if n < 10.0 => Speed::Times(10.0),
+            Speed::Times(n) if n < 100.0 => Speed::Times(100.0),
+            Speed::Times(_) => Speed::Max,
+            Speed::Max => Speed::Times(1.0),
+        }
+    }
+
+    /// For the panel.
+    pub fn label(self) -> String {
+        match self {
+            Speed::Times(1.0) => "real time".to_string(),
+            Speed::Times(n) => format!("{n}×"),
+            Speed::Max => "max".to_string(),
+        }
+    }
+}
+
+/// What the loop should do after a key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// Keep going.
+    Continue,
+    /// Leave the console.
+    Quit,
+}
+
+/// Host time a frame may spend running the machine (the rest of a 30 fps frame draws).
+pub const FRAME_BUDGET: Duration = Duration::from_millis(25);
+/// The frame period (30 frames a second).
+pub const FRAME: Duration = Duration::from_millis(33);
+/// Emulated time run between looks at the host clock.
+const CHUNK: Nanos = 2 * MILLISECOND;
+
+/// The console's state.
+#[derive(Debug)]
+pub struct App {
+    /// The chosen speed.
+    pub speed: Speed,
+    /// The help overlay is shown.
+    pub help: bool,
+    /// The teletype's paper.
+    pub paper: Paper,
+    /// Lines scrolled back from the paper's end.
+    pub scroll: usize,
+    /// Where the firmware keeps its beliefs.
+    pub addresses: Addresses,
+    /// The table's size, inches.
+    pub table_size: [f64; 2],
+    /// Where the jaws were when pulses were lost (collisions), inches.
+    pub collisions: Vec<[f64; 2]>,
+    /// Lost pulses seen so far (all motors).
+    lost: u64,
+    /// The wall-clock moment and emulated time the pacing counts from.
+    base: Option<(Instant, Nanos)>,
+    /// The last measurement window's start, for the host speed ratio.
+    window: Option<(Instant, Nanos)>,
+    /// Emulated seconds per host second over the last window.
+    pub ratio: Option<f64>,
+}
+
+impl App {
+    /// A console on a table of `table_size` inches, at `speed`.
+    pub fn new(table_size: [f64; 2], speed: Speed) -> App {
+        App {
+            speed,
+            help: false,
+            paper: Paper::default(),
+            scroll: 0,
+            addresses: Addresses::planner(),
+            table_size,
+            collisions: Vec::new(),
+            lost: 0,
+            base: None,
+            window: None,
+            ratio: None,
+        }
+    }
+
+    /// Handles one key: console keys (docs/console.md) act on the console and the panel,
+    /// anything else an ASR-33 has goes to the teletype, upper case.
+    pub fn key(&mut self, key: KeyEvent, rs: &mut RigSystem<Table>) -> Action {
+        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+        match key.code {
+            KeyCode::Char('q' | 'Q' | 'c' | 'C' | 'e' | 'E') if ctrl => return Action::Quit,
+            KeyCode::Char('k' | 'K') if ctrl => self.help = !self.help,
+            KeyCode::Char('s' | 'S') if ctrl => {
+                let m = rs.machine_mut();
+                if m.is_running() {
+                    m.stop();
+                } else {
+                    m.cont();
+                }
+            }
+            KeyCode::Char('r' | 'R') if ctrl => {
+                self.speed = self.speed.next();
+                self.base = None;
+            }
+            KeyCode::F(n @ 1..=12) => {
+                // F1 is switch 0, the leftmost (most significant).
+                let sr = rs.machine().cpu().sr ^ (0o4000 >> (n - 1));
+                rs.machine_mut().set_switches(sr);
+            }
+            KeyCode::PageUp => self.scroll = self.scroll.saturating_add(5),
+            KeyCode::PageDown => self.scroll = self.scroll.saturating_sub(5),
+            KeyCode::Esc if self.help => self.help = false,
+            code => {
+                if let Some(c) = teletype_code(code, key.modifiers) {
+                    rs.type_text(&char::from(c).to_string());
+                    self.scroll = 0;
+                }
+            }
+        }
+        Action::Continue
+    }
+
+    #[cfg(test)] // the console runs by frames; tests run to exact times
+    /// Runs the machine to emulated time `t` (scripted lines typed as the program asks for
+    /// them), then brings the paper and the collision marks up to date.
+    pub fn run_to(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
+        while rs.now() < t {
+            let next = t.min(rs.now() + CHUNK);
+            self.run_chunk(rs, next);
+        }
+        self.catch_up(rs);
+    }
+
+    fn run_chunk(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
+        if rs.pending_script() > 0 {
+            rs.run_script(t);
+        }
+        if rs.now() < t {
+            rs.run_until(t);
+        }
+        self.note_collisions(rs);
+    }
+
+    /// One frame's worth of running at the chosen speed, within [`FRAME_BUDGET`] of host time:
+    /// to the emulated time the wall clock allows, or (max) as far as the budget goes. When the
+    /// host cannot keep up, the pacing starts again from now rather than racing to catch up
+    /// later, so the UI keeps its frame rate.
+    pub fn frame(&mut self, rs: &mut RigSystem<Table>, now: Instant) {
+        let (wall0, emu0) = *self.base.get_or_insert((now, rs.now()));
+        let target = match self.speed {
+            Speed::Times(n) => emu0 + (now.duration_since(wall0).as_secs_f64() * n * 1e9) as Nanos,
+            Speed::Max => Nanos::MAX,
+        };
+        let mut behind = false;
+        while rs.now() < target {
+            if now.elapsed() >= FRAME_BUDGET {
+                behind = true;
+                break;
+            }
+            let next = target.min(rs.now() + CHUNK);
+            self.run_chunk(rs, next);
+        }
+        if behind && self.speed != Speed::Max {
+            self.base = Some((Instant::now(), rs.now()));
+        }
+        self.catch_up(rs);
+        let (w, e) = *self.window.get_or_insert((now, rs.now()));
+        let dt = now.duration_since(w).as_secs_f64();
+        if dt >= 0.5 {
+            self.ratio = Some((rs.now() - e) as f64 / 1e9 / dt);
+            self.window = Some((now, rs.now()));
+        }
+    }
+
+    fn catch_up(&mut self, rs: &RigSystem<Table>) {
+        self.paper.update(rs.transcript().entries());
+    }
+
+    /// Marks where the jaws were when a motor lost pulses (they were blocked: a collision).
+    fn note_collisions(&mut self, rs: &RigSystem<Table>) {
+        let truth = rs.plant().truth();
+        let l = truth.lost_pulses;
+        let lost = l.x + l.y;
+        if lost > self.lost {
+            let at = [truth.jaws.actual_x_in, truth.jaws.actual_y_in];
+            let fresh = self
+                .collisions
+                .last()
+                .is_none_or(|p| (p[0] - at[0]).abs() + (p[1] - at[1]).abs() > 0.25);
+            if fresh && self.collisions.len() < 64 {
+                self.collisions.push(at);
+            }
+        }
+        self.lost = lost;
+    }
+}
+
+/// The code an ASR-33 key sends: RETURN for Enter, RUBOUT for Backspace, ALT MODE for Esc,
+/// control characters with Ctrl, letters upper case (the ASR-33 has no lower case).
+pub fn teletype_code(code: KeyCode, modifiers: KeyModifiers) -> Option<u8> {
+    match code {
+        KeyCode::Enter => Some(0o015),
+        KeyCode::Backspace | KeyCode::Delete => Some(0o177),
+        KeyCode::Esc => Some(0o033),
+        KeyCode::Tab => Some(0o011),
+        KeyCode::Char(c) if c.is_ascii() => {
+            let b = c.to_ascii_uppercase() as u8;
+            if modifiers.contains(KeyModifiers::CONTROL) {
+                Some(b & 0o37)
+            } else {
+                Some(b)
+            }
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds_cycle_through_the_four() {
+        let s = Speed::Times(1.0);
+        assert_eq!(s.next(), Speed::Times(10.0));
+        assert_eq!(s.next().next(), Speed::Times(100.0));
+        assert_eq!(s.next().next().next(), Speed::Max);
+        assert_eq!(Speed::Max.next(), s);
+    }
+
+    #[test]
+    fn keys_become_upper_case_teletype_codes() {
+        assert_eq!(
+            teletype_code(KeyCode::Char('i'), KeyModifiers::NONE),
+            Some(b'I')
+        );
+        assert_eq!(
+            teletype_code(KeyCode::Char(','), KeyModifiers::NONE),
+            Some(b',')
+        );
+        assert_eq!(
+            teletype_code(KeyCode::Enter, KeyModifiers::NONE),
+            Some(0o015)
+        );
+        assert_eq!(
+            teletype_code(KeyCode::Char('g'), KeyModifiers::CONTROL),
+            Some(0o007)
+        );
+        assert_eq!(teletype_code(KeyCode::F(3), KeyModifiers::NONE), None);
+    }
+}

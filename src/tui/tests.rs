@@ -1,0 +1,216 @@
+//! Frames of the console drawn on ratatui's test backend, checked cell by cell.
+
+use pdp8::time::{Nanos, SECOND};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use rig::{RigOptions, RigSystem};
+use table::{Scenario, Table};
+
+use super::app::{App, Speed};
+use super::draw;
+
+/// The planner booted at 5000 on the `film` table, switches 0000, as `manip8 run` does.
+fn film() -> (RigSystem<Table>, App) {
+    let scenario = Scenario::builtin("film").expect("film");
+    let table = Table::new(&scenario).expect("table");
+    let mut rs = RigSystem::new(table, RigOptions::default());
+    rs.machine_mut().load_image(crate::run_cmd::PLANNER_IMAGE);
+    let m = rs.machine_mut();
+    m.load_address(crate::run_cmd::PLANNER_START);
+    m.set_switches(0);
+    m.start();
+    let app = App::new(scenario.table_size, Speed::Times(1.0));
+    (rs, app)
+}
+
+/// Draws a frame of `w` × `h`.
+fn frame(app: &App, rs: &RigSystem<Table>, w: u16, h: u16) -> Buffer {
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("test backend");
+    t.draw(|f| draw::draw(f, app, rs)).expect("draw");
+    t.backend().buffer().clone()
+}
+
+/// Row `y` of the buffer as a string.
+fn row(b: &Buffer, y: u16) -> String {
+    (0..b.area.width)
+        .map(|x| b[(x, y)].symbol().to_string())
+        .collect()
+}
+
+fn screen(b: &Buffer) -> String {
+    (0..b.area.height)
+        .map(|y| row(b, y))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn key(code: KeyCode) -> KeyEvent {
+    KeyEvent::new(code, KeyModifiers::NONE)
+}
+
+const S: Nanos = SECOND;
+
+#[test]
+fn boot_shows_ready_on_the_paper_and_the_panel() {
+    let (mut rs, mut app) = film();
+    app.run_to(&mut rs, 2 * S);
+    assert_eq!(app.paper.text(), "\nREADY\n");
+    let b = frame(&app, &rs, 80, 24);
+    // 80 × 24: the panel is the bottom 5 rows, the table 36 columns wide (34 inside for 15 in
+    // at two columns an inch per row, 17 rows), the paper the 44 columns right of it.
+    assert!(row(&b, 19).starts_with("┌ PDP-8/I "), "{}", screen(&b));
+    assert!(row(&b, 0).starts_with("┌ table"), "{}", screen(&b));
+    assert_eq!(&row(&b, 0)[..].chars().nth(36).unwrap().to_string(), "┌");
+    // Paper: a blank line, then READY, at the paper's inner left edge (column 37).
+    let line2: String = row(&b, 2).chars().skip(37).take(5).collect();
+    assert_eq!(line2, "READY", "{}", screen(&b));
+    // The panel: SR 0000, RUN lit, emulated time 2.000 s.
+    let lights = row(&b, 20);
+    assert!(
+        lights.contains("AC ") && lights.contains("MQ 0000"),
+        "{lights}"
+    );
+    // PC is in the planner's idle loop (page 0 or 1: the keyboard wait), shown in octal.
+    let pc = rs.machine().lights().pc;
+    assert!(lights.contains(&format!("PC {pc:04o}")), "{lights}");
+    assert!(lights.contains("RUN HALT ION"), "{lights}");
+    assert!(
+        row(&b, 21).contains("SR ▽▽▽ ▽▽▽ ▽▽▽ ▽▽▽ 0000"),
+        "{}",
+        row(&b, 21)
+    );
+    assert!(
+        row(&b, 22).contains("speed real time  t 2.000 s"),
+        "{}",
+        row(&b, 22)
+    );
+    // The RUN lamp is lit (bold), HALT is not.
+    let run_at = lights
+        .find("RUN")
+        .map(|i| lights[..i].chars().count())
+        .unwrap() as u16;
+    assert_eq!(b[(run_at, 20)].fg, ratatui::style::Color::LightRed);
+    assert_eq!(b[(run_at + 4, 20)].fg, ratatui::style::Color::DarkGray);
+}
+
+#[test]
+fn switch_keys_and_speed_key_act_on_the_panel() {
+    let (mut rs, mut app) = film();
+    app.key(key(KeyCode::F(1)), &mut rs);
+    app.key(key(KeyCode::F(12)), &mut rs);
+    assert_eq!(rs.machine().cpu().sr, 0o4001);
+    app.key(
+        KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL),
+        &mut rs,
+    );
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        row(&b, 21).contains("SR ▲▽▽ ▽▽▽ ▽▽▽ ▽▽▲ 4001"),
+        "{}",
+        row(&b, 21)
+    );
+    assert!(row(&b, 22).contains("speed 10×"), "{}", row(&b, 22));
+    // STOP, then CONT.
+    app.key(
+        KeyEvent::new(KeyCode::Char('s'), KeyModifiers::CONTROL),
+        &mut rs,
+    );
+    assert!(!rs.machine().is_running());
+    app.key(
+        KeyEvent::new(KeyCode::Char('s'), KeyModifiers::CONTROL),
+        &mut rs,
+    );
+    assert!(rs.machine().is_running());
+}
+
+#[test]
+fn typed_keys_reach_the_teletype_in_upper_case() {
+    let (mut rs, mut app) = film();
+    app.run_to(&mut rs, 2 * S);
+    for c in ['i', 's'] {
+        app.key(key(KeyCode::Char(c)), &mut rs);
+    }
+    app.key(key(KeyCode::Enter), &mut rs);
+    app.run_to(&mut rs, 5 * S);
+    assert!(
+        app.paper.text().starts_with("\nREADY\nIS\nINIT STATE=("),
+        "{}",
+        app.paper.text()
+    );
+}
+
+#[test]
+fn a_planned_path_is_drawn_on_the_table() {
+    let (mut rs, mut app) = film();
+    rs.script_lines(["IS", "02,02", "FS", "05,03"]);
+    app.run_to(&mut rs, 30 * S);
+    assert!(
+        app.paper.text().ends_with("FINAL STATE=(05,03)\nREADY\n"),
+        "{}",
+        app.paper.text()
+    );
+    let b = frame(&app, &rs, 80, 24);
+    // The table's inside is 34 × 17 from (1, 1): 34/30 = 17/15 rows an inch, twice that
+    // columns. Grid point (x, y) is at (x − 0.5, y − 0.5) in: column ⌊(x − 0.5)·2·17/15⌋,
+    // row ⌊(15 − y + 0.5)·17/15⌋. From (2,2) to (5,3) the path is E E NE (the forward
+    // sweep finds NE before E among equal costs, so the path ends with the diagonal).
+    // (2,2), the start: column ⌊1.5·2.267⌋ = 3, row ⌊13.5·1.133⌋ = 15 -> cell (4, 16),
+    // between the fingers. (4,2): column ⌊3.5·2.267⌋ = 7 -> (8, 16); (5,3): column
+    // ⌊4.5·2.267⌋ = 10, row ⌊12.5·1.133⌋ = 14 -> (11, 15).
+    for (x, y) in [(4, 16), (8, 16), (11, 15)] {
+        assert_eq!(b[(x, y)].symbol(), "·", "({x},{y})\n{}", screen(&b));
+        assert_eq!(b[(x, y)].fg, ratatui::style::Color::Cyan);
+    }
+    // (3,2): column ⌊2.5·2.267⌋ = 5 -> (6, 16), under the east finger (2.0–2.25 in touches
+    // columns 4 and 5): the truth is drawn over the belief.
+    assert_eq!(b[(6, 16)].symbol(), draw::glyph::FINGER.to_string());
+    // Nothing else is on the path: (4,3) -> column 7, row 14 -> cell (8, 15) is bare.
+    assert_eq!(b[(8, 15)].symbol(), " ");
+}
+
+#[test]
+fn walls_blocks_and_jaws_are_drawn_where_they_are() {
+    let (rs, app) = film();
+    let b = frame(&app, &rs, 80, 24);
+    // The extended wall is the cells x = 12, y = 4…13: 11–12 in east, 3–13 in north. Its
+    // middle, (11.5, 8) in: column ⌊11.5·2.267⌋ = 26, row ⌊7·1.133⌋ = 7 -> cell (27, 8).
+    assert_eq!(b[(27, 8)].symbol(), draw::glyph::WALL.to_string());
+    // Block A at grid (4,10), centre (3.5, 9.5) in: column 7, row ⌊5.5·1.133⌋ = 6 -> (8, 7).
+    assert_eq!(b[(8, 7)].symbol(), "A", "{}", screen(&b));
+    // The jaws at grid (2,2), (1.5, 1.5) in, open 1 in: the east finger's inner face at 2.0
+    // in, 0.25 in thick: 2.0–2.25 in -> columns 4–5 (⌊4.53⌋ = 4, ⌈5.1⌉ = 6 exclusive),
+    // rows ⌊13.125·1.133⌋ = 14 to 15: cell (5, 15) is a finger.
+    assert_eq!(
+        b[(5, 15)].symbol(),
+        draw::glyph::FINGER.to_string(),
+        "{}",
+        screen(&b)
+    );
+}
+
+#[test]
+fn help_is_one_key_away() {
+    let (mut rs, mut app) = film();
+    app.key(
+        KeyEvent::new(KeyCode::Char('k'), KeyModifiers::CONTROL),
+        &mut rs,
+    );
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        screen(&b).contains("F1–F12      switch register"),
+        "{}",
+        screen(&b)
+    );
+    app.key(key(KeyCode::Esc), &mut rs);
+    assert!(!screen(&frame(&app, &rs, 80, 24)).contains("switch register"));
+}
+
+#[test]
+fn a_larger_terminal_gets_a_larger_table() {
+    let (rs, app) = film();
+    let b = frame(&app, &rs, 120, 40);
+    // 40 rows: the top is 35, 33 inside: 66 columns + 2 = 68, under 60% of 120 (72).
+    assert_eq!(row(&b, 0).chars().nth(68).unwrap(), '┌', "{}", screen(&b));
+}
