@@ -214,3 +214,32 @@ fn a_larger_terminal_gets_a_larger_table() {
     // 40 rows: the top is 35, 33 inside: 66 columns + 2 = 68, under 60% of 120 (72).
     assert_eq!(row(&b, 0).chars().nth(68).unwrap(), '┌', "{}", screen(&b));
 }
+
+#[test]
+fn a_collision_with_the_unknown_wall_is_marked() {
+    let (mut rs, mut app) = film();
+    // (2,2) to (14,5): E along y = 2, then NE at the end (the path ends with its
+    // diagonals), under the extended wall (cells x = 12, y = 4…13: 11–12 in east, 3–13 in
+    // north), which the planner does not know: the fingers' tops (0.75 in tall, so 0.375 in
+    // above the carriage) hit its south face, y = 3 in, and the y motor loses pulses.
+    rs.script_lines(["IS", "02,02", "FS", "14,05", "GO"]);
+    app.run_to(&mut rs, 60 * S);
+    let lost = rs.plant().truth().lost_pulses;
+    assert!(lost.x + lost.y > 0, "{lost:?}\n{}", app.paper.text());
+    let b = frame(&app, &rs, 80, 24);
+    let first = app.collisions[0];
+    // Blocked by the wall's west face at 11 in: the carriage's centre stops west of it.
+    assert!((first[1] - 2.625).abs() < 0.02, "{first:?}");
+    assert!(first[0] > 10.5 && first[0] < 12.5, "{first:?}");
+    let marks: Vec<(u16, u16)> = (0..b.area.height)
+        .flat_map(|y| (0..36).map(move |x| (x, y)))
+        .filter(|&p| b[p].symbol() == "X" && b[p].fg == ratatui::style::Color::Red)
+        .collect();
+    // y = 2.625 in: row ⌊12.375·1.133⌋ = 14, buffer row 15.
+    assert!(!marks.is_empty(), "{}", screen(&b));
+    assert!(
+        marks.iter().all(|&(_, y)| y == 15),
+        "{marks:?}\n{}",
+        screen(&b)
+    );
+}
