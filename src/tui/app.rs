@@ -163,13 +163,14 @@ impl App {
     /// One frame's worth of running at the chosen speed, within [`FRAME_BUDGET`] of host time:
     /// to the emulated time the wall clock allows, or (max) as far as the budget goes. When the
     /// host cannot keep up, the pacing starts again from now rather than racing to catch up
-    /// later, so the UI keeps its frame rate.
-    pub fn frame(&mut self, rs: &mut RigSystem<Table>, now: Instant) {
+    /// later, so the UI keeps its frame rate. Never runs past `deadline`.
+    pub fn frame(&mut self, rs: &mut RigSystem<Table>, now: Instant, deadline: Nanos) {
         let (wall0, emu0) = *self.base.get_or_insert((now, rs.now()));
         let target = match self.speed {
             Speed::Times(n) => emu0 + (now.duration_since(wall0).as_secs_f64() * n * 1e9) as Nanos,
             Speed::Max => Nanos::MAX,
-        };
+        }
+        .min(deadline);
         let mut behind = false;
         while rs.now() < target {
             if now.elapsed() >= FRAME_BUDGET {

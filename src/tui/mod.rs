@@ -51,7 +51,7 @@ pub fn run(
     let mut app = App::new(table_size, speed);
     let outcome = loop {
         let frame_start = Instant::now();
-        app.frame(rs, frame_start);
+        app.frame(rs, frame_start, deadline);
         if rs.now() >= deadline {
             break Outcome::TimeLimit;
         }

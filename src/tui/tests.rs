@@ -243,3 +243,25 @@ fn a_collision_with_the_unknown_wall_is_marked() {
         screen(&b)
     );
 }
+
+#[test]
+fn what_the_operator_names_is_drawn_as_the_planners_belief() {
+    let (mut rs, mut app) = film();
+    rs.script_lines(["NM", "06,06", "W", "NM", "10,02", "B1"]);
+    app.run_to(&mut rs, 30 * S);
+    assert_eq!(rs.pending_script(), 0, "{}", app.paper.text());
+    let b = frame(&app, &rs, 80, 24);
+    let magenta = ratatui::style::Color::Magenta;
+    // The wall point (6,6), (5.5, 5.5) in: column ⌊5.5·2.267⌋ = 12, row ⌊9.5·1.133⌋ = 10
+    // -> cell (13, 11). Nothing real is there.
+    assert_eq!(
+        b[(13, 11)].symbol(),
+        draw::glyph::BELIEVED_WALL.to_string(),
+        "{}",
+        screen(&b)
+    );
+    assert_eq!(b[(13, 11)].fg, magenta);
+    // The object B1 at (10,2), (9.5, 1.5) in: column ⌊9.5·2.267⌋ = 21, row 15 -> (22, 16).
+    assert_eq!(b[(22, 16)].symbol(), "B", "{}", screen(&b));
+    assert_eq!(b[(22, 16)].fg, magenta);
+}
