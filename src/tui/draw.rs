@@ -107,9 +107,13 @@ impl Scale {
 }
 
 fn draw_table(buf: &mut Buffer, area: Rect, app: &App, rs: &RigSystem<Table>, belief: &Belief) {
-    let block = Block::default()
-        .borders(Borders::ALL)
-        .title(" table: truth / belief ");
+    let truth = rs.plant().truth();
+    // The block between the fingers, named in the title (it is drawn with the fingers round it).
+    let title = match &truth.grasped {
+        Some(name) => format!(" table: truth / belief, holding {name} "),
+        None => " table: truth / belief ".to_string(),
+    };
+    let block = Block::default().borders(Borders::ALL).title(title);
     let inner = block.inner(area);
     block.render(area, buf);
     let [w, h] = app.table_size;
@@ -165,7 +169,6 @@ fn draw_table(buf: &mut Buffer, area: Rect, app: &App, rs: &RigSystem<Table>, be
             put(buf, c, glyph::WALL, wall);
         }
     }
-    let truth = rs.plant().truth();
     let block_style = Style::default().fg(Color::Green);
     for b in &truth.blocks {
         let (s, co) = b.angle_deg.to_radians().sin_cos();
@@ -194,6 +197,17 @@ fn draw_table(buf: &mut Buffer, area: Rect, app: &App, rs: &RigSystem<Table>, be
         for cell in scale.cells(min, max) {
             put(buf, cell, glyph::FINGER, finger);
         }
+    }
+    // A held block is hidden by the fingers at this scale: its letter goes back on top.
+    if let Some(held) = truth
+        .blocks
+        .iter()
+        .find(|b| truth.grasped.as_ref() == Some(&b.name))
+        && let Some(c) = scale.cell([held.x_in, held.y_in])
+    {
+        let name = held.name.chars().next().unwrap_or('?');
+        let style = block_style.add_modifier(Modifier::BOLD | Modifier::REVERSED);
+        put(buf, c, name, style);
     }
 }
 

@@ -265,3 +265,25 @@ fn what_the_operator_names_is_drawn_as_the_planners_belief() {
     assert_eq!(b[(22, 16)].symbol(), "B", "{}", screen(&b));
     assert_eq!(b[(22, 16)].fg, magenta);
 }
+
+#[test]
+fn a_grasp_is_named_over_the_table() {
+    let (mut rs, mut app) = film();
+    // Block A is at grid (4,10); the jaws, open 1 in round a 0.75 in block, go there and shut.
+    rs.script_lines(["IS", "02,02", "FS", "04,10", "GO", "CL"]);
+    app.run_to(&mut rs, 60 * S);
+    let truth = rs.plant().truth();
+    assert_eq!(truth.grasped.as_deref(), Some("A"), "{}", app.paper.text());
+    let b = frame(&app, &rs, 80, 24);
+    assert!(row(&b, 0).contains("holding A"), "{}", screen(&b));
+    // The fingers close on the block's faces, 3.5 ± 0.375 in: the west finger 2.875–3.125
+    // in touches columns ⌊6.52⌋ = 6 to 7, which holds the block's centre (⌊3.5·2.267⌋ = 7,
+    // cell (8, 7)): the held block's letter is drawn over the finger there.
+    assert_eq!(b[(8, 7)].symbol(), "A", "{}", screen(&b));
+    assert_eq!(
+        b[(7, 7)].symbol(),
+        draw::glyph::FINGER.to_string(),
+        "{}",
+        screen(&b)
+    );
+}
