@@ -309,7 +309,7 @@ pub const HELP: &[&str] = &[
     "  █ wall  ▒ block (letter at its centre)  ▌ jaws' fingers",
     "  magenta: the firmware's belief (w WALTBL, letter OBTABL)",
     "  cyan · the planned path (3300–3377)  red X lost pulses",
-    "Start: type IS, then 01,01; FS, then 05,03; GO.",
+    "Start: IS and the jaws' grid point (film: 02,02), FS and the goal, GO.",
 ];
 
 fn draw_help(frame: &mut Frame<'_>, area: Rect) {
