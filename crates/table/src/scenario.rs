@@ -3,7 +3,8 @@
 //! A scenario names the table's size, its fixed walls, its free blocks, where the jaws start and
 //! a few options. It is parsed from a `&str` (this crate never reads files) into raw,
 //! span-carrying records, then checked: every error names the scenario and, where the text has
-//! one, the line and column of the record at fault.
+//! one, a line and column: a bad value's own (the number, or the array element, at fault), or
+//! the record's header for errors about a whole record (overlaps, off the table, ambiguity).
 
 use serde::Deserialize;
 use thiserror::Error;
@@ -67,8 +68,8 @@ pub enum ScenarioErrorKind {
         what: String,
         /// The value given.
         value: f64,
-        /// The allowed range or rule.
-        why: &'static str,
+        /// The allowed range, with its unit, or rule.
+        why: String,
     },
     /// A record names its position twice, or not at all.
     #[error("{what} needs exactly one of {choices}")]
@@ -219,24 +220,24 @@ struct RawScenario {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawTable {
-    width: Option<f64>,
-    height: Option<f64>,
+    width: Option<Spanned<f64>>,
+    height: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawOptions {
     corner_sensors: Option<bool>,
-    friction: Option<f64>,
-    finger_size: Option<[f64; 2]>,
+    friction: Option<Spanned<f64>>,
+    finger_size: Option<[Spanned<f64>; 2]>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawJaws {
-    grid: Option<[i64; 2]>,
-    at: Option<[f64; 2]>,
-    opening: Option<f64>,
+    grid: Option<Spanned<[i64; 2]>>,
+    at: Option<[Spanned<f64>; 2]>,
+    opening: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -244,20 +245,20 @@ struct RawJaws {
 struct RawWall {
     name: Option<String>,
     /// Grid points covered, inclusive: `[[i0, j0], [i1, j1]]`.
-    cells: Option<[[i64; 2]; 2]>,
-    from: Option<[f64; 2]>,
-    to: Option<[f64; 2]>,
+    cells: Option<[Spanned<[i64; 2]>; 2]>,
+    from: Option<[Spanned<f64>; 2]>,
+    to: Option<[Spanned<f64>; 2]>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawBlock {
     name: String,
-    grid: Option<[i64; 2]>,
-    at: Option<[f64; 2]>,
-    size: Option<[f64; 2]>,
-    mass: Option<f64>,
-    friction: Option<f64>,
+    grid: Option<Spanned<[i64; 2]>>,
+    at: Option<[Spanned<f64>; 2]>,
+    size: Option<[Spanned<f64>; 2]>,
+    mass: Option<Spanned<f64>>,
+    friction: Option<Spanned<f64>>,
 }
 
 /// Errors are built against one text and one name.
@@ -279,38 +280,41 @@ impl Ctx<'_> {
         }
     }
 
+    /// A finite number passing `ok`, or an error at the number's own line and column.
     fn number(
         &self,
-        span: &core::ops::Range<usize>,
+        value: &Spanned<f64>,
         what: &str,
-        value: f64,
         ok: impl Fn(f64) -> bool,
-        why: &'static str,
+        why: &str,
     ) -> Result<f64, ScenarioError> {
-        if value.is_finite() && ok(value) {
-            Ok(value)
+        let v = *value.get_ref();
+        if v.is_finite() && ok(v) {
+            Ok(v)
         } else {
             Err(self.err(
-                Some(span),
+                Some(&value.span()),
                 ScenarioErrorKind::BadNumber {
                     what: what.to_string(),
-                    value,
-                    why,
+                    value: v,
+                    why: why.to_string(),
                 },
             ))
         }
     }
 
+    /// A grid point's centre, or an error at the `[i, j]` value's line and column.
     fn grid(
         &self,
-        span: &core::ops::Range<usize>,
+        point: &Spanned<[i64; 2]>,
         what: &str,
-        [i, j]: [i64; 2],
         n: [i64; 2],
     ) -> Result<[f64; 2], ScenarioError> {
+        let span = point.span();
+        let [i, j] = *point.get_ref();
         if !(1..=n[0]).contains(&i) || !(1..=n[1]).contains(&j) {
             return Err(self.err(
-                Some(span),
+                Some(&span),
                 ScenarioErrorKind::OffGrid {
                     what: what.to_string(),
                     i,
@@ -366,14 +370,13 @@ impl Scenario {
 
         let mut table_size = [15.0, 15.0];
         if let Some(t) = &raw.table {
-            let span = t.span();
             let t = t.get_ref();
             let ok = |v: f64| (1.0..=100.0).contains(&v);
-            if let Some(w) = t.width {
-                table_size[0] = cx.number(&span, "table.width", w, ok, "1 to 100 inches")?;
+            if let Some(w) = &t.width {
+                table_size[0] = cx.number(w, "table.width", ok, "1 to 100 inches")?;
             }
-            if let Some(h) = t.height {
-                table_size[1] = cx.number(&span, "table.height", h, ok, "1 to 100 inches")?;
+            if let Some(h) = &t.height {
+                table_size[1] = cx.number(h, "table.height", ok, "1 to 100 inches")?;
             }
         }
         let grid_n = [table_size[0].floor() as i64, table_size[1].floor() as i64];
@@ -384,23 +387,21 @@ impl Scenario {
             finger_size: DEFAULT_FINGER_SIZE,
         };
         if let Some(o) = &raw.options {
-            let span = o.span();
             let o = o.get_ref();
             options.corner_sensors = o.corner_sensors.unwrap_or(false);
-            if let Some(f) = o.friction {
+            if let Some(f) = &o.friction {
                 options.friction = cx.number(
-                    &span,
-                    "options.friction",
                     f,
+                    "options.friction",
                     |v| (0.0..=2.0).contains(&v),
-                    "0 to 2",
+                    "0 to 2 (a coefficient, no unit)",
                 )?;
             }
-            if let Some([fx, fy]) = o.finger_size {
+            if let Some([fx, fy]) = &o.finger_size {
                 let ok = |v: f64| (0.05..=2.0).contains(&v);
                 options.finger_size = [
-                    cx.number(&span, "options.finger_size[0]", fx, ok, "0.05 to 2 inches")?,
-                    cx.number(&span, "options.finger_size[1]", fy, ok, "0.05 to 2 inches")?,
+                    cx.number(fx, "options.finger_size[0]", ok, "0.05 to 2 inches")?,
+                    cx.number(fy, "options.finger_size[1]", ok, "0.05 to 2 inches")?,
                 ];
             }
         }
@@ -413,8 +414,8 @@ impl Scenario {
             let name = w.name.clone().unwrap_or_else(|| format!("wall {}", k + 1));
             let (min, max) = match (&w.cells, &w.from, &w.to) {
                 (Some([a, b]), None, None) => {
-                    let p = cx.grid(&span, &name, *a, grid_n)?;
-                    let q = cx.grid(&span, &name, *b, grid_n)?;
+                    let p = cx.grid(a, &name, grid_n)?;
+                    let q = cx.grid(b, &name, grid_n)?;
                     (
                         [p[0].min(q[0]) - 0.5, p[1].min(q[1]) - 0.5],
                         [p[0].max(q[0]) + 0.5, p[1].max(q[1]) + 0.5],
@@ -424,12 +425,12 @@ impl Scenario {
                     let any = |v: f64| v.is_finite();
                     let mut c = [0.0; 4];
                     for (slot, (v, what)) in c.iter_mut().zip([
-                        (a[0], "from[0]"),
-                        (a[1], "from[1]"),
-                        (b[0], "to[0]"),
-                        (b[1], "to[1]"),
+                        (&a[0], "from[0]"),
+                        (&a[1], "from[1]"),
+                        (&b[0], "to[0]"),
+                        (&b[1], "to[1]"),
                     ]) {
-                        *slot = cx.number(&span, &format!("{name} {what}"), v, any, "finite")?;
+                        *slot = cx.number(v, &format!("{name} {what}"), any, "finite inches")?;
                     }
                     (
                         [c[0].min(c[2]), c[1].min(c[3])],
@@ -452,7 +453,7 @@ impl Scenario {
                     ScenarioErrorKind::BadNumber {
                         what: format!("{name} thickness"),
                         value: (max[0] - min[0]).min(max[1] - min[1]),
-                        why: "at least 0.01 inch",
+                        why: "at least 0.01 inch".to_string(),
                     },
                 ));
             }
@@ -467,12 +468,12 @@ impl Scenario {
             let b = b.get_ref();
             let name = b.name.clone();
             let centre = match (&b.grid, &b.at) {
-                (Some(g), None) => cx.grid(&span, &name, *g, grid_n)?,
+                (Some(g), None) => cx.grid(g, &name, grid_n)?,
                 (None, Some(a)) => {
                     let any = |v: f64| v.is_finite();
                     [
-                        cx.number(&span, &format!("{name} at[0]"), a[0], any, "finite")?,
-                        cx.number(&span, &format!("{name} at[1]"), a[1], any, "finite")?,
+                        cx.number(&a[0], &format!("{name} at[0]"), any, "finite inches")?,
+                        cx.number(&a[1], &format!("{name} at[1]"), any, "finite inches")?,
                     ]
                 }
                 _ => {
@@ -485,38 +486,34 @@ impl Scenario {
                     ));
                 }
             };
+            // Absent values take defaults that are already in range, so only given values are
+            // checked, each at its own position.
             let size_ok = |v: f64| (0.1..=10.0).contains(&v);
-            let [sx, sy] = b.size.unwrap_or(DEFAULT_BLOCK_SIZE);
-            let size = [
-                cx.number(
-                    &span,
-                    &format!("{name} size[0]"),
-                    sx,
-                    size_ok,
-                    "0.1 to 10 inches",
+            let size = match &b.size {
+                Some([sx, sy]) => [
+                    cx.number(sx, &format!("{name} size[0]"), size_ok, "0.1 to 10 inches")?,
+                    cx.number(sy, &format!("{name} size[1]"), size_ok, "0.1 to 10 inches")?,
+                ],
+                None => DEFAULT_BLOCK_SIZE,
+            };
+            let mass_g = match &b.mass {
+                Some(m) => cx.number(
+                    m,
+                    &format!("{name} mass"),
+                    |v| (1.0..=10_000.0).contains(&v),
+                    "1 to 10000 grams",
                 )?,
-                cx.number(
-                    &span,
-                    &format!("{name} size[1]"),
-                    sy,
-                    size_ok,
-                    "0.1 to 10 inches",
+                None => DEFAULT_BLOCK_MASS_G,
+            };
+            let friction = match &b.friction {
+                Some(f) => cx.number(
+                    f,
+                    &format!("{name} friction"),
+                    |v| (0.0..=2.0).contains(&v),
+                    "0 to 2 (a coefficient, no unit)",
                 )?,
-            ];
-            let mass_g = cx.number(
-                &span,
-                &format!("{name} mass"),
-                b.mass.unwrap_or(DEFAULT_BLOCK_MASS_G),
-                |v| (1.0..=10_000.0).contains(&v),
-                "1 to 10000 grams",
-            )?;
-            let friction = cx.number(
-                &span,
-                &format!("{name} friction"),
-                b.friction.unwrap_or(options.friction),
-                |v| (0.0..=2.0).contains(&v),
-                "0 to 2",
-            )?;
+                None => options.friction,
+            };
             if blocks.iter().any(|o: &BlockSpec| o.name == name) {
                 return Err(cx.err(Some(&span), ScenarioErrorKind::DuplicateName(name)));
             }
@@ -540,9 +537,13 @@ impl Scenario {
             let span = j.span();
             jaws_position = Some(Position::of_offset(text, span.start));
             let j = j.get_ref();
+            // Grid points are whole inches, so always whole pulses and on the table.
             let at = match (&j.grid, &j.at) {
-                (Some(g), None) => Some(cx.grid(&span, "jaws", *g, grid_n)?),
-                (None, Some(a)) => Some(*a),
+                (Some(g), None) => {
+                    let [x, y] = cx.grid(g, "jaws", grid_n)?;
+                    Some([Spanned::new(g.span(), x), Spanned::new(g.span(), y)])
+                }
+                (None, Some([x, y])) => Some([x.clone(), y.clone()]),
                 (None, None) => None,
                 _ => {
                     return Err(cx.err(
@@ -555,11 +556,16 @@ impl Scenario {
                 }
             };
             if let Some([x, y]) = at {
-                jaws.x_pulses = cx.pulses(&span, "jaws x", x, table_size[0])?;
-                jaws.y_pulses = cx.pulses(&span, "jaws y", y, table_size[1])?;
+                let w = table_size[0];
+                let h = table_size[1];
+                let wr = format!("0 to {w} inches (the table's width)");
+                let hr = format!("0 to {h} inches (the table's height)");
+                jaws.x_pulses = cx.pulses(&x, "jaws at[0]", w, &wr)?;
+                jaws.y_pulses = cx.pulses(&y, "jaws at[1]", h, &hr)?;
             }
-            if let Some(o) = j.opening {
-                jaws.opening_pulses = cx.pulses(&span, "jaws opening", o, MAX_OPENING_IN)?;
+            if let Some(o) = &j.opening {
+                let why = format!("0 to {MAX_OPENING_IN} inches");
+                jaws.opening_pulses = cx.pulses(o, "jaws opening", MAX_OPENING_IN, &why)?;
             }
         }
 
@@ -667,7 +673,7 @@ impl Scenario {
                 ScenarioErrorKind::BadNumber {
                     what: "jaws opening".into(),
                     value: f64::from(j.opening_pulses) / PULSES_PER_INCH,
-                    why: "0 to 1.5 inches",
+                    why: format!("0 to {MAX_OPENING_IN} inches"),
                 },
             ));
         }
@@ -730,25 +736,19 @@ impl BlockSpec {
 }
 
 impl Ctx<'_> {
-    /// Inches to a whole number of pulses in `0..=limit` inches.
+    /// Inches to a whole number of pulses in `0..=limit` inches; `why` states that range.
     fn pulses(
         &self,
-        span: &core::ops::Range<usize>,
+        inches: &Spanned<f64>,
         what: &'static str,
-        inches: f64,
         limit: f64,
+        why: &str,
     ) -> Result<i32, ScenarioError> {
-        let v = self.number(
-            span,
-            what,
-            inches,
-            |v| (0.0..=limit + 1e-9).contains(&v),
-            "on the table / in range",
-        )?;
+        let v = self.number(inches, what, |v| (0.0..=limit + 1e-9).contains(&v), why)?;
         let p = v * PULSES_PER_INCH;
         if (p - p.round()).abs() > 1e-6 {
             return Err(self.err(
-                Some(span),
+                Some(&inches.span()),
                 ScenarioErrorKind::NotWholePulses { what, value: v },
             ));
         }

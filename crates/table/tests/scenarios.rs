@@ -147,27 +147,35 @@ fn bodies_off_the_table_are_rejected() {
         matches!(e.kind, ScenarioErrorKind::OffGrid { i: 16, j: 3, .. }),
         "{e}"
     );
-    assert_eq!(e.position.map(|p| p.line), Some(2));
+    // At the `[16, 3]` value: "grid = " is 7 characters.
+    assert_eq!(e.position, Some(Position { line: 4, column: 8 }), "{e}");
 }
 
 #[test]
 fn bad_numbers_are_rejected_with_a_reason() {
-    for (text, line) in [
-        ("[[block]]\nname = \"a\"\ngrid = [3, 3]\nmass = -5.0\n", 1),
+    // Each error sits at the offending value: `key = ` is len("key = ") characters, so the
+    // value starts one column after that.
+    for (text, line, column) in [
+        (
+            "[[block]]\nname = \"a\"\ngrid = [3, 3]\nmass = -5.0\n",
+            4,
+            8,
+        ),
         (
             "[[block]]\nname = \"a\"\ngrid = [3, 3]\nfriction = nan\n",
-            1,
+            4,
+            12,
         ),
-        ("[options]\nfriction = inf\n", 1),
-        ("\n[jaws]\ngrid = [3, 3]\nopening = 2.0\n", 2),
-        ("[table]\nwidth = 0.0\n", 1),
+        ("[options]\nfriction = inf\n", 2, 12),
+        ("\n[jaws]\ngrid = [3, 3]\nopening = 2.0\n", 4, 11),
+        ("[table]\nwidth = 0.0\n", 2, 9),
     ] {
         let e = err(text);
         assert!(
             matches!(e.kind, ScenarioErrorKind::BadNumber { .. }),
             "{text}: {e}"
         );
-        assert_eq!(e.position.map(|p| p.line), Some(line), "{e}");
+        assert_eq!(e.position, Some(Position { line, column }), "{e}");
     }
     let e = err("[jaws]\nat = [3.005, 3.0]\n");
     assert!(
@@ -217,4 +225,130 @@ proptest! {
             prop_assert!(Table::new(&s).is_ok());
         }
     }
+}
+
+/// Every value error is reported at the value's own line and column, not its table's header,
+/// and range errors state the range with its unit. Columns are worked out by counting the
+/// characters before the value (`key = [` and any earlier elements).
+#[test]
+fn value_errors_point_at_the_value_and_state_the_range() {
+    // A block's size element on line 7: "size = [0.75, " is 14 characters.
+    let e = err(
+        "description = \"x\"\n\n\n[[block]]\nname = \"a\"\ngrid = [3, 3]\nsize = [0.75, 0.05]\n",
+    );
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 7,
+            column: 15
+        }),
+        "{e}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "t.toml:7:15: bad number for a size[1]: 0.05 (0.1 to 10 inches)"
+    );
+    let e = err("[[block]]\nname = \"a\"\ngrid = [3, 3]\nsize = [0.0, 0.75]\n");
+    assert_eq!(e.position, Some(Position { line: 4, column: 9 }), "{e}");
+
+    // [table] width on line 2: "width = " is 8 characters.
+    let e = err("[table]\nwidth = 0.5\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:2:9: bad number for table.width: 0.5 (1 to 100 inches)"
+    );
+    let e = err("[table]\nwidth = 15.0\nheight = 200.0\n");
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 3,
+            column: 10
+        }),
+        "{e}"
+    );
+
+    // Mass on line 5: "mass = " is 7 characters.
+    let e = err("[[block]]\nname = \"a\"\ngrid = [3, 3]\nsize = [1.0, 1.0]\nmass = 0.5\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:5:8: bad number for a mass: 0.5 (1 to 10000 grams)"
+    );
+
+    // Jaws opening on line 3: "opening = " is 10 characters; the message gives the range.
+    let e = err("[jaws]\ngrid = [3, 3]\nopening = 99.0\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:3:11: bad number for jaws opening: 99 (0 to 1.5 inches)"
+    );
+    let e = err("[jaws]\nopening = 0.555\n");
+    assert!(
+        matches!(e.kind, ScenarioErrorKind::NotWholePulses { .. }),
+        "{e}"
+    );
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 2,
+            column: 11
+        }),
+        "{e}"
+    );
+
+    // Jaws position: off the 15-inch table at the x element ("at = [" is 6 characters) ...
+    let e = err("[jaws]\nat = [150.5, 150.0]\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:2:7: bad number for jaws at[0]: 150.5 (0 to 15 inches (the table's width))"
+    );
+    // ... the y element, after "at = [3.0, " (11 characters) ...
+    let e = err("[jaws]\nat = [3.0, 15.5]\n");
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 2,
+            column: 12
+        }),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .contains("(0 to 15 inches (the table's height))"),
+        "{e}"
+    );
+    // ... off whole pulses ...
+    let e = err("[jaws]\nat = [3.0, 3.005]\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:2:12: jaws at[1] = 3.005 in is not a whole number of 0.01-inch pulses"
+    );
+    // ... and a block's position element ("at = [1.0, " is 11 characters).
+    let e = err("[[block]]\nname = \"a\"\nat = [1.0, nan]\n");
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 3,
+            column: 12
+        }),
+        "{e}"
+    );
+    // A wall's `to` element on line 3 ("to = [" is 6 characters).
+    let e = err("[[wall]]\nfrom = [1.0, 1.0]\nto = [inf, 2.0]\n");
+    assert_eq!(e.position, Some(Position { line: 3, column: 7 }), "{e}");
+    // A wall's second grid cell ("cells = [[2, 2], " is 17 characters).
+    let e = err("[[wall]]\ncells = [[2, 2], [2, 40]]\n");
+    assert!(matches!(e.kind, ScenarioErrorKind::OffGrid { .. }), "{e}");
+    assert_eq!(
+        e.position,
+        Some(Position {
+            line: 2,
+            column: 18
+        }),
+        "{e}"
+    );
+    // Options: finger size's first element ("finger_size = [" is 15 characters).
+    let e = err("[options]\nfinger_size = [3.0, 0.75]\n");
+    assert_eq!(
+        e.to_string(),
+        "t.toml:2:16: bad number for options.finger_size[0]: 3 (0.05 to 2 inches)"
+    );
 }
