@@ -188,6 +188,10 @@ pub struct RunCmdArgs {
     /// lines.
     #[arg(long, value_name = "FILE")]
     pub transcript: Option<PathBuf>,
+    /// Write a picture of the run (SVG): walls, blocks at start and end, the jaws'
+    /// trajectory, collisions and planned paths. In the console, Ctrl-P writes it too.
+    #[arg(long, value_name = "FILE.svg")]
+    pub svg: Option<PathBuf>,
     /// Stop after this much emulated time, in seconds (exit status 3).
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub limit_time: Option<Nanos>,

@@ -12,6 +12,7 @@ mod octal;
 mod report;
 mod run_cmd;
 mod session;
+mod svg;
 mod tape_cmd;
 mod terminal;
 mod tui;

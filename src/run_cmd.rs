@@ -29,6 +29,7 @@ use table::{Scenario, Table};
 use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::report::{Report, transcript_json};
 use crate::session::{Ended, Outcome};
+use crate::svg::Recorder;
 use crate::tape_cmd::{exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
 
@@ -122,6 +123,7 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     // Open the output files before running, so that a bad path is bad input, not a lost run.
     let report_file = args.report.as_deref().map(create).transpose()?;
     let transcript_file = args.transcript.as_deref().map(create).transpose()?;
+    let svg_file = args.svg.as_deref().map(create).transpose()?;
 
     let tui = args.tui
         || (!args.no_tui
@@ -156,12 +158,26 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     m.set_switches(args.sr);
     m.start();
     let speed = if args.realtime { Some(1.0) } else { args.speed };
+    // The picture's record: always kept in the console (Ctrl-P draws it), else only for --svg.
+    let mut recorder = (tui || svg_file.is_some()).then(|| Recorder::new(&rs, table_size));
+    let svg_title = format!("manip8 run: {} on {}", firmware.label, scenario_label);
     let ended = if tui {
         // The console starts at real time unless a speed is given; keys change it.
         let speed = crate::tui::Speed::Times(speed.unwrap_or(1.0));
-        crate::tui::run(&mut rs, table_size, speed, args.limit_time)?
+        let picture = crate::tui::Picture {
+            recorder: recorder.as_mut(),
+            path: args.svg.clone(),
+            title: svg_title.clone(),
+        };
+        crate::tui::run(&mut rs, table_size, speed, args.limit_time, picture)?
     } else {
-        drive(&mut rs, &keyboard, speed, args.limit_time)?
+        drive(
+            &mut rs,
+            &keyboard,
+            speed,
+            args.limit_time,
+            recorder.as_mut(),
+        )?
     };
     drop(keyboard);
 
@@ -173,6 +189,10 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     };
     if let Some((path, mut file)) = transcript_file {
         file.write_all(transcript_json(rs.transcript().entries()).as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let (Some((path, mut file)), Some(recorder)) = (svg_file, &recorder) {
+        file.write_all(recorder.svg(&rs, &svg_title).as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
     }
     if let Some((path, mut file)) = report_file {
@@ -293,13 +313,16 @@ fn drive(
     keyboard: &Keyboard,
     speed: Option<f64>,
     limit: Option<Nanos>,
+    mut recorder: Option<&mut Recorder>,
 ) -> Result<Ended> {
     let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
-    let slice = if speed.is_some() || matches!(keyboard, Keyboard::Terminal(_)) {
-        SHORT_SLICE
-    } else {
-        LONG_SLICE
-    };
+    // A picture samples the jaws every 10 ms, so it needs the short slices.
+    let slice =
+        if speed.is_some() || matches!(keyboard, Keyboard::Terminal(_)) || recorder.is_some() {
+            SHORT_SLICE
+        } else {
+            LONG_SLICE
+        };
     let wall_start = Instant::now();
     let emulated_start = rs.now();
     let mut shown = 0;
@@ -321,6 +344,9 @@ fn drive(
             },
         };
         shown = printer.show(rs, shown, &mut out)?;
+        if let Some(r) = recorder.as_deref_mut() {
+            r.sample(rs);
+        }
         if let Some(outcome) = stopped {
             break outcome;
         }
@@ -358,6 +384,9 @@ fn drive(
         rs.machine_mut().stop();
         rs.run_until(t);
         printer.show(rs, shown, &mut out)?;
+        if let Some(r) = recorder {
+            r.sample(rs);
+        }
     }
     out.flush().context("writing the teleprinter output")?;
     Ok(Ended {

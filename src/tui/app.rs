@@ -82,6 +82,8 @@ pub struct App {
     window: Option<(Instant, Nanos)>,
     /// Emulated seconds per host second over the last window.
     pub ratio: Option<f64>,
+    /// A message for the status line (where Ctrl-P wrote the picture).
+    pub notice: Option<String>,
 }
 
 impl App {
@@ -99,6 +101,7 @@ impl App {
             base: None,
             window: None,
             ratio: None,
+            notice: None,
         }
     }
 

@@ -287,10 +287,14 @@ fn draw_panel(frame: &mut Frame<'_>, area: Rect, app: &App, rs: &RigSystem<Table
         ]),
         Line::from(switches),
         Line::raw(format!(
-            "speed {}  t {t:.3} s  host ×{ratio}  ^S STOP/CONT ^R speed ^K help ^Q quit",
+            "speed {}  t {t:.3} s  host ×{ratio}  ^S STOP/CONT ^R speed ^P picture ^K help ^Q quit",
             app.speed.label()
         )),
     ];
+    let mut lines = lines;
+    if let Some(notice) = &app.notice {
+        lines.push(Line::raw(notice.clone()));
+    }
     let block = Block::default().borders(Borders::ALL).title(" PDP-8/I ");
     frame.render_widget(Paragraph::new(lines).block(block), area);
 }
@@ -302,6 +306,7 @@ pub const HELP: &[&str] = &[
     "  F1–F12      switch register switches 0–11 (F1 is bit 0, the leftmost)",
     "  Ctrl-S      STOP (running) / CONT (halted)",
     "  Ctrl-R      speed: real time, 10×, 100×, max",
+    "  Ctrl-P      write the run's picture (SVG; --svg FILE, else manip8-<ns>.svg)",
     "  PgUp/PgDn   scroll the paper",
     "  Ctrl-K      this help (Esc closes)",
     "  Ctrl-Q, Ctrl-E, Ctrl-C   quit",

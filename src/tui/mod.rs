@@ -6,7 +6,7 @@
 //! guard that also runs on an error, and by ratatui's panic hook on a panic.
 
 mod app;
-mod belief;
+pub(crate) mod belief;
 mod draw;
 mod paper;
 
@@ -17,7 +17,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use pdp8::time::Nanos;
-use ratatui::crossterm::event::{self, Event, KeyEventKind};
+use ratatui::crossterm::event::{self, Event, KeyCode, KeyEventKind, KeyModifiers};
 use rig::RigSystem;
 use table::Table;
 
@@ -25,6 +25,34 @@ pub use app::Speed;
 use app::{Action, App};
 
 use crate::session::{Ended, Outcome};
+use crate::svg::Recorder;
+
+/// The run's picture as the console keeps it: Ctrl-P writes it (docs/console.md).
+pub struct Picture<'a> {
+    /// The record, sampled every frame.
+    pub recorder: Option<&'a mut Recorder>,
+    /// Where Ctrl-P writes (`--svg`), else `manip8-<emulated ns>.svg` here.
+    pub path: Option<std::path::PathBuf>,
+    /// The picture's title.
+    pub title: String,
+}
+
+impl Picture<'_> {
+    /// Writes the picture now; says where (or why not) for the status line.
+    fn write(&self, rs: &RigSystem<Table>) -> String {
+        let Some(recorder) = self.recorder.as_deref() else {
+            return "no picture is being recorded".into();
+        };
+        let path = self
+            .path
+            .clone()
+            .unwrap_or_else(|| format!("manip8-{}.svg", rs.now()).into());
+        match std::fs::write(&path, recorder.svg(rs, &self.title)) {
+            Ok(()) => format!("picture written to {}", path.display()),
+            Err(e) => format!("cannot write {}: {e}", path.display()),
+        }
+    }
+}
 
 /// Restores the terminal when dropped (the normal end and an error alike).
 struct Guard;
@@ -42,6 +70,7 @@ pub fn run(
     table_size: [f64; 2],
     speed: Speed,
     limit: Option<Nanos>,
+    mut picture: Picture<'_>,
 ) -> Result<Ended> {
     let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
     // ratatui::init enters raw mode and the alternate screen and installs a panic hook that
@@ -52,6 +81,9 @@ pub fn run(
     let outcome = loop {
         let frame_start = Instant::now();
         app.frame(rs, frame_start, deadline);
+        if let Some(r) = picture.recorder.as_deref_mut() {
+            r.sample(rs);
+        }
         if rs.now() >= deadline {
             break Outcome::TimeLimit;
         }
@@ -66,6 +98,13 @@ pub fn run(
                 break;
             }
             match event::read().context("reading the keyboard")? {
+                Event::Key(k)
+                    if k.kind != KeyEventKind::Release
+                        && k.modifiers.contains(KeyModifiers::CONTROL)
+                        && matches!(k.code, KeyCode::Char('p' | 'P')) =>
+                {
+                    app.notice = Some(picture.write(rs));
+                }
                 Event::Key(k)
                     if k.kind != KeyEventKind::Release && app.key(k, rs) == Action::Quit =>
                 {

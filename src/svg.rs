@@ -1,0 +1,271 @@
+//! `manip8 run --svg FILE`: a picture of the run, drawn to scale (inches, y up): the walls,
+//! the blocks where they started (dashed) and where they ended (solid), the jaws' trajectory
+//! sampled every 10 ms of emulated time, the points where x or y pulses were lost (collisions)
+//! and every distinct path the planner found (read from core while PATHOK is set).
+//!
+//! Hand-written SVG text: the picture is simple and a dependency is not worth it.
+
+use std::fmt::Write as _;
+
+use pdp8::time::{MILLISECOND, Nanos};
+use rig::{Motor, RigSystem};
+use table::Table;
+use table::truth::BlockTruth;
+
+use crate::tui::belief::{Addresses, Belief, Point};
+
+/// Emulated time between trajectory samples.
+pub const SAMPLE_INTERVAL: Nanos = 10 * MILLISECOND;
+/// Pixels per inch.
+const SCALE: f64 = 40.0;
+/// Margin round the table, pixels (room for the title and the grid labels).
+const MARGIN: f64 = 40.0;
+/// Room under the table for the legend, pixels.
+const LEGEND: f64 = 60.0;
+
+/// What a run leaves for its picture, gathered while it runs.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    table_size: [f64; 2],
+    walls: Vec<(String, [f64; 2], [f64; 2])>,
+    start_blocks: Vec<BlockTruth>,
+    trajectory: Vec<(f64, f64)>,
+    collisions: Vec<(f64, f64)>,
+    paths: Vec<Vec<Point>>,
+    lost: (u64, u64),
+    next_sample: Nanos,
+    addresses: Addresses,
+}
+
+impl Recorder {
+    /// Starts a record of `rs` as it stands (the blocks' start poses, the first jaw sample).
+    pub fn new(rs: &RigSystem<Table>, table_size: [f64; 2]) -> Recorder {
+        let table = rs.plant();
+        let rig = rs.rig();
+        let mut r = Recorder {
+            table_size,
+            walls: table.walls(),
+            start_blocks: table.truth().blocks,
+            trajectory: Vec::new(),
+            collisions: Vec::new(),
+            paths: Vec::new(),
+            lost: (rig.pulses(Motor::X).lost, rig.pulses(Motor::Y).lost),
+            next_sample: rs.now(),
+            addresses: Addresses::planner(),
+        };
+        r.sample(rs);
+        r
+    }
+
+    /// Looks at `rs` now: a trajectory point when 10 ms of emulated time have passed since the
+    /// last one, a collision when x or y pulses have been lost since the last look, and the
+    /// planned path when it is new.
+    pub fn sample(&mut self, rs: &RigSystem<Table>) {
+        let now = rs.now();
+        let jaws = rs.plant().truth().jaws;
+        let here = (jaws.actual_x_in, jaws.actual_y_in);
+        if now >= self.next_sample {
+            self.trajectory.push(here);
+            self.next_sample = (now / SAMPLE_INTERVAL + 1) * SAMPLE_INTERVAL;
+        }
+        let rig = rs.rig();
+        let lost = (rig.pulses(Motor::X).lost, rig.pulses(Motor::Y).lost);
+        if lost != self.lost {
+            self.collisions.push(here);
+            self.lost = lost;
+        }
+        if let Some(ok) = self.addresses.pathok
+            && rs.machine().read(ok) != 0
+        {
+            let path = Belief::read(rs.machine(), &self.addresses).path;
+            if !path.is_empty() && self.paths.last() != Some(&path) {
+                self.paths.push(path);
+            }
+        }
+    }
+
+    /// The picture of the run so far, ending with `rs` as it stands (its jaws are the
+    /// trajectory's last point, its blocks the solid ones).
+    pub fn svg(&self, rs: &RigSystem<Table>, title: &str) -> String {
+        let truth = rs.plant().truth();
+        let mut trajectory = self.trajectory.clone();
+        let end = (truth.jaws.actual_x_in, truth.jaws.actual_y_in);
+        if trajectory.last() != Some(&end) {
+            trajectory.push(end);
+        }
+        let [w, h] = self.table_size;
+        let sx = |x: f64| MARGIN + x * SCALE;
+        let sy = |y: f64| MARGIN + (h - y) * SCALE;
+        let width = 2.0 * MARGIN + w * SCALE;
+        let height = 2.0 * MARGIN + h * SCALE + LEGEND;
+        let mut s = String::new();
+        // Writing to a String cannot fail.
+        let _ = writeln!(
+            s,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" \
+             width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">"
+        );
+        s.push_str(
+            "<style>.grid{stroke:#ddd;stroke-width:0.5}.wall{fill:#555}\
+             .start{fill:none;stroke:#36c;stroke-dasharray:4 3}.block{fill:#9bd;stroke:#036}\
+             .trajectory{fill:none;stroke:#c30;stroke-width:1.5}.collision{stroke:#f00;stroke-width:2}\
+             .path{fill:none;stroke:#090;stroke-width:2;stroke-dasharray:6 3}\
+             text{font-family:sans-serif;font-size:11px}</style>\n",
+        );
+        let _ = writeln!(
+            s,
+            "<title>{}</title>\n<text x=\"{MARGIN}\" y=\"{:.1}\" font-size=\"14\">{}</text>",
+            escape(title),
+            MARGIN / 2.0,
+            escape(title)
+        );
+        let _ = writeln!(
+            s,
+            "<rect class=\"table\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" \
+             fill=\"none\" stroke=\"#000\"/>",
+            sx(0.0),
+            sy(h),
+            w * SCALE,
+            h * SCALE
+        );
+        // The grid: a line every inch.
+        s.push_str("<g class=\"grid\">\n");
+        for i in 0..=(w.floor() as u32) {
+            let x = sx(f64::from(i));
+            let _ = writeln!(
+                s,
+                "<line x1=\"{x:.1}\" y1=\"{:.1}\" x2=\"{x:.1}\" y2=\"{:.1}\"/>",
+                sy(0.0),
+                sy(h)
+            );
+        }
+        for j in 0..=(h.floor() as u32) {
+            let y = sy(f64::from(j));
+            let _ = writeln!(
+                s,
+                "<line x1=\"{:.1}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\"/>",
+                sx(0.0),
+                sx(w)
+            );
+        }
+        s.push_str("</g>\n");
+        for (name, min, max) in &self.walls {
+            let _ = writeln!(
+                s,
+                "<rect class=\"wall\" data-name=\"{}\" x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" \
+                 height=\"{:.2}\"><title>{}</title></rect>",
+                escape(name),
+                sx(min[0]),
+                sy(max[1]),
+                (max[0] - min[0]) * SCALE,
+                (max[1] - min[1]) * SCALE,
+                escape(name)
+            );
+        }
+        let block = |s: &mut String, b: &BlockTruth, class: &str| {
+            let (cx, cy) = (sx(b.x_in), sy(b.y_in));
+            let (bw, bh) = (b.size_in[0] * SCALE, b.size_in[1] * SCALE);
+            // Anticlockwise on the table is clockwise-negative once y points down.
+            let _ = writeln!(
+                s,
+                "<rect class=\"{class}\" data-name=\"{}\" x=\"{:.2}\" y=\"{:.2}\" width=\"{bw:.2}\" \
+                 height=\"{bh:.2}\" transform=\"rotate({:.2} {cx:.2} {cy:.2})\"><title>{}</title></rect>",
+                escape(&b.name),
+                cx - bw / 2.0,
+                cy - bh / 2.0,
+                -b.angle_deg,
+                escape(&b.name)
+            );
+        };
+        for b in &self.start_blocks {
+            block(&mut s, b, "start");
+        }
+        for b in &truth.blocks {
+            block(&mut s, b, "block");
+            let _ = writeln!(
+                s,
+                "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
+                sx(b.x_in),
+                sy(b.y_in) + 4.0,
+                escape(&b.name)
+            );
+        }
+        for path in &self.paths {
+            let points: Vec<String> = path
+                .iter()
+                .map(|&(i, j)| {
+                    format!(
+                        "{:.1},{:.1}",
+                        sx(f64::from(i) - 0.5),
+                        sy(f64::from(j) - 0.5)
+                    )
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "<polyline class=\"path\" points=\"{}\"/>",
+                points.join(" ")
+            );
+        }
+        let points: Vec<String> = trajectory
+            .iter()
+            .map(|&(x, y)| format!("{:.3},{:.3}", sx(x), sy(y)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "<polyline class=\"trajectory\" points=\"{}\"/>",
+            points.join(" ")
+        );
+        for &(x, y) in &self.collisions {
+            let (cx, cy) = (sx(x), sy(y));
+            let _ = writeln!(
+                s,
+                "<path class=\"collision\" d=\"M{:.1} {:.1}L{:.1} {:.1}M{:.1} {:.1}L{:.1} {:.1}\"/>",
+                cx - 5.0,
+                cy - 5.0,
+                cx + 5.0,
+                cy + 5.0,
+                cx - 5.0,
+                cy + 5.0,
+                cx + 5.0,
+                cy - 5.0
+            );
+        }
+        // The legend, under the table.
+        let ly = sy(0.0) + 30.0;
+        let _ = writeln!(
+            s,
+            "<g class=\"legend\"><text x=\"{MARGIN}\" y=\"{ly:.1}\">grey: walls; dashed blue: \
+             blocks at the start; solid blue: blocks at the end; red line: the jaws (every 10 ms); \
+             red crosses: pulses lost; dashed green: planned paths. 1 in = {SCALE} px, y up.</text></g>"
+        );
+        s.push_str("</svg>\n");
+        s
+    }
+}
+
+/// `text` with XML's special characters escaped.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escape_replaces_the_five_xml_specials() {
+        assert_eq!(escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&apos;");
+    }
+}
