@@ -1,6 +1,7 @@
 //! `manip8 run --svg FILE`: a picture of the run, drawn to scale (inches, y up): the walls,
 //! the blocks where they started (dashed) and where they ended (solid), the jaws' trajectory
-//! sampled every 10 ms of emulated time, the points where x or y pulses were lost (collisions)
+//! sampled every 10 ms of emulated time, the points where x or y pulses were lost or the
+//! contact flag was set (collisions)
 //! and every distinct path the planner found (read from core while PATHOK is set).
 //!
 //! Hand-written SVG text: the picture is simple and a dependency is not worth it.
@@ -33,6 +34,7 @@ pub struct Recorder {
     collisions: Vec<(f64, f64)>,
     paths: Vec<Vec<Point>>,
     lost: (u64, u64),
+    touched: Option<Nanos>,
     next_sample: Nanos,
     addresses: Addresses,
 }
@@ -50,6 +52,7 @@ impl Recorder {
             collisions: Vec::new(),
             paths: Vec::new(),
             lost: (rig.pulses(Motor::X).lost, rig.pulses(Motor::Y).lost),
+            touched: rig.state().contact_flag_at,
             next_sample: rs.now(),
             addresses: Addresses::planner(),
         };
@@ -70,9 +73,13 @@ impl Recorder {
         }
         let rig = rs.rig();
         let lost = (rig.pulses(Motor::X).lost, rig.pulses(Motor::Y).lost);
-        if lost != self.lost {
+        // A touch (the contact flag newly set) is a collision too, even when the firmware
+        // stops before a pulse is lost.
+        let touched = rig.state().contact_flag_at;
+        if lost != self.lost || touched != self.touched {
             self.collisions.push(here);
             self.lost = lost;
+            self.touched = touched;
         }
         if let Some(ok) = self.addresses.pathok
             && rs.machine().read(ok) != 0
@@ -237,7 +244,7 @@ impl Recorder {
             s,
             "<g class=\"legend\"><text x=\"{MARGIN}\" y=\"{ly:.1}\">grey: walls; dashed blue: \
              blocks at the start; solid blue: blocks at the end; red line: the jaws (every 10 ms); \
-             red crosses: pulses lost; dashed green: planned paths. 1 in = {SCALE} px, y up.</text></g>"
+             red crosses: pulses lost or a touch; dashed green: planned paths. 1 in = {SCALE} px, y up.</text></g>"
         );
         s.push_str("</svg>\n");
         s
@@ -267,5 +274,22 @@ mod tests {
     #[test]
     fn escape_replaces_the_five_xml_specials() {
         assert_eq!(escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&apos;");
+    }
+
+    proptest::proptest! {
+        /// Whatever a scenario names its walls and blocks, the text cannot end an attribute or
+        /// open a tag, and undoing the five entities gives the name back.
+        #[test]
+        fn escaped_names_are_inert_and_reversible(name in ".*") {
+            let e = escape(&name);
+            proptest::prop_assert!(!e.contains(['<', '>', '"', '\'']));
+            let back = e
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&apos;", "'")
+                .replace("&amp;", "&");
+            proptest::prop_assert_eq!(back, name);
+        }
     }
 }

@@ -145,3 +145,29 @@ fn the_picture_of_a_planner_run_has_every_wall_block_trajectory_and_path() {
         attr(paths[0], "points")
     );
 }
+
+/// The rig demonstration on `film`: its north leg ends on a touch of block A (README), so the
+/// picture has a collision mark, and no planner ran, so there is no path.
+#[test]
+fn the_rig_demonstration_touch_is_marked_as_a_collision() {
+    let dir = std::env::temp_dir().join(format!("manip8-svg-demo-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("demo.svg");
+    let out = Command::new(env!("CARGO_BIN_EXE_manip8"))
+        .args(["run", "--firmware", "rig-demo", "--limit-time", "60"])
+        .args(["--svg", svg.to_str().unwrap()])
+        .stdin(Stdio::null())
+        .output()
+        .expect("run manip8");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tags = tags(&std::fs::read_to_string(&svg).unwrap());
+    let count = |c: &str| tags.iter().filter(|t| attr(t, "class") == Some(c)).count();
+    assert!(count("collision") >= 1);
+    assert_eq!(count("path"), 0);
+    assert_eq!(count("trajectory"), 1);
+}
