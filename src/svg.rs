@@ -1,8 +1,8 @@
 //! `manip8 run --svg FILE`: a picture of the run, drawn to scale (inches, y up): the walls,
 //! the blocks where they started (dashed) and where they ended (solid), the jaws' trajectory
-//! sampled every 10 ms of emulated time, the points where x or y pulses were lost or the
-//! contact flag was set (collisions)
-//! and every distinct path the planner found (read from core while PATHOK is set).
+//! sampled every 10 ms of emulated time (while they move), the points where x or y pulses were
+//! lost or the contact flag was set (collisions) and every distinct path the planner found
+//! (read from core while PATHOK is set).
 //!
 //! Hand-written SVG text: the picture is simple and a dependency is not worth it.
 
@@ -67,8 +67,11 @@ impl Recorder {
         let now = rs.now();
         let jaws = rs.plant().truth().jaws;
         let here = (jaws.actual_x_in, jaws.actual_y_in);
+        // A jaw standing still adds no point (the file stays small over long waits).
         if now >= self.next_sample {
-            self.trajectory.push(here);
+            if self.trajectory.last() != Some(&here) {
+                self.trajectory.push(here);
+            }
             self.next_sample = (now / SAMPLE_INTERVAL + 1) * SAMPLE_INTERVAL;
         }
         let rig = rs.rig();
@@ -184,9 +187,6 @@ impl Recorder {
                 escape(&b.name)
             );
         };
-        for b in &self.start_blocks {
-            block(&mut s, b, "start");
-        }
         for b in &truth.blocks {
             block(&mut s, b, "block");
             let _ = writeln!(
@@ -196,6 +196,10 @@ impl Recorder {
                 sy(b.y_in) + 4.0,
                 escape(&b.name)
             );
+        }
+        // The start outlines over the end blocks, so a block that did not move shows both.
+        for b in &self.start_blocks {
+            block(&mut s, b, "start");
         }
         for path in &self.paths {
             let points: Vec<String> = path
