@@ -4,7 +4,7 @@
 //! Both are built only from emulated state, so two runs with the same inputs write the same
 //! bytes. Field order is the order of the structs below (serde keeps declaration order).
 
-use pdp8::devices::teletype::asr33_code;
+use pdp8::devices::teletype::asr33_codes;
 use pdp8::time::Nanos;
 use rig::{Motor, RigSystem, TranscriptEntry};
 use serde::Serialize;
@@ -182,18 +182,7 @@ fn line(t_ns: Nanos, dir: &'static str, code: u8) -> TranscriptLine {
 /// The codes the keyboard sends for `text`, by the teletype's own rule: a line break is RETURN
 /// (0215), `"\r\n"` one RETURN, characters the ASR-33 cannot send are dropped.
 fn typed_codes(text: &str) -> Vec<u8> {
-    let mut codes = Vec::new();
-    let mut previous = None;
-    for ch in text.chars() {
-        let code = match ch {
-            '\n' if previous == Some('\r') => None,
-            '\n' => Some(0o215),
-            _ => asr33_code(ch),
-        };
-        previous = Some(ch);
-        codes.extend(code);
-    }
-    codes
+    asr33_codes(text)
 }
 
 #[cfg(test)]

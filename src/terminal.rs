@@ -77,7 +77,7 @@ impl Drop for RawTerminal {
 
 /// The ASCII code an ASR-33 operator's key stands for: RETURN for Enter, RUBOUT for Backspace,
 /// ALT MODE for Esc, control characters with Ctrl.
-fn translate(code: KeyCode, modifiers: KeyModifiers) -> Option<u8> {
+pub(crate) fn translate(code: KeyCode, modifiers: KeyModifiers) -> Option<u8> {
     match code {
         KeyCode::Enter => Some(0o015),
         KeyCode::Backspace | KeyCode::Delete => Some(0o177),

@@ -221,21 +221,9 @@ impl App {
 /// The code an ASR-33 key sends: RETURN for Enter, RUBOUT for Backspace, ALT MODE for Esc,
 /// control characters with Ctrl, letters upper case (the ASR-33 has no lower case).
 pub fn teletype_code(code: KeyCode, modifiers: KeyModifiers) -> Option<u8> {
-    match code {
-        KeyCode::Enter => Some(0o015),
-        KeyCode::Backspace | KeyCode::Delete => Some(0o177),
-        KeyCode::Esc => Some(0o033),
-        KeyCode::Tab => Some(0o011),
-        KeyCode::Char(c) if c.is_ascii() => {
-            let b = c.to_ascii_uppercase() as u8;
-            if modifiers.contains(KeyModifiers::CONTROL) {
-                Some(b & 0o37)
-            } else {
-                Some(b)
-            }
-        }
-        _ => None,
-    }
+    // The terminal's key map, shown upper case as the ASR-33 would print it (control codes are
+    // below 0o40, which upper-casing leaves alone).
+    crate::terminal::translate(code, modifiers).map(|b| b.to_ascii_uppercase())
 }
 
 #[cfg(test)]

@@ -125,6 +125,24 @@ pub fn asr33_code(ch: char) -> Option<u8> {
     Some(folded | 0o200)
 }
 
+/// The key presses an ASR-33 operator makes to type `text`: each character as [`asr33_code`]
+/// converts it, a line break (`'\n'`) as RETURN (0215), `"\r\n"` as one RETURN; characters the
+/// ASR-33 cannot send are left out.
+pub fn asr33_codes(text: &str) -> Vec<u8> {
+    let mut codes = Vec::with_capacity(text.len());
+    let mut previous = None;
+    for ch in text.chars() {
+        let code = match ch {
+            '\n' if previous == Some('\r') => None,
+            '\n' => Some(0o215),
+            _ => asr33_code(ch),
+        };
+        previous = Some(ch);
+        codes.extend(code);
+    }
+    codes
+}
+
 /// Where a frame on the line came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Source {
@@ -254,20 +272,9 @@ impl Teletype {
     /// break (`'\n'`) is the RETURN key (0215); `"\r\n"` is one RETURN. Characters the ASR-33
     /// cannot send are skipped. Returns how many key presses were queued.
     pub fn type_text(&mut self, text: &str, bus: &mut Bus<'_>) -> usize {
-        let mut count = 0;
-        let mut previous = None;
-        for ch in text.chars() {
-            let code = match ch {
-                '\n' if previous == Some('\r') => None,
-                '\n' => Some(0o215),
-                _ => asr33_code(ch),
-            };
-            previous = Some(ch);
-            if let Some(code) = code {
-                self.queue.push_back(code);
-                count += 1;
-            }
-        }
+        let codes = asr33_codes(text);
+        let count = codes.len();
+        self.queue.extend(codes);
         if count > 0 {
             self.input_wait_signalled = false;
         }
