@@ -59,6 +59,26 @@ pub const SOURCES: &[(&str, &str)] = &[
         "start.pa",
         include_str!("../../../firmware/planner/start.pa"),
     ),
+    (
+        "sensor.pa",
+        include_str!("../../../firmware/planner/sensor.pa"),
+    ),
+    ("est.pa", include_str!("../../../firmware/planner/est.pa")),
+    ("pkcy.pa", include_str!("../../../firmware/planner/pkcy.pa")),
+    (
+        "finish.pa",
+        include_str!("../../../firmware/planner/finish.pa"),
+    ),
+    ("util.pa", include_str!("../../../firmware/planner/util.pa")),
+    (
+        "pathed.pa",
+        include_str!("../../../firmware/planner/pathed.pa"),
+    ),
+    ("msg2.pa", include_str!("../../../firmware/planner/msg2.pa")),
+    (
+        "sense2.pa",
+        include_str!("../../../firmware/planner/sense2.pa"),
+    ),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 

@@ -196,6 +196,6 @@ fn manual_commands_move_one_grid_unit_and_the_jaws_open_and_close() {
     assert_eq!(
         s.text(),
         "\nREADY\nNR\nREADY\nNR\nREADY\nES\nREADY\nSO\nREADY\nWS\nREADY\nWS\nREADY\nOP\nREADY\n\
-         CL\nREADY\n"
+         CL\nJAWS SHUT\nREADY\n"
     );
 }

@@ -15,7 +15,7 @@ const S: Nanos = SECOND;
 /// instruction to the instruction after its call in IS.
 fn measure_is(s: &mut Session, x: i32, y: i32) -> (u16, Nanos) {
     let entry = s.symbol("ALGRTM") + 1;
-    let exit = s.symbol("IS") + 7;
+    let exit = s.symbol("ISAL");
     s.sys.machine_mut().set_breakpoint(entry);
     s.sys.machine_mut().set_breakpoint(exit);
     s.sys
