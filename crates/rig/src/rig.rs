@@ -215,8 +215,11 @@ impl<P: Plant> Rig<P> {
         &self.plant
     }
 
-    /// The plant, writable. After changing it from the host, call [`Rig::resync`] with a bus
-    /// so that the rig samples the new state and steps the plant if it became active.
+    /// The plant, writable. Call [`Rig::resync`] with a bus both before changing it from the
+    /// host (so an idle plant is first advanced to the bus's time: otherwise the change would
+    /// be stepped over the idle gap, in the past) and after (so that the rig samples the new
+    /// state and steps the plant if it became active). [`crate::RigSystem::with_rig`] does the
+    /// first.
     pub fn plant_mut(&mut self) -> &mut P {
         &mut self.plant
     }
@@ -256,8 +259,10 @@ impl<P: Plant> Rig<P> {
         self.state.pulses[motor.index()]
     }
 
-    /// After a host change to the plant: runs due steps, samples the sensors at `bus.now()`
-    /// (a closing sensor sets the flag as on a step) and starts stepping if the plant is active.
+    /// Brings the rig and the plant up to `bus.now()` around a host change to the plant: runs
+    /// due steps, advances an idle plant to now, samples the sensors at `bus.now()` (a closing
+    /// sensor sets the flag as on a step) and starts stepping if the plant is active. Call it
+    /// before the change as well as after (see [`Rig::plant_mut`]).
     pub fn resync(&mut self, bus: &mut Bus<'_>) {
         let now = bus.now();
         self.sync(now);

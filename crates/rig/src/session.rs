@@ -203,9 +203,15 @@ impl<P: Plant + 'static> RigSystem<P> {
     }
 
     /// Calls `f` with the rig and a bus at the current time (to change the plant and then
-    /// [`Rig::resync`], or flip the Touch switch).
+    /// [`Rig::resync`], or flip the Touch switch). The rig is brought up to the current time
+    /// first ([`Rig::resync`] before `f`): an idle plant is advanced over the idle gap before
+    /// `f` changes it, so a change that makes it move (a fault injected into the table, say)
+    /// is stepped from now on, not over the gap in the past.
     pub fn with_rig<R>(&mut self, f: impl FnOnce(&mut Rig<P>, &mut Bus<'_>) -> R) -> R {
-        self.system.machine.with_device(self.rig, f)
+        self.system.machine.with_device(self.rig, |rig, bus| {
+            rig.resync(bus);
+            f(rig, bus)
+        })
     }
 
     /// The console teletype.

@@ -33,7 +33,7 @@ pub mod units;
 pub use scenario::{Position, Scenario, ScenarioError, ScenarioErrorKind};
 pub use sensors::Sensors;
 pub use table::{
-    Direction, GRIP_GF_PER_PULSE, LENGTH_UNIT_IN, MAX_OVERSHOOT_PULSES, Motor, PulseOutcome,
-    SLEW_PULSES_PER_STEP, STALL_TOLERANCE_IN, Stall, Table,
+    Direction, FaultError, GRIP_GF_PER_PULSE, LENGTH_UNIT_IN, MAX_OVERSHOOT_PULSES, Motor,
+    PulseOutcome, SLEW_PULSES_PER_STEP, STALL_TOLERANCE_IN, Stall, Table,
 };
 pub use truth::Truth;

@@ -1,11 +1,13 @@
 //! The table itself: the rapier world and its bodies, the jaws' geometry, and the readings.
 //! Pulses and stalls are in `stall`, stepping in time in `step`, the sensors' physics in
-//! `sense`.
+//! `sense`, the host's fault hooks in `fault`.
 
+mod fault;
 mod sense;
 mod stall;
 mod step;
 
+pub use fault::FaultError;
 use rapier2d::prelude::*;
 
 use crate::geometry::Obb;

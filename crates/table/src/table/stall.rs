@@ -259,7 +259,7 @@ impl Table {
         Ok(())
     }
 
-    fn release(&mut self) {
+    pub(super) fn release(&mut self) {
         if let Some(g) = self.grip.take() {
             let body = &mut self.world.bodies[self.blocks[g.block].body];
             body.set_body_type(RigidBodyType::Dynamic, true);
