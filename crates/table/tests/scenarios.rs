@@ -1,8 +1,10 @@
 //! Scenario parsing: the built-ins, errors with positions, and no panics on any text.
 
+mod common;
+
 use proptest::prelude::*;
 use table::scenario::BUILTIN_NAMES;
-use table::{Position, Scenario, ScenarioErrorKind, Table};
+use table::{Direction, Motor, Position, PulseOutcome, Scenario, ScenarioErrorKind, Table};
 
 #[test]
 fn the_three_builtins_parse_validate_and_build() {
@@ -26,11 +28,37 @@ fn the_three_builtins_parse_validate_and_build() {
     assert_eq!(film.walls[0].max, [12.0, 13.0]);
     let door = Scenario::builtin("doorway").unwrap();
     assert_eq!(door.walls.len(), 2);
+    // Wall cells (1, 8)..=(5, 8) and (9, 8)..=(15, 8): x 0..5 and 8..15, y 7..8 inches.
     assert_eq!(
-        (door.walls[0].max[0], door.walls[1].min[0]),
-        (6.0, 8.0),
-        "a 2-inch doorway"
+        (door.walls[0].min, door.walls[0].max),
+        ([0.0, 7.0], [5.0, 8.0])
     );
+    assert_eq!(
+        (door.walls[1].min, door.walls[1].max),
+        ([8.0, 7.0], [15.0, 8.0]),
+        "a 3-inch doorway"
+    );
+    // B on grid point (7, 8) in the door, A on (4, 4): (i - 0.5, j - 0.5) inches, 0.75 square.
+    assert_eq!(
+        door.blocks
+            .iter()
+            .map(|b| (b.name.as_str(), b.centre, b.size))
+            .collect::<Vec<_>>(),
+        [
+            ("B", [6.5, 7.5], [0.75, 0.75]),
+            ("A", [3.5, 3.5], [0.75, 0.75])
+        ]
+    );
+    // Jaws shut at grid (3, 2): (250, 150) pulses.
+    assert_eq!(
+        (
+            door.jaws.x_pulses,
+            door.jaws.y_pulses,
+            door.jaws.opening_pulses
+        ),
+        (250, 150, 0)
+    );
+    assert!(door.description.contains("(12, 13)"), "X is named");
     let maze = Scenario::builtin("maze").unwrap();
     assert_eq!(
         (
@@ -75,6 +103,137 @@ fn the_maze_can_be_solved() {
         }
     }
     assert!(seen.contains(&(15, 15)));
+}
+
+/// The planner's full-jaws rule on the doorway: a grid point is forbidden when any point of its
+/// 8-neighbourhood (itself included) has its centre inside a wall or an object. Of the wall's
+/// row only the door's centre column (7, 8) is allowed, and only once B has left it; then the
+/// grid joins the jaws' start (3, 2) to X (12, 13), and before that it does not.
+#[test]
+fn the_doorway_is_passable_on_the_grid_only_through_its_centre_once_b_has_gone() {
+    let door = &Scenario::builtin("doorway").unwrap();
+    let allowed = |with_b: bool| {
+        let occupied = move |i: i32, j: i32| {
+            let (x, y) = (f64::from(i) - 0.5, f64::from(j) - 0.5);
+            let inside =
+                |min: [f64; 2], max: [f64; 2]| min[0] < x && x < max[0] && min[1] < y && y < max[1];
+            door.walls.iter().any(|w| inside(w.min, w.max))
+                || door
+                    .blocks
+                    .iter()
+                    .filter(|b| with_b || b.name != "B")
+                    .any(|b| {
+                        let h = [b.size[0] / 2.0, b.size[1] / 2.0];
+                        inside(
+                            [b.centre[0] - h[0], b.centre[1] - h[1]],
+                            [b.centre[0] + h[0], b.centre[1] + h[1]],
+                        )
+                    })
+        };
+        move |i: i32, j: i32| {
+            (1..=15).contains(&i)
+                && (1..=15).contains(&j)
+                && (-1..=1).all(|di| {
+                    (-1..=1).all(|dj| {
+                        let (a, b) = (i + di, j + dj);
+                        !((1..=15).contains(&a) && (1..=15).contains(&b) && occupied(a, b))
+                    })
+                })
+        }
+    };
+    let reaches = |ok: &dyn Fn(i32, i32) -> bool, from: (i32, i32), to: (i32, i32)| {
+        let mut seen = vec![from];
+        let mut k = 0;
+        while k < seen.len() {
+            let (i, j) = seen[k];
+            k += 1;
+            for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let n = (i + di, j + dj);
+                if ok(n.0, n.1) && !seen.contains(&n) {
+                    seen.push(n);
+                }
+            }
+        }
+        seen.contains(&to)
+    };
+    let with_b = allowed(true);
+    let without_b = allowed(false);
+    assert!(with_b(3, 2) && with_b(12, 13), "start and X are allowed");
+    assert_eq!((1..=15).filter(|&i| with_b(i, 8)).count(), 0);
+    assert_eq!(
+        (1..=15).filter(|&i| without_b(i, 8)).collect::<Vec<_>>(),
+        [7]
+    );
+    assert!(!reaches(&with_b, (3, 2), (12, 13)), "B blocks the door");
+    assert!(reaches(&without_b, (3, 2), (12, 13)));
+}
+
+/// `n` pulses at 200 per second; returns (moved, lost, every contact bit seen closed).
+fn drive(t: &mut Table, motor: Motor, dir: Direction, n: usize) -> (usize, usize, u16) {
+    let mut seen = 0;
+    let mut moved = 0;
+    for _ in 0..n {
+        if t.pulse(motor, dir) == PulseOutcome::Moved {
+            moved += 1;
+        }
+        t.advance(common::PULSE_NS);
+        seen |= t.sensors().contacts;
+    }
+    (moved, n - moved, seen)
+}
+
+/// Driven by hand on the table model: the jaws open wide (1.5 in) at the start, go east to
+/// grid x = 7 and north to (7, 7) and then onto B at (7, 8). Their fingers, at x 5.5..5.75 and
+/// 7.25..7.5 in (carriage 6.5 +- 0.75 +- 0.25), pass between the door posts (x 5 and 8) and
+/// either side of B (x 6.125..6.875) touching nothing; closing grasps B, and B is carried
+/// north through the door.
+#[test]
+fn wide_open_jaws_straddle_b_in_the_doorway_without_touching_the_posts() {
+    let mut t = Table::new(&Scenario::builtin("doorway").unwrap()).unwrap();
+    use Direction::Positive as P;
+    assert_eq!(drive(&mut t, Motor::Jaw, P, 150), (150, 0, 0));
+    assert_eq!(drive(&mut t, Motor::X, P, 400), (400, 0, 0));
+    assert_eq!(drive(&mut t, Motor::Y, P, 500), (500, 0, 0));
+    let truth = t.truth();
+    assert_eq!((truth.jaws.x_pulses, truth.jaws.y_pulses), (650, 650));
+    assert_eq!(drive(&mut t, Motor::Y, P, 100), (100, 0, 0));
+    common::settle(&mut t, 100);
+    let [west, east] = t.finger_rects();
+    let span = |f: ([f64; 2], [f64; 2])| {
+        [
+            f.0[0] - f.1[0],
+            f.0[0] + f.1[0],
+            f.0[1] - f.1[1],
+            f.0[1] + f.1[1],
+        ]
+    };
+    let close = |a: [f64; 4], b: [f64; 4]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    assert!(close(span(west), [5.5, 5.75, 7.125, 7.875]), "{west:?}");
+    assert!(close(span(east), [7.25, 7.5, 7.125, 7.875]), "{east:?}");
+    let truth = t.truth();
+    assert_eq!(truth.lost_pulses.x + truth.lost_pulses.y, 0);
+    assert_eq!(
+        truth.contact_counts.iter().sum::<u64>(),
+        0,
+        "no sensor closed"
+    );
+    let b = &truth.blocks[0];
+    assert_eq!(
+        (b.name.as_str(), b.x_in, b.y_in),
+        ("B", 6.5, 7.5),
+        "B untouched"
+    );
+    // Close onto B: 75 pulses to its faces, one more to grasp it.
+    assert_eq!(drive(&mut t, Motor::Jaw, Direction::Negative, 76).0, 76);
+    assert_eq!(t.truth().grasped.as_deref(), Some("B"));
+    // Carry it north through the door to (7, 10): the held jaws span 5.875..7.125 in.
+    assert_eq!(drive(&mut t, Motor::Y, P, 200), (200, 0, 0));
+    common::settle(&mut t, 100);
+    let b = &t.truth().blocks[0];
+    assert!(
+        (b.x_in - 6.5).abs() < 1e-5 && (b.y_in - 9.5).abs() < 1e-5,
+        "{b:?}"
+    );
 }
 
 fn err(text: &str) -> table::ScenarioError {
