@@ -210,6 +210,41 @@ proptest! {
         prop_assert!(t.is_settled(), "still moving 2 s after the last pulse");
     }
 
+    /// The fault hooks between random runs: starting from a grasp of the arena's "held" block,
+    /// a grip slackened by 1-29 pulses keeps its block, a dropped block is let go, and neither
+    /// breaks the invariants or keeps the table from coming to rest.
+    #[test]
+    fn fault_hooks_between_random_pulses_keep_the_invariants(
+        seed in any::<u64>(),
+        faults in proptest::collection::vec((0u8..3, 1u32..30), 5..25),
+    ) {
+        let mut t = table(ARENA);
+        play(&mut t, &[(Motor::Jaw, Direction::Negative, None, 30)], PULSE_NS);
+        prop_assert_eq!(t.truth().grasped, Some("held".to_string()));
+        for (step, &(fault, pulses)) in script(seed, faults.len()).into_iter().zip(&faults) {
+            play(&mut t, &[step], PULSE_NS);
+            check(&t)?;
+            let held = t.truth().grasped;
+            match fault {
+                1 => {
+                    let r = t.slacken_grip(pulses);
+                    prop_assert_eq!(r.is_ok(), held.is_some());
+                    prop_assert_eq!(&t.truth().grasped, &held, "slackening keeps the block");
+                }
+                2 => {
+                    let r = t.drop_held();
+                    prop_assert_eq!(r.ok(), held);
+                    prop_assert_eq!(t.truth().grasped, None);
+                }
+                _ => {}
+            }
+            check(&t)?;
+        }
+        t.advance(2_000_000_000);
+        check(&t)?;
+        prop_assert!(t.is_settled(), "still moving 2 s after the last pulse");
+    }
+
     /// The same with the arena's blocks nudged and the jaws' opening varied.
     #[test]
     fn random_scenes_and_pulses_keep_the_invariants(
