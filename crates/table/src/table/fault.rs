@@ -60,7 +60,8 @@ impl Table {
         self.release();
         let faces = (g.width - 1e-9).ceil();
         let widest = (faces + DROP_CLEARANCE_PULSES).min(f64::from(self.travel[2]));
-        // A block wider than the jaws' travel (it can only be 1.50..1.51 in) leaves them wide.
+        // Near the end of the jaws' travel (a block wider than 1.48 in) there is less clearance,
+        // or none; a block wider than the travel (1.50..1.51 in) leaves the jaws wide open.
         let narrowest = faces.min(widest);
         let mut opening = widest;
         while opening > narrowest && self.fingers_press(opening) {
