@@ -3,9 +3,10 @@
 //!
 //! Facts of the table used for the expected values (`crates/table/src/table.rs`, `sensors.rs`):
 //! the carriage slews to its motor count at 0.25 pulse per 1 ms step, so a pulse is covered in
-//! 4 ms; a contact sensor closes within 0.003 inch of a wall or block; the limit switches follow
-//! the motor counts (they close with the pulse, not a step later as in the fake); while the
-//! jaws hold a block the potentiometer reads the block's width; the sensor layout is the
+//! 4 ms; a contact sensor closes within 0.012 inch of a wall or block (a little over one pulse,
+//! so it closes before the stall rule would lose a pulse on what it touches); the limit switches
+//! follow the motor counts (they close with the pulse, not a step later as in the fake); while
+//! the jaws hold a block the potentiometer reads the block's width; the sensor layout is the
 //! fake's.
 #![cfg(feature = "table")]
 
@@ -110,22 +111,24 @@ fn steps_on_the_table_move_every_motor_100_pulses_and_physics_stops_when_settled
 }
 
 #[test]
-fn a_wall_on_the_table_closes_the_east_sensors_during_the_75th_pulse() {
+fn a_wall_on_the_table_closes_the_east_sensors_during_the_74th_pulse() {
     let asm = assemble("obstacle.pa", include_str!("programs/obstacle.pa"));
     let sys = run(&asm, table(WALL), 2_000 * MS);
-    // Pulse 75 (tick at LOAD + 375 ms) sets the count to touching; the carriage covers it in
-    // steps at 376, 377, 378 ms: 0.0075, 0.005, 0.0025 inch from the wall, so the sensors
-    // (0.003 inch) close on the step at 378 ms.
-    assert_eq!(word(&sys, &asm, "TICKS"), 75);
+    // After pulse 73 the carriage stands 2 pulses (0.02 inch) from the wall. Pulse 74 (tick at
+    // LOAD + 370 ms) commands 0.01 inch; the carriage slews 0.25 pulse = 0.0025 inch per 1 ms
+    // step, so the steps at 371, 372, 373, 374 ms leave it 0.0175, 0.015, 0.0125, 0.01 inch
+    // from the wall, and the sensors (0.012 inch) close on the step at 374 ms. The program
+    // sees the flag before tick 75 and sends no 75th pulse.
+    assert_eq!(word(&sys, &asm, "TICKS"), 74);
     assert_eq!(word(&sys, &asm, "SENS"), 0o340);
     let flag = sys.rig().state().contact_flag_at.expect("contact");
-    assert_eq!(flag, 378 * MS);
-    assert!(flag > LOAD + 75 * T && flag < LOAD + 76 * T);
-    assert_eq!(sys.plant().truth().jaws.x_pulses, 225);
+    assert_eq!(flag, 374 * MS);
+    assert!(flag > LOAD + 74 * T && flag < LOAD + 75 * T);
+    assert_eq!(sys.plant().truth().jaws.x_pulses, 224);
     assert_eq!(
         sys.rig().pulses(Motor::X),
         PulseCount {
-            issued: 75,
+            issued: 74,
             lost: 0
         }
     );
@@ -209,18 +212,19 @@ fn the_tables_limit_switch_closes_with_the_pulse_that_reaches_the_end() {
 #[test]
 fn collision_recovery_on_the_table_returns_to_the_start() {
     // The thesis's recovery: undo exactly the pulses issued before the collision. The wall is
-    // met during pulse 75 (contact at 378 ms); the undo brings the count back to 150.
+    // sensed during pulse 74, 0.01 inch short of it (contact at 374 ms: see the obstacle test
+    // above); the undo brings the count back to 150.
     let asm = assemble("collide.pa", include_str!("programs/collide.pa"));
     let sys = run(&asm, table(WALL), 2_000 * MS);
-    assert_eq!(word(&sys, &asm, "FOUND"), 75);
-    assert_eq!(sys.rig().state().contact_flag_at, Some(378 * MS));
+    assert_eq!(word(&sys, &asm, "FOUND"), 74);
+    assert_eq!(sys.rig().state().contact_flag_at, Some(374 * MS));
     let truth = sys.plant().truth();
     assert_eq!(truth.jaws.x_pulses, 150);
     assert_eq!(truth.lost_pulses.x, 0);
     assert_eq!(
         sys.rig().pulses(Motor::X),
         PulseCount {
-            issued: 150,
+            issued: 148,
             lost: 0
         }
     );
@@ -261,8 +265,9 @@ fn only_a_corner_sensor_sees_a_diagonal_collision() {
     assert_eq!(word(&sys, &asm, "CORN"), 0o0004);
     let flag = sys.rig().state().contact_flag_at.expect("contact");
     assert!(flag > LOAD + 20 * T && flag < LOAD + 21 * T, "{flag}");
-    // Tick 20 is at 100.01475 ms; the carriage covers 0.25 pulse per step on both axes, so
-    // after the steps at 101, 102, 103 ms the corners are (0.0025, 0.0025) inch apart, 0.0035
-    // inch on the diagonal, beyond the 0.003-inch tolerance: the step at 104 ms closes it.
-    assert_eq!(flag, 104 * MS);
+    // After pulse 19 the corners stand (0.01, 0.01) inch apart, 0.0141 inch on the diagonal,
+    // beyond the 0.012-inch tolerance. Tick 20 is at 100.01475 ms; the carriage covers 0.25
+    // pulse per step on both axes, so the step at 101 ms leaves them (0.0075, 0.0075) inch
+    // apart, 0.0106 inch on the diagonal: that step closes it.
+    assert_eq!(flag, 101 * MS);
 }

@@ -29,8 +29,13 @@
 
 use serde::Serialize;
 
-/// How close (inches) a body must come to an on-off sensor to close it: "a few thousandths".
-pub const CONTACT_EPS_IN: f64 = 0.003;
+/// How close (inches) a body must come to an on-off sensor to close it: a little over one
+/// pulse (0.01 in). The stall rule judges the commanded pose and lets a finger stop anywhere up
+/// to 0.009 in short of a wall (faces need not lie on the pulse grid), and the firmware learns
+/// of a collision only from the contact flag: at this range the sensor closes within 4 ms of the
+/// pulse that brings the commanded gap within range (a pulse is covered in 4 ms), before the
+/// next pulse at 200 pulses/s could be lost, or could move a block before it is sensed.
+pub const CONTACT_EPS_IN: f64 = 0.012;
 /// Length of an on-off contact sensor along its face, inches (≈ 1/8 in).
 pub const CONTACT_SENSOR_LEN_IN: f64 = 0.125;
 /// Length of a pressure sensor along the inner face, inches (≈ 3/16 in).

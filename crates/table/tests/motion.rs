@@ -56,8 +56,10 @@ fn limit_switches_close_at_the_ends_and_stall_beyond() {
 }
 
 /// East finger's outer face at 5.0 + 0.25 + 0.25 = 5.5 in; block's west face at 7.0 − 0.375 =
-/// 6.625 in: a gap of 1.125 in. The sensors close within 0.003 in, so on pulse
-/// ceil((1.125 − 0.003) / 0.01) = 113.
+/// 6.625 in: a gap of 1.125 in. The sensors close within 0.012 in, so on pulse
+/// ceil((1.125 − 0.012) / 0.01) = 112: it commands a gap of 0.005 in from 0.015 in, and the
+/// carriage's 0.0025 in per 1 ms step leaves 0.0125 in after the first step and 0.01 in (closed)
+/// after the second.
 #[test]
 fn driving_into_a_block_closes_the_east_sensors_on_the_expected_pulse() {
     let mut t =
@@ -72,16 +74,13 @@ fn driving_into_a_block_closes_the_east_sensors_on_the_expected_pulse() {
             assert_eq!(c, 0b111 << 5, "the east finger's three outer-face sensors");
             // Reported at the end of the 1 ms step in which they closed, within this pulse.
             let at = change.expect("advance reports the change");
-            assert!(
-                at.is_multiple_of(1_000_000) && (1_000_000..=5_000_000).contains(&at),
-                "{at}"
-            );
+            assert_eq!(at, 2_000_000);
         } else if closed_at.is_none() {
             assert_eq!(change, None);
         }
     }
     let n = closed_at.expect("sensor closed");
-    assert!((112..=114).contains(&n), "closed on pulse {n}");
+    assert_eq!(n, 112, "closed on pulse {n}");
     assert_eq!(t.truth().contact_counts[6], 1);
 }
 
