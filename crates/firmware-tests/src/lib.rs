@@ -7,6 +7,7 @@
 
 use std::collections::BinaryHeap;
 
+use pdp8::machine::StopReason;
 use pdp8::time::Nanos;
 use rig::{RigOptions, RigSystem, SessionStop};
 use table::{Scenario, Table};
@@ -376,5 +377,119 @@ impl Session {
     pub fn jaws(&self) -> (i32, i32) {
         let t = self.sys.plant().truth();
         (t.jaws.x_pulses, t.jaws.y_pulses)
+    }
+}
+
+/// What the planner was doing during an interval of emulated time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Activity {
+    /// Inside Ford's algorithm (ALGRTM), called from IS or from PLAN (PK, CY, replanning).
+    Planning,
+    /// Inside SETMOT (DOSTEP): a step, a jaw motion, or the rest before a retreat.
+    Motion,
+}
+
+/// The emulated intervals of a played dialogue, by activity.
+#[derive(Debug, Clone, Default)]
+pub struct Play {
+    /// Whether the program came back to `READY` with the script used up before the limit.
+    pub finished: bool,
+    /// When the dialogue started and ended.
+    pub span: (Nanos, Nanos),
+    /// The intervals spent planning or moving, in order.
+    pub intervals: Vec<(Nanos, Nanos, Activity)>,
+}
+
+impl Play {
+    /// The emulated time spent in `activity` between `from` and `to`.
+    pub fn time_in(&self, activity: Activity, from: Nanos, to: Nanos) -> Nanos {
+        self.intervals
+            .iter()
+            .filter(|(_, _, a)| *a == activity)
+            .map(|(a, b, _)| (*b).min(to).saturating_sub((*a).max(from)))
+            .sum()
+    }
+}
+
+impl Session {
+    /// Types `lines` as the scripted operator (with the session's pacing) and runs until the
+    /// script is used up and the program is back at `READY` with the printer idle, or `limit`
+    /// more nanoseconds have passed. Breakpoints at ALGRTM's entry and its two return points
+    /// (ISAL in IS, PLAL in PLAN) and at SETMOT's entry and exits (DOSTEP, SSTOP, SEND) time
+    /// the planning and the motion; they are cleared again at the end.
+    pub fn play<S: Into<String>>(
+        &mut self,
+        lines: impl IntoIterator<Item = S>,
+        limit: Nanos,
+    ) -> Play {
+        let plan_in = self.symbol("ALGRTM") + 1;
+        let plan_out = [self.symbol("ISAL"), self.symbol("PLAL")];
+        let move_in = self.symbol("DOSTEP") + 1;
+        let move_out = [self.symbol("SSTOP"), self.symbol("SEND")];
+        let all = [
+            plan_in,
+            plan_out[0],
+            plan_out[1],
+            move_in,
+            move_out[0],
+            move_out[1],
+        ];
+        for a in all {
+            self.sys.machine_mut().set_breakpoint(a);
+        }
+        let start = self.sys.now();
+        let deadline = start + limit;
+        let mut play = Play::default();
+        let (mut plan_t0, mut move_t0) = (None, None);
+        let mut record = |a: u16, now: Nanos, play: &mut Play| {
+            if a == plan_in {
+                plan_t0 = Some(now);
+            } else if plan_out.contains(&a) {
+                if let Some(t0) = plan_t0.take() {
+                    play.intervals.push((t0, now, Activity::Planning));
+                }
+            } else if a == move_in {
+                move_t0 = Some(now);
+            } else if move_out.contains(&a) {
+                if let Some(t0) = move_t0.take() {
+                    play.intervals.push((t0, now, Activity::Motion));
+                }
+            }
+        };
+        self.sys.script_lines(lines);
+        loop {
+            match self.sys.run_script(deadline) {
+                SessionStop::Breakpoint(a) => record(a, self.sys.now(), &mut play),
+                SessionStop::ScriptDone => break,
+                SessionStop::Halted | SessionStop::Deadline => {
+                    play.span = (start, self.sys.now());
+                    return self.clear_play(all, play);
+                }
+            }
+        }
+        let (kin, kout) = (self.symbol("KIN"), self.symbol("KOUT"));
+        while self.sys.now() < deadline {
+            let typed_all_read =
+                self.word(kin) == self.word(kout) && self.sys.pending_script() == 0;
+            if typed_all_read
+                && self.text().ends_with("READY\n")
+                && !self.sys.console().printer_busy()
+            {
+                play.finished = true;
+                break;
+            }
+            if let StopReason::Breakpoint(a) = self.sys.run_for(10 * pdp8::time::MILLISECOND) {
+                record(a, self.sys.now(), &mut play);
+            }
+        }
+        play.span = (start, self.sys.now());
+        self.clear_play(all, play)
+    }
+
+    fn clear_play(&mut self, all: [u16; 6], play: Play) -> Play {
+        for a in all {
+            self.sys.machine_mut().clear_breakpoint(a);
+        }
+        play
     }
 }
