@@ -103,3 +103,301 @@ fn the_maze_is_negotiated_with_its_walls_found_by_touch() {
         s.sys.now() as f64 / 1e9
     );
 }
+
+#[test]
+fn the_doorway_blocker_is_moved_and_a_is_carried_through() {
+    let mut s = Session::new("doorway", &[]);
+    let script = [
+        "CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02", "PK", "B1", "CY", "10,03",
+        "PK", "A1", "CY", "12,13",
+    ];
+    let mut walls = 0;
+    let done = converse(
+        &mut s,
+        &script,
+        &mut |_| {
+            walls += 1;
+            "W".to_string()
+        },
+        1800 * S,
+    );
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(
+        !text.contains("NO PATH") && !text.contains("OFF ITS POINT"),
+        "{text}"
+    );
+    // B out of the door at (10, 3); A through it at X (12, 13); both where OBTABL says.
+    assert!(
+        near(block_at(&s, "B"), inches(10.0, 3.0)),
+        "{:?}",
+        block_at(&s, "B")
+    );
+    assert!(
+        near(block_at(&s, "A"), inches(12.0, 13.0)),
+        "{:?}",
+        block_at(&s, "A")
+    );
+    let obtabl: Vec<u16> = (0..4).map(|k| s.word(addr::OBTABL + k)).collect();
+    assert_eq!((obtabl[1], obtabl[3]), (16 * 10 + 3, 16 * 12 + 13));
+    assert_eq!(s.sys.plant().truth().grasped, None);
+    assert_eq!(lost(&s), (0, 0, 0));
+    // The wall was found by touch on the way through, each point a real wall cell.
+    assert!(walls >= 1);
+    for k in 0..s.word(addr::WALCNT) {
+        let w = s.word(addr::WALTBL + k);
+        let (x, y) = (w >> 4, w & 0o17);
+        assert!(y == 8 && !(6..=8).contains(&x), "({x}, {y}) is no wall");
+    }
+    println!(
+        "doorway: {walls} wall point(s) found, {:.1} s emulated",
+        s.sys.now() as f64 / 1e9
+    );
+}
+
+/// Grid point (x, y) as the table's inches.
+fn inches(x: f64, y: f64) -> (f64, f64) {
+    (x - 0.5, y - 0.5)
+}
+
+fn block_at(s: &Session, name: &str) -> (f64, f64) {
+    let t = s.sys.plant().truth();
+    let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
+    (f64::from(b.x_in), f64::from(b.y_in))
+}
+
+fn near(a: (f64, f64), b: (f64, f64)) -> bool {
+    (a.0 - b.0).abs() <= 0.01 && (a.1 - b.1).abs() <= 0.01
+}
+
+/// A at (5, 5) on an empty table, the jaws shut at (5, 2); A named, the jaws' state given.
+fn one_block() -> Session {
+    one_block_from((5, 2), true)
+}
+
+/// A at (5, 5) on an empty table, the jaws shut at `jaws` (given with IS); A named if `named`.
+fn one_block_from(jaws: (i32, i32), named: bool) -> Session {
+    let toml = format!(
+        "[jaws]\ngrid = [{}, {}]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n",
+        jaws.0, jaws.1
+    );
+    let scenario = table::Scenario::from_toml(&toml, "one block").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    s.sys
+        .set_operator_pacing(OperatorPacing::Settled(500 * MILLISECOND));
+    let is = format!("{:02},{:02}", jaws.0, jaws.1);
+    let mut lines = vec!["IS", is.as_str()];
+    if named {
+        lines.splice(0..0, ["NM", "05,05", "A1"]);
+    }
+    assert!(converse(&mut s, &lines, &mut |_| unreachable!(), 60 * S));
+    s
+}
+
+fn word(s: &Session, name: &str) -> u16 {
+    s.word(s.symbol(name))
+}
+
+/// Starts `lines` and runs `t` of emulated time (the program still at work).
+fn start(s: &mut Session, lines: &[&str], t: Nanos) {
+    s.sys.script_lines(lines.iter().copied());
+    let until = s.sys.now() + t;
+    while s.sys.now() < until {
+        s.sys.run_script(until);
+    }
+}
+
+#[test]
+fn a_grip_gone_loose_while_carrying_is_tightened_again() {
+    let mut s = one_block();
+    assert!(converse(
+        &mut s,
+        &["PK", "A1"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
+    // Two steps into the carry the jaw drive slips five pulses.
+    start(&mut s, &["CY", "05,10"], 3 * S);
+    let moved = s
+        .sys
+        .with_rig(|rig, _| rig.plant_mut().slacken_grip(5))
+        .expect("held");
+    assert_eq!(moved, 5);
+    assert!(s.until_ready(120 * S), "{}", s.text());
+    let text = s.text();
+    assert!(
+        text.contains("CARRY TO (05,10)\nGRIP RETIGHTENED\n"),
+        "{text}"
+    );
+    assert!(
+        near(block_at(&s, "A"), inches(5.0, 10.0)),
+        "{:?}",
+        block_at(&s, "A")
+    );
+    assert_eq!(s.word(addr::OBTABL + 1), 16 * 5 + 10);
+    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!(lost(&s).0 + lost(&s).1, 0);
+}
+
+#[test]
+fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
+    let mut s = one_block();
+    assert!(converse(
+        &mut s,
+        &["PK", "A1"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    start(&mut s, &["CY", "05,12"], 3 * S);
+    let dropped = s
+        .sys
+        .with_rig(|rig, _| rig.plant_mut().drop_held())
+        .expect("held");
+    assert_eq!(dropped, "A");
+    assert!(s.until_ready(120 * S), "{}", s.text());
+    let text = s.text();
+    assert!(
+        text.ends_with("CARRY TO (05,12)\nOBJECT DROPPED\nREADY\n"),
+        "{text}"
+    );
+    // The tables: nothing held, empty jaws, A's place not known (0); the jaws stopped at the
+    // step where the loose grip was found, not at the destination.
+    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!(s.word(addr::OBTABL + 1), 0);
+    assert_ne!(s.jaws(), (450, 1150));
+    let a = block_at(&s, "A");
+    assert!(a.1 < 11.0, "A was left behind: {a:?}");
+    // PK of an object whose place is not known is refused; NM can name it again.
+    assert!(converse(
+        &mut s,
+        &["PK", "A1"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    assert!(s.text().ends_with("PK\nNAME=A1?\nREADY\n"), "{}", s.text());
+}
+
+#[test]
+fn a_grasp_that_closes_on_nothing_says_so() {
+    let mut s = one_block();
+    // The operator names a phantom at (8, 5).
+    assert!(converse(
+        &mut s,
+        &["NM", "08,05", "P1", "PK", "P1"],
+        &mut |_| unreachable!(),
+        120 * S
+    ));
+    let text = s.text();
+    assert!(
+        text.ends_with("PK\nNAME=P1\nJAWS SHUT\nNOTHING GRASPED\nREADY\n"),
+        "{text}"
+    );
+    assert_eq!(s.word(addr::OBTABL + 3), 0, "P1's place is not known");
+    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!(s.sys.plant().truth().grasped, None);
+}
+
+#[test]
+fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
+    let mut s = one_block();
+    // East along row 2 to (9, 2); H during the second step.
+    assert!(converse(
+        &mut s,
+        &["FS", "09,02"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    start(&mut s, &["GO"], 0);
+    let t0 = s.sys.now();
+    while s.jaws().0 < 450 + 130 && s.sys.now() < t0 + 10 * S {
+        s.sys.run_for(MILLISECOND);
+    }
+    s.sys.type_text("H");
+    assert!(s.until_ready(10 * S), "{}", s.text());
+    let (x, _) = s.jaws();
+    assert!(
+        (551..650).contains(&x),
+        "stopped part of the way into the second step: {x}"
+    );
+    // Someone puts A down just behind the jaws' west finger (outer face at x - 25 pulses).
+    let face = f64::from(x - 25) / 100.0;
+    s.sys
+        .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
+        .expect("room for A");
+    assert!(converse(&mut s, &["RT"], &mut |_| unreachable!(), 30 * S));
+    let text = s.text();
+    assert!(text.ends_with("RT\nRETREAT BLOCKED\nREADY\n"), "{text}");
+    let part = word(&s, "PART");
+    let (bx, _) = s.jaws();
+    assert_eq!(i32::from(part), bx - 550, "PART is what is left to undo");
+    assert_eq!(word(&s, "LASTXY"), 16 * 6 + 2);
+    // A taken away again: RT finishes the retreat exactly, then plans and goes (all the
+    // switches down; after LOAD ADD 5000 they are not).
+    s.sys.machine_mut().set_switches(0);
+    s.sys
+        .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.5, 10.5]))
+        .expect("room for A");
+    assert!(converse(&mut s, &["RT"], &mut |_| unreachable!(), 60 * S));
+    assert!(s.text().ends_with("RT\nREADY\n"), "{}", s.text());
+    assert_eq!(
+        s.jaws(),
+        (850, 150),
+        "at (9, 2) after the retreat and the new path"
+    );
+    assert_eq!(lost(&s), (0, 0, 0));
+}
+
+#[test]
+fn with_the_sensors_off_the_jaws_push_and_the_program_says_so() {
+    let mut s = one_block_from((5, 2), false);
+    // North along column 5 through A with the sensors off: A is pushed ahead.
+    assert!(converse(
+        &mut s,
+        &["TF", "FS", "05,08", "GO"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    let text = s.text();
+    assert!(
+        text.ends_with("GO\nTOUCHED WITH SENSORS OFF\nREADY\n"),
+        "{text}"
+    );
+    assert!(!near(block_at(&s, "A"), inches(5.0, 5.0)), "A was pushed");
+    assert_eq!(s.word(addr::OBCNT), 0, "the tables are as they were");
+    // TN: the same run north again meets A and asks for its name.
+    assert!(converse(
+        &mut s,
+        &["TN", "IS", "05,08", "FS", "05,14", "GO"],
+        &mut |_| "NX".to_string(),
+        120 * S
+    ));
+    assert!(
+        s.text().contains("COLLISION\nOBJECT AT (05,"),
+        "{}",
+        s.text()
+    );
+}
+
+#[test]
+fn an_object_off_its_point_is_reported_plainly() {
+    let mut s = one_block_from((9, 5), true);
+    // A is shoved 0.4 in east by hand; the planner still has it at (5, 5).
+    s.sys
+        .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.9, 4.5]))
+        .expect("room");
+    // West along row 5 to A's neighbour (6, 5): the west face meets A before the point.
+    assert!(converse(
+        &mut s,
+        &["FS", "06,05", "GO"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    let text = s.text();
+    assert!(
+        text.contains("COLLISION\nOBJECT AT (05,05)\nOBJECT OFF ITS POINT\nREADY\n"),
+        "{text}"
+    );
+    assert_eq!(s.word(addr::OBCNT), 1);
+    assert_eq!(lost(&s), (0, 0, 0));
+}

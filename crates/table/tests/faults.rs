@@ -198,3 +198,30 @@ fn two_runs_with_faults_give_bit_identical_truth() {
     let x = truth["blocks"][0]["x_in"].as_f64().unwrap();
     assert!((x - 7.8).abs() < 0.01, "{x}");
 }
+
+#[test]
+fn a_block_can_be_put_down_elsewhere_but_not_into_anything() {
+    let two = "[jaws]\ngrid = [2, 2]\nopening = 0.0\n[[block]]\nname = \"a\"\ngrid = [8, 8]\n\
+               [[block]]\nname = \"b\"\ngrid = [10, 8]\n[[wall]]\nname = \"w\"\ncells = [[12, 1], [12, 15]]\n";
+    let mut t = table(two);
+    t.place_block("a", [5.25, 6.5]).expect("free space");
+    settle(&mut t, 50);
+    let a = t.truth().blocks[0].clone();
+    assert!(
+        (a.x_in - 5.25).abs() < 1e-4 && (a.y_in - 6.5).abs() < 1e-4,
+        "{a:?}"
+    );
+    // Into the other block, the wall, the jaws (at 1.5, 1.5), off the table: refused, unmoved.
+    for at in [[9.6, 7.5], [11.3, 7.5], [1.5, 1.9], [14.8, 7.5], [0.2, 7.5]] {
+        assert_eq!(t.place_block("a", at), Err(FaultError::Overlap), "{at:?}");
+    }
+    assert_eq!(t.place_block("c", [5.0, 5.0]), Err(FaultError::NoSuchBlock));
+    let again = t.truth().blocks[0].clone();
+    assert_eq!((again.x_in, again.y_in), (a.x_in, a.y_in));
+    // A held block is the jaws' business.
+    let mut held = held_tight();
+    assert_eq!(
+        held.place_block("b", [3.0, 3.0]),
+        Err(FaultError::BlockHeld)
+    );
+}

@@ -14,6 +14,15 @@ pub enum FaultError {
     /// The hook needs a block held between the fingers, and none is.
     #[error("no block is held between the fingers")]
     NothingHeld,
+    /// No block has that name.
+    #[error("no block is named so")]
+    NoSuchBlock,
+    /// The block is held: the jaws decide where it is.
+    #[error("the block is held between the fingers")]
+    BlockHeld,
+    /// The block would overlap a wall, another block, a finger or leave the table there.
+    #[error("the block would overlap something or leave the table there")]
+    Overlap,
 }
 
 /// The opening (pulses) the fingers are given when a held block slips out: its width plus
@@ -82,6 +91,43 @@ impl Table {
         // usual rest test puts it to sleep.
         self.blocks_moving = true;
         Ok(name)
+    }
+
+    /// Fault hook (tests only, not physics): someone puts the free block `name` down at `at`
+    /// (its centre, inches), at rest and with its rotation unchanged, as a hand on the table
+    /// would. Refused, changing nothing, if the block is held, or would overlap a wall, another
+    /// block or a finger, or stick out of the table.
+    pub fn place_block(&mut self, name: &str, at: [f64; 2]) -> Result<(), FaultError> {
+        let b = self
+            .blocks
+            .iter()
+            .position(|k| k.name == name)
+            .ok_or(FaultError::NoSuchBlock)?;
+        if self.grip.is_some_and(|g| g.block == b) {
+            return Err(FaultError::BlockHeld);
+        }
+        let moved = Obb {
+            c: at,
+            ..self.block_obb(b)
+        };
+        let off_table = self.edges.iter().any(|e| moved.signed_distance(e) < 0.0);
+        let fingers = self.finger_obbs(self.phys, self.grip.as_ref());
+        let overlaps = self
+            .walls
+            .iter()
+            .any(|(_, w)| moved.signed_distance(w) < 0.0)
+            || (0..self.blocks.len())
+                .any(|o| o != b && moved.signed_distance(&self.block_obb(o)) < 0.0)
+            || fingers.iter().any(|f| moved.signed_distance(f) < 0.0);
+        if off_table || overlaps {
+            return Err(FaultError::Overlap);
+        }
+        let body = &mut self.world.bodies[self.blocks[b].body];
+        body.set_position(moved.pose(), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(0.0, true);
+        self.blocks_moving = true;
+        Ok(())
     }
 
     /// True if the fingers at `opening` pulses (carriage where it is) would press into a
