@@ -10,7 +10,9 @@ use table::Scenario;
 const S: Nanos = SECOND;
 
 /// Lines that lead to each prompt: the command loop, the coordinates of IS, FS and NM, the
-/// name of NM, and after a plan (so GO, TP, CN have something to do).
+/// name of NM, after a plan (so GO, TP, CN have something to do), the name asked after the
+/// collision with the block at (7, 7) on the way to (9, 9), PK's name, CY's coordinates with
+/// the block held, and after TF and RT.
 const PREFIXES: &[&[&str]] = &[
     &[],
     &["IS"],
@@ -19,6 +21,9 @@ const PREFIXES: &[&[&str]] = &[
     &["NM", "07,07"],
     &["IS", "03,03", "FS", "04,05"],
     &["IS", "03,03", "FS", "09,09", "GO"],
+    &["NM", "07,07", "A1", "IS", "03,03", "PK"],
+    &["NM", "07,07", "A1", "IS", "03,03", "PK", "A1", "CY"],
+    &["TF", "IS", "03,03", "RT"],
 ];
 
 fn line() -> impl Strategy<Value = String> {
@@ -26,20 +31,23 @@ fn line() -> impl Strategy<Value = String> {
     let byte = prop_oneof![
         3 => (0u8..128).prop_map(char::from),
         2 => proptest::sample::select(
-            "ISFGOTPHCNMRWEL0123456789,W ".chars().collect::<Vec<_>>()
+            "ISFGOTPHCNMRWELKYAX0123456789,W ".chars().collect::<Vec<_>>()
         ),
     ];
     proptest::collection::vec(byte, 0..12).prop_map(|v| v.into_iter().collect())
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]
     fn random_bytes_at_every_prompt_come_back_to_ready(
         prefix in 0..PREFIXES.len(),
         lines in proptest::collection::vec(line(), 1..4),
     ) {
-        let scenario = Scenario::from_toml("[jaws]\ngrid = [3, 3]\nopening = 0.5\n", "abuse")
+        let scenario = Scenario::from_toml(
+            "[jaws]\ngrid = [3, 3]\nopening = 0.5\n[[block]]\nname = \"A\"\ngrid = [7, 7]\n",
+            "abuse",
+        )
             .expect("scenario");
         let mut s = Session::with_scenario(&scenario, &[]);
         let stop = s.dialogue(PREFIXES[prefix].iter().copied(), 300 * S);

@@ -401,3 +401,45 @@ fn an_object_off_its_point_is_reported_plainly() {
     assert_eq!(s.word(addr::OBCNT), 1);
     assert_eq!(lost(&s), (0, 0, 0));
 }
+
+#[test]
+fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
+    let mut s = one_block();
+    assert!(converse(
+        &mut s,
+        &["FS", "09,02"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    start(&mut s, &["GO"], 0);
+    let t0 = s.sys.now();
+    while s.jaws().0 < 450 + 130 && s.sys.now() < t0 + 10 * S {
+        s.sys.run_for(MILLISECOND);
+    }
+    s.sys.type_text("H");
+    assert!(s.until_ready(10 * S), "{}", s.text());
+    assert_ne!(word(&s, "PART"), 0);
+    // A manual step from there: the jaws are off the grid, so no state is known.
+    assert!(converse(&mut s, &["NR"], &mut |_| unreachable!(), 30 * S));
+    assert_eq!((word(&s, "LASTXY"), word(&s, "PART")), (0, 0));
+    assert!(converse(
+        &mut s,
+        &["RT", "PK", "A1"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    assert!(
+        s.text()
+            .ends_with("RT\n?\nREADY\nPK\n?\nREADY\nA1?\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    // IS registers them again.
+    assert!(converse(
+        &mut s,
+        &["IS", "06,03"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    assert_eq!(word(&s, "LASTXY"), 16 * 6 + 3);
+}
