@@ -442,18 +442,15 @@ impl Session {
         let mut play = Play::default();
         let (mut plan_t0, mut move_t0) = (None, None);
         let mut record = |a: u16, now: Nanos, play: &mut Play| {
-            if a == plan_in {
-                plan_t0 = Some(now);
-            } else if plan_out.contains(&a) {
-                if let Some(t0) = plan_t0.take() {
-                    play.intervals.push((t0, now, Activity::Planning));
-                }
-            } else if a == move_in {
-                move_t0 = Some(now);
-            } else if move_out.contains(&a) {
-                if let Some(t0) = move_t0.take() {
-                    play.intervals.push((t0, now, Activity::Motion));
-                }
+            let (started, activity) = if a == plan_in || plan_out.contains(&a) {
+                (&mut plan_t0, Activity::Planning)
+            } else {
+                (&mut move_t0, Activity::Motion)
+            };
+            if a == plan_in || a == move_in {
+                *started = Some(now);
+            } else if let Some(t0) = started.take() {
+                play.intervals.push((t0, now, activity));
             }
         };
         self.sys.script_lines(lines);

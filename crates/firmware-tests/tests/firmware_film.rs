@@ -31,16 +31,12 @@ fn on_point(s: &Session, block: &str, (x, y): (f64, f64)) {
         .iter()
         .find(|b| b.name == block)
         .expect("the block");
-    let (bx, by) = (f64::from(b.x_in), f64::from(b.y_in));
+    let (bx, by) = (b.x_in, b.y_in);
     assert!(
         (bx - (x - 0.5)).abs() <= 0.01 && (by - (y - 0.5)).abs() <= 0.01,
         "{block} at ({bx}, {by}), not on ({x}, {y})"
     );
-    assert!(
-        f64::from(b.angle_deg).abs() < 0.5,
-        "{block} turned {}",
-        b.angle_deg
-    );
+    assert!(b.angle_deg.abs() < 0.5, "{block} turned {}", b.angle_deg);
 }
 
 #[test]

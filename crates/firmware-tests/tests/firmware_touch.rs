@@ -163,7 +163,7 @@ fn inches(x: f64, y: f64) -> (f64, f64) {
 fn block_at(s: &Session, name: &str) -> (f64, f64) {
     let t = s.sys.plant().truth();
     let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
-    (f64::from(b.x_in), f64::from(b.y_in))
+    (b.x_in, b.y_in)
 }
 
 fn near(a: (f64, f64), b: (f64, f64)) -> bool {
