@@ -268,7 +268,8 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
     assert_ne!(s.jaws(), (450, 1150));
     let a = block_at(&s, "A");
     assert!(a.1 < 11.0, "A was left behind: {a:?}");
-    // PK of an object whose place is not known is refused; NM can name it again.
+    // PK of an object whose place is not known is refused; NM can name it again where it
+    // lies (the operator looks), and PK then picks it up.
     assert!(converse(
         &mut s,
         &["PK", "A1"],
@@ -276,6 +277,23 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
         30 * S
     ));
     assert!(s.text().ends_with("PK\nNAME=A1?\nREADY\n"), "{}", s.text());
+    let here = ((a.0 + 0.5).round() as u16, (a.1 + 0.5).round() as u16);
+    let point = format!("{:02},{:02}", here.0, here.1);
+    let lastxy = word(&s, "LASTXY");
+    let is = format!("{:02},{:02}", lastxy >> 4, lastxy & 0o17);
+    assert!(converse(
+        &mut s,
+        &["NM", &point, "A1", "IS", &is, "PK", "A1"],
+        &mut |_| unreachable!(),
+        120 * S
+    ));
+    assert_eq!(s.word(addr::OBCNT), 1);
+    assert_eq!(
+        s.sys.plant().truth().grasped.as_deref(),
+        Some("A"),
+        "{}",
+        s.text()
+    );
 }
 
 #[test]
@@ -442,4 +460,27 @@ fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
         30 * S
     ));
     assert_eq!(word(&s, "LASTXY"), 16 * 6 + 3);
+}
+
+#[test]
+fn tp_types_the_perturbed_paths_of_pk_and_cy() {
+    let mut s = one_block();
+    // PK from (5, 2) to A at (5, 5): north twice, OPEN, north onto A, CLOSE.
+    assert!(converse(
+        &mut s,
+        &["PK", "A1", "TP"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    assert!(s.text().ends_with("TP\n00809\nREADY\n"), "{}", s.text());
+    // CY to (5, 8): north three times into it, OPEN, back south, CLOSE.
+    assert!(converse(
+        &mut s,
+        &["CY", "05,08", "TP"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    assert!(s.text().ends_with("TP\n000849\nREADY\n"), "{}", s.text());
+    assert!(near(block_at(&s, "A"), inches(5.0, 8.0)));
+    assert_eq!(s.jaws(), (450, 650), "back at (5, 7), shut");
 }
