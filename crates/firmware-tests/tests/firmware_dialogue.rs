@@ -96,6 +96,7 @@ fn bad_input_gets_a_question_mark_and_ready_again() {
             "IS", "0A,01", // not a digit
             "IS", "01;01", // not a comma
             "IS", "02,02", "NM", "03,03", "A", // a one-letter name other than W
+            "NM", "03,03", "@@", // the name 0000 (it would read as a wall)
         ],
         0,
     );
@@ -104,7 +105,7 @@ fn bad_input_gets_a_question_mark_and_ready_again() {
         "\nREADY\nXX?\nREADY\nI?\nREADY\nFS\n?\nREADY\nGO\n?\nREADY\nCN\n?\nREADY\nTP\n?\nREADY\n\
          H\nREADY\nIS\nINIT STATE=(16?\nREADY\nIS\nINIT STATE=(00?\nREADY\nIS\nINIT STATE=(0A?\n\
          READY\nIS\nINIT STATE=(01;?\nREADY\nIS\nINIT STATE=(02,02)\nGR AT EQ. FS?\n\
-         READY\nNM\nOBJECT AT (03,03)\nNAME=A?\nREADY\n"
+         READY\nNM\nOBJECT AT (03,03)\nNAME=A?\nREADY\nNM\nOBJECT AT (03,03)\nNAME=@@?\nREADY\n"
     );
 }
 
