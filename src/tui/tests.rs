@@ -220,28 +220,31 @@ fn a_collision_with_the_unknown_wall_is_marked() {
     let (mut rs, mut app) = film();
     // (2,2) to (14,5): E along y = 2, then NE at the end (the path ends with its
     // diagonals), under the extended wall (cells x = 12, y = 4…13: 11–12 in east, 3–13 in
-    // north), which the planner does not know: the fingers' tops (0.75 in tall, so 0.375 in
-    // above the carriage) hit its south face, y = 3 in, and the y motor loses pulses.
+    // north), which the planner does not know: the fingers' tops (0.375 in above the carriage)
+    // meet its south face, y = 3 in; a contact sensor closes, the planner stops, backs off and
+    // asks for the wall's name. No pulse is lost.
     rs.script_lines(["IS", "02,02", "FS", "14,05", "GO"]);
     app.run_to(&mut rs, 60 * S);
     let lost = rs.plant().truth().lost_pulses;
-    assert!(lost.x + lost.y > 0, "{lost:?}\n{}", app.paper.text());
+    assert_eq!(lost.x + lost.y, 0, "{lost:?}");
+    assert!(
+        app.paper
+            .text()
+            .contains("COLLISION\nOBJECT AT (12,04)\nNAME="),
+        "{}",
+        app.paper.text()
+    );
     let b = frame(&app, &rs, 80, 24);
+    // The mark is where the jaws were when the touch was seen: a little way into the NE step
+    // from the last point occupied, (12,2) = (11.5, 1.5) in, under the wall's south face.
     let first = app.collisions[0];
-    // Blocked by the wall's west face at 11 in: the carriage's centre stops west of it.
-    assert!((first[1] - 2.625).abs() < 0.02, "{first:?}");
-    assert!(first[0] > 10.5 && first[0] < 12.5, "{first:?}");
+    assert!(first[0] > 11.5 && first[0] < 12.0, "{first:?}");
+    assert!(first[1] > 2.0 && first[1] < 3.0, "{first:?}");
     let marks: Vec<(u16, u16)> = (0..b.area.height)
         .flat_map(|y| (0..36).map(move |x| (x, y)))
         .filter(|&p| b[p].symbol() == "X" && b[p].fg == ratatui::style::Color::Red)
         .collect();
-    // y = 2.625 in: row ⌊12.375·1.133⌋ = 14, buffer row 15.
     assert!(!marks.is_empty(), "{}", screen(&b));
-    assert!(
-        marks.iter().all(|&(_, y)| y == 15),
-        "{marks:?}\n{}",
-        screen(&b)
-    );
 }
 
 #[test]
