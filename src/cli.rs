@@ -147,6 +147,10 @@ pub enum Pacing {
     Immediate,
 }
 
+/// The default of `manip8 run --end-quiet`, in seconds: the planner's longest silent stretch
+/// (Ford's algorithm on a crowded 15 × 15 graph, a few passes of about 0.1 s) with a wide margin.
+pub const END_QUIET_DEFAULT: &str = "5";
+
 /// `manip8 run`.
 #[derive(Debug, Clone, Args)]
 pub struct RunCmdArgs {
@@ -171,6 +175,13 @@ pub struct RunCmdArgs {
     /// When the scripted operator types each line.
     #[arg(long, value_enum, default_value_t = Pacing::Settled)]
     pub pacing: Pacing,
+    /// Once the script is used up, how long the program must wait for input with the teletype
+    /// quiet and the jaws still before the run ends, in emulated seconds: long enough for the
+    /// planner to plan (Ford's algorithm prints nothing while it runs) and carry out the last
+    /// command. 0 ends the run as soon as the operator would have typed another line.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds,
+          default_value = END_QUIET_DEFAULT)]
+    pub end_quiet: Nanos,
     /// Switch register (octal).
     #[arg(long, default_value = "0000", value_parser = parse_word, value_name = "OCTAL")]
     pub sr: u16,

@@ -174,8 +174,11 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
         drive(
             &mut rs,
             &keyboard,
-            speed,
-            args.limit_time,
+            Pace {
+                speed,
+                limit: args.limit_time,
+                end_quiet: args.end_quiet,
+            },
             recorder.as_mut(),
         )?
     };
@@ -307,14 +310,39 @@ fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmw
     Ok(Firmware { label, start })
 }
 
+/// How [`drive`] paces a run and when it ends it.
+#[derive(Debug, Clone, Copy)]
+struct Pace {
+    /// Emulated time per wall-clock second (1.0 is real time); `None` as fast as possible.
+    speed: Option<f64>,
+    /// Stop after this much emulated time.
+    limit: Option<Nanos>,
+    /// Once the script is used up, end the run when the program has wanted input with the
+    /// teletype quiet and the jaws still for this long (`--end-quiet`); 0 ends it at once.
+    end_quiet: Nanos,
+}
+
 /// Runs the session to its end and says how it ended.
+///
+/// The end of a script is not the end of the work: the operator's last line may start a
+/// command that plans silently and then moves the jaws (`CY` runs Ford's algorithm for a
+/// while before the carry). So when the scripted operator would type a line and has none left,
+/// the run goes on as an operator who has said everything would watch it: it ends once the
+/// program wants input and nothing has been printed and no motor pulse issued for
+/// `pace.end_quiet` (the scripted operator's pacing becomes [`OperatorPacing::Settled`] with
+/// that time, so the rig decides it at exact emulated times, as it decides every line).
 fn drive(
     rs: &mut RigSystem<Table>,
     keyboard: &Keyboard,
-    speed: Option<f64>,
-    limit: Option<Nanos>,
+    pace: Pace,
     mut recorder: Option<&mut Recorder>,
 ) -> Result<Ended> {
+    let Pace {
+        speed,
+        limit,
+        end_quiet,
+    } = pace;
+    let mut settling = end_quiet == 0;
     let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
     // A picture samples the jaws every 10 ms, so it needs the short slices.
     let slice =
@@ -335,7 +363,13 @@ fn drive(
         let stopped = match keyboard {
             Keyboard::Script => match rs.run_script(slice_end) {
                 SessionStop::Halted => Some(Outcome::Halted),
-                SessionStop::ScriptDone => Some(Outcome::InputUsedUp),
+                SessionStop::ScriptDone if settling => Some(Outcome::InputUsedUp),
+                SessionStop::ScriptDone => {
+                    // Now wait, as the operator would, for the program to have finished.
+                    settling = true;
+                    rs.set_operator_pacing(OperatorPacing::Settled(end_quiet));
+                    None
+                }
                 SessionStop::Deadline | SessionStop::Breakpoint(_) => None,
             },
             Keyboard::Terminal(_) => match rs.run_until(slice_end) {

@@ -210,6 +210,116 @@ fn a_script_is_typed_line_by_line_and_ends_the_run() {
         })
         .collect();
     assert_eq!(typed, ["2", "\r", "3", "\r"]);
+    // The run ends once the program has wanted input with the teletype quiet (and the jaws
+    // still: the moves end before "OK") for --end-quiet's default 5 s after the last "?",
+    // at the first instruction boundary from then on (the KSF loop's turn is 5.75 µs).
+    let end = r["emulated_ns"].as_u64().unwrap();
+    let quiet_from = last_printed_ns(&transcript) + 5_000_000_000;
+    assert!(end >= quiet_from && end < quiet_from + 6_000, "{end}");
+}
+
+/// The emulated time of the last printed character in a `--transcript` file.
+fn last_printed_ns(transcript: &Path) -> u64 {
+    read(transcript)
+        .lines()
+        .rfind(|l| l.contains("\"printed\""))
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).expect("JSON line");
+            v["t_ns"].as_u64().expect("t_ns")
+        })
+        .expect("something was printed")
+}
+
+/// The thesis's film, scripted: firmware/scripts/film.txt.
+const FILM_SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/firmware/scripts/film.txt");
+
+/// The blocks' names and centres (inches) in a report.
+fn block_poses(r: &serde_json::Value) -> Vec<(String, f64, f64)> {
+    r["table"]["blocks"]
+        .as_array()
+        .expect("blocks")
+        .iter()
+        .map(|b| {
+            (
+                b["name"].as_str().unwrap().to_string(),
+                b["x_in"].as_f64().unwrap(),
+                b["y_in"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// The film's last line ("03,03" of CY) starts a carry that plans silently for a while before
+/// it moves; the run goes on until the planner has carried B1 to (3, 3), released it and
+/// typed READY, and ends 5 s (--end-quiet) after that READY.
+#[test]
+fn the_film_script_runs_to_the_end_of_its_last_carry() {
+    let report = scratch("film", "report.json");
+    let transcript = scratch("film", "transcript.jsonl");
+    let out = manip8_run(&[
+        "--scenario",
+        "film",
+        "--script",
+        FILM_SCRIPT,
+        "--limit-time",
+        "400",
+        "--report",
+        report.to_str().unwrap(),
+        "--transcript",
+        transcript.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).replace('\r', "");
+    assert!(
+        text.ends_with("READY\nPK\nNAME=B1\nWIDTH=0.75 IN\nREADY\nCY\nCARRY TO (03,03)\nREADY\n"),
+        "{text}"
+    );
+    let r = json(&report);
+    assert_eq!(r["stop"], "script done");
+    // Grid point (i, j) is at (i - 0.5, j - 0.5) inches: A (which the operator named A1) was
+    // carried to (8, 14), the unknown block (named B1 after the collision) to (3, 3).
+    assert_eq!(
+        block_poses(&r),
+        vec![
+            ("A".to_string(), 7.5, 13.5),
+            ("unknown".to_string(), 2.5, 2.5)
+        ]
+    );
+    assert!(r["table"]["grasped"].is_null(), "{}", r["table"]);
+    for motor in ["x", "y", "jaw"] {
+        assert_eq!(r["table"]["lost_pulses"][motor], 0, "{motor}");
+        assert_eq!(r["rig"][motor]["lost"], 0, "{motor}");
+    }
+    // The end: 5 s of quiet after the last READY (the jaws were still by then), at the first
+    // instruction boundary from then on.
+    let end = r["emulated_ns"].as_u64().unwrap();
+    let quiet_from = last_printed_ns(&transcript) + 5_000_000_000;
+    assert!(end >= quiet_from && end < quiet_from + 20_000, "{end}");
+}
+
+/// `--end-quiet 0` ends the run as soon as the operator would type a line and has none: in the
+/// film that is while the planner still plans the carry (nothing moved, B1 still held).
+#[test]
+fn end_quiet_zero_stops_when_the_operator_would_type() {
+    let report = scratch("film-0", "report.json");
+    let out = manip8_run(&[
+        "--script",
+        FILM_SCRIPT,
+        "--end-quiet",
+        "0",
+        "--limit-time",
+        "400",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout).replace('\r', "");
+    assert!(text.ends_with("CY\nCARRY TO (03,03)\n"), "{text}");
+    let r = json(&report);
+    assert_eq!(r["stop"], "script done");
+    assert_eq!(r["table"]["grasped"], "unknown");
+    // B1 is where it was picked up, (8, 10), held in the jaws.
+    assert_eq!(block_poses(&r)[1], ("unknown".to_string(), 7.5, 9.5));
 }
 
 /// Standard input that is not a terminal is the operator's lines, like --script.
@@ -472,6 +582,7 @@ fn bad_option_values_are_bad_input() {
         &["--speed", "0", "--limit-time", "1"],
         &["--touch", "maybe", "--limit-time", "1"],
         &["--realtime", "--speed", "2", "--limit-time", "1"],
+        &["--end-quiet", "-1", "--limit-time", "1"],
     ] {
         let out = manip8_run(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));

@@ -76,6 +76,8 @@ pub struct App {
     pub collisions: Vec<[f64; 2]>,
     /// Lost pulses seen so far (all motors).
     lost: u64,
+    /// When the rig's contact flag was last set, as last seen.
+    touched: Option<Nanos>,
     /// The wall-clock moment and emulated time the pacing counts from.
     base: Option<(Instant, Nanos)>,
     /// The last measurement window's start, for the host speed ratio.
@@ -98,6 +100,7 @@ impl App {
             table_size,
             collisions: Vec::new(),
             lost: 0,
+            touched: None,
             base: None,
             window: None,
             ratio: None,
@@ -199,12 +202,14 @@ impl App {
         self.paper.update(rs.transcript().entries());
     }
 
-    /// Marks where the jaws were when a motor lost pulses (they were blocked: a collision).
+    /// Marks where the jaws were when a motor lost pulses (they were blocked) or the contact
+    /// flag was newly set (a sensor closed, usually before any pulse is lost): a collision.
     fn note_collisions(&mut self, rs: &RigSystem<Table>) {
         let truth = rs.plant().truth();
         let l = truth.lost_pulses;
         let lost = l.x + l.y;
-        if lost > self.lost {
+        let touched = rs.rig().state().contact_flag_at;
+        if lost > self.lost || touched != self.touched {
             let at = [truth.jaws.actual_x_in, truth.jaws.actual_y_in];
             let fresh = self
                 .collisions
@@ -215,6 +220,7 @@ impl App {
             }
         }
         self.lost = lost;
+        self.touched = touched;
     }
 }
 

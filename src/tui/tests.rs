@@ -221,14 +221,17 @@ fn a_collision_with_the_unknown_wall_is_marked() {
     // (2,2) to (14,5): E along y = 2, then NE at the end (the path ends with its
     // diagonals), under the extended wall (cells x = 12, y = 4…13: 11–12 in east, 3–13 in
     // north), which the planner does not know: the fingers' tops (0.75 in tall, so 0.375 in
-    // above the carriage) hit its south face, y = 3 in, and the y motor loses pulses.
+    // above the carriage) come within the sensors' 0.012 in of its south face, y = 3 in, and
+    // a contact sensor sets the rig's contact flag (before the y motor loses a pulse), which
+    // the console marks as a collision.
     rs.script_lines(["IS", "02,02", "FS", "14,05", "GO"]);
     app.run_to(&mut rs, 60 * S);
-    let lost = rs.plant().truth().lost_pulses;
-    assert!(lost.x + lost.y > 0, "{lost:?}\n{}", app.paper.text());
+    let flag = rs.rig().state().contact_flag_at;
+    assert!(flag.is_some(), "{}", app.paper.text());
     let b = frame(&app, &rs, 80, 24);
     let first = app.collisions[0];
-    // Blocked by the wall's west face at 11 in: the carriage's centre stops west of it.
+    // Touching the wall's south face from below, west of its east face at 12 in: y within a
+    // pulse or two of 3 - 0.375 = 2.625 in.
     assert!((first[1] - 2.625).abs() < 0.02, "{first:?}");
     assert!(first[0] > 10.5 && first[0] < 12.5, "{first:?}");
     let marks: Vec<(u16, u16)> = (0..b.area.height)

@@ -152,6 +152,9 @@ pub struct RigState {
     pub motor_register: u16,
     /// Pulse counts in [`Motor::ALL`] order.
     pub pulses: [PulseCount; 3],
+    /// The tick that last pulsed a motor (issued, whether or not it moved), if any has: an
+    /// operator waiting for the jaws to come to rest counts from here.
+    pub last_pulse_at: Option<Nanos>,
     /// Contact flag.
     pub contact_flag: bool,
     /// When the contact flag was last set.
@@ -363,6 +366,7 @@ impl<P: Plant> Rig<P> {
             self.catch_up(at);
         }
         for (motor, direction) in enabled_motors(self.state.motor_register) {
+            self.state.last_pulse_at = Some(at);
             let moved = self.plant.pulse(motor, direction);
             let count = &mut self.state.pulses[motor.index()];
             count.issued += 1;

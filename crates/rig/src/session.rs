@@ -20,7 +20,7 @@ use pdp8::system::System;
 use pdp8::tape::Image;
 use pdp8::time::Nanos;
 
-use crate::plant::{Motor, Plant};
+use crate::plant::Plant;
 use crate::rig::{Rig, RigOptions};
 
 /// One line of the session's transcript.
@@ -105,9 +105,6 @@ pub struct RigSystem<P: Plant + 'static> {
     wanted_since: Option<Nanos>,
     /// When the last character finished printing.
     last_print: Option<Nanos>,
-    /// Motor pulses issued so far, as the operator last saw them, and when they last changed:
-    /// an operator waits for the jaws to come to rest, not only for the teletype to fall silent.
-    seen_pulses: (u64, Option<Nanos>),
 }
 
 /// When the scripted operator types its next line.
@@ -172,7 +169,6 @@ impl<P: Plant + 'static> RigSystem<P> {
             transcript: Transcript::default(),
             pacing: OperatorPacing::default(),
             wanted_since: None,
-            seen_pulses: (0, None),
             last_print: None,
         }
     }
@@ -360,15 +356,11 @@ impl<P: Plant + 'static> RigSystem<P> {
         if self.console().printer_busy() {
             return Operator::LookAt(now + quiet);
         }
-        let pulses: u64 = [Motor::X, Motor::Y, Motor::Jaw]
-            .into_iter()
-            .map(|m| self.rig().pulses(m).issued)
-            .sum();
-        if pulses != self.seen_pulses.0 {
-            self.seen_pulses = (pulses, Some(now));
-        }
+        // An operator waits for the jaws to come to rest, not only for the teletype to fall
+        // silent: the rig knows the tick of the last pulse exactly, so the decision does not
+        // depend on how often the host looks in.
         let last_motion = if settled {
-            self.seen_pulses.1.unwrap_or(0)
+            self.rig().state().last_pulse_at.unwrap_or(0)
         } else {
             0
         };

@@ -379,6 +379,66 @@ fn an_immediate_operator_types_ahead_as_soon_as_the_line_is_taken() {
     assert_eq!(sys.transcript().text(), "?2\nOK\n?4\nOK\n?");
 }
 
+/// Runs `drift.pa` (the jaws move on after the prompt; the last pulse on tick 50 at 6.0 µs +
+/// 500 ms) with one scripted line under `pacing`, handing `run_script` slices of `slice`.
+fn drift(pacing: OperatorPacing, slice: Nanos) -> RigSystem<KinematicPlant> {
+    let p = Program::assemble("drift.pa", include_str!("programs/drift.pa"));
+    let mut sys = RigSystem::new(KinematicPlant::default(), recording());
+    sys.set_operator_pacing(pacing);
+    sys.load_image(&p.asm.image);
+    sys.script_lines(["A"]);
+    sys.start(0o200);
+    let mut end = 0;
+    loop {
+        end += slice;
+        match sys.run_script(end) {
+            SessionStop::Deadline => assert!(end < 5_000 * MS, "drift.pa does not halt"),
+            stop => {
+                assert_eq!(stop, SessionStop::Halted);
+                return sys;
+            }
+        }
+    }
+}
+
+/// When the line of `drift` was typed.
+fn typed_at(sys: &RigSystem<KinematicPlant>) -> Nanos {
+    sys.transcript()
+        .entries()
+        .iter()
+        .find_map(|e| match e {
+            TranscriptEntry::Typed { at, .. } => Some(*at),
+            TranscriptEntry::Printed { .. } => None,
+        })
+        .expect("the line was typed")
+}
+
+#[test]
+fn a_settled_operator_waits_for_the_last_pulse_however_the_host_slices_the_run() {
+    let last_pulse = 6_000 + 50 * 10 * MS;
+    let settled = drift(OperatorPacing::Settled(500 * MS), 10 * MS);
+    assert_eq!(settled.plant().x(), 50 + 50);
+    assert_eq!(settled.rig().state().last_pulse_at, Some(last_pulse));
+    assert_eq!(settled.transcript().text(), "?A");
+    // The "?" finished printing about 100 ms in; the jaws stopped at 500.006 ms; the operator
+    // types 0.5 s after that, at the first look (instruction boundary) from then on: the
+    // WAIT loop's turn is under 20 µs.
+    let at = typed_at(&settled);
+    assert!(
+        at >= last_pulse + 500 * MS && at < last_pulse + 500 * MS + 20_000,
+        "{at}"
+    );
+    // The same run in slices of 1 ms, 7 ms and 1 s: the same moment, the same transcript.
+    for slice in [MS, 7 * MS, 1_000 * MS] {
+        let other = drift(OperatorPacing::Settled(500 * MS), slice);
+        assert_eq!(other.transcript(), settled.transcript(), "slice {slice}");
+        assert_eq!(other.now(), settled.now(), "slice {slice}");
+    }
+    // A quiet operator only waits for the teletype: 0.5 s after the "?", while the jaws move.
+    let quiet = typed_at(&drift(OperatorPacing::Quiet(500 * MS), 10 * MS));
+    assert!(quiet > 600 * MS && quiet < 601 * MS, "{quiet}");
+}
+
 #[test]
 fn collision_recovery_undoes_exactly_the_pulses_issued() {
     let p = Program::assemble("collide.pa", include_str!("programs/collide.pa"));
