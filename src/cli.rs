@@ -28,7 +28,9 @@ pub enum Command {
     Tape(TapeArgs),
     /// Boot a program on the manipulator rig with the plotting table of a scenario.
     Run(RunCmdArgs),
-    /// The console-teletype demonstration: a banner, then an echo of what is typed.
+    /// Show the thesis's film: the planner on the `film` table plays the film's dialogue
+    /// (grasp, carry, collisions, walls), in the operator's console at a terminal, at ten times
+    /// real time. `--echo`: the console-teletype echo demonstration.
     Demo(DemoArgs),
     /// Write the built-in planner's paper tape (BIN) and listing, to load it elsewhere (SIMH, a
     /// real PDP-8/I with this rig) or to read it.
@@ -118,12 +120,31 @@ pub struct TapeArgs {
     pub run: RunArgs,
 }
 
-/// Options of the teletype demonstration.
+/// The default of `manip8 demo --speed`: ten times real time (the film's 2½ emulated minutes
+/// in about 15 s, the teletype still readable as it prints).
+pub const DEMO_SPEED_DEFAULT: &str = "10";
+
+/// Options of `manip8 demo`.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
-    /// Run as fast as the host allows instead of at the real machine's speed.
+    /// Pace emulated time to N times real time (N > 0, decimal).
+    #[arg(long, value_name = "N", value_parser = parse_speed, default_value = DEMO_SPEED_DEFAULT,
+          conflicts_with_all = ["fast", "realtime"])]
+    pub speed: f64,
+    /// Real time: the 1968 machine's own pace (same as --speed 1).
+    #[arg(long, conflicts_with = "fast")]
+    pub realtime: bool,
+    /// As fast as the host allows (with --echo: instead of the real machine's speed).
     #[arg(long)]
     pub fast: bool,
+    /// The bare teletype on standard output even at a terminal (the default when standard
+    /// output is not a terminal).
+    #[arg(long)]
+    pub no_tui: bool,
+    /// The console-teletype demonstration instead (firmware/demo/: a banner, then an echo of
+    /// what is typed).
+    #[arg(long, conflicts_with_all = ["speed", "realtime", "no_tui"])]
+    pub echo: bool,
 }
 
 /// A two-position switch on the rig's panel.

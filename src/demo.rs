@@ -1,8 +1,17 @@
-//! `manip8 demo`: boot the console-teletype demonstration program, at the real machine's speed.
+//! `manip8 demo`: show a new user the thesis's film, or (`--echo`) the console-teletype
+//! demonstration.
 //!
-//! The program is PAL-8 source in `firmware/demo/`, assembled by pal8 when manip8 is built
-//! and embedded in the binary: a banner at ten characters a second, then an echo of what is
-//! typed, all in emulated 1968 time.
+//! The film is `manip8 run` on the `film` scenario with the built-in planner and the film's
+//! dialogue (`firmware/scripts/film.txt`, embedded) typed by the scripted operator: name block A
+//! and pick it up, carry it to (8, 14), go for (10, 3) and meet the unknown block (named B1),
+//! go for (14, 14) and feel along the unknown wall (ten `W`s), pick B1 up and carry it to
+//! (3, 3). It goes through `run_cmd::run_with`, so what it prints is exactly what
+//! `manip8 run --scenario film --script firmware/scripts/film.txt` prints, and at a terminal it
+//! is the same operator's console as `manip8 run --tui`.
+//!
+//! The echo demonstration is PAL-8 source in `firmware/demo/`, assembled by pal8 when manip8 is
+//! built and embedded in the binary: a banner at ten characters a second, then an echo of what
+//! is typed, all in emulated 1968 time.
 
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -11,19 +20,69 @@ use anyhow::{Context, Result};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
-use crate::cli::DemoArgs;
+use crate::cli::{Cli, Command, DemoArgs};
+use crate::run_cmd::{Operator, run_with};
 use crate::session::{Keyboard, SessionOptions};
 use crate::tape_cmd::run_on_console;
 use crate::terminal::RawTerminal;
+use crate::tui::Speed;
 
-/// The demonstration's memory image, assembled at build time (address, word).
+/// The echo demonstration's memory image, assembled at build time (address, word).
 const DEMO_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/demo_image.rs"));
 /// Its start address.
 const DEMO_START: u16 = include!(concat!(env!("OUT_DIR"), "/demo_start.rs"));
+/// The film's dialogue: the operator's lines, one a line.
+pub(crate) const FILM_SCRIPT: &str = include_str!("../firmware/scripts/film.txt");
 
-/// Runs the demonstration.
-#[allow(clippy::print_stderr)]
+/// Runs `manip8 demo`.
 pub fn run(args: &DemoArgs) -> Result<ExitCode> {
+    if args.echo { echo(args) } else { film(args) }
+}
+
+/// The film: `manip8 run` with its defaults (the planner on `film`), the embedded script, at
+/// the chosen speed, in the console when standard output is a terminal.
+#[allow(clippy::print_stderr)]
+fn film(args: &DemoArgs) -> Result<ExitCode> {
+    let mut cli = <Cli as clap::Parser>::parse_from(["manip8", "run"]);
+    let Some(Command::Run(mut run)) = cli.command.take() else {
+        unreachable!("parsing `manip8 run` gives the run command");
+    };
+    let speed = if args.fast {
+        None
+    } else if args.realtime {
+        Some(1.0)
+    } else {
+        Some(args.speed)
+    };
+    let tui = !args.no_tui && std::io::stdout().is_terminal();
+    run.speed = speed;
+    run.tui = tui;
+    run.no_tui = !tui;
+    if !tui {
+        let pace = speed.map_or("as fast as the host allows".to_string(), |n| {
+            if n == 1.0 {
+                "in real time".to_string()
+            } else {
+                format!("at {n}× real time")
+            }
+        });
+        eprintln!(
+            "manip8 demo: Whitney's planner on the film table plays the film's dialogue \
+             (firmware/scripts/film.txt) {pace}."
+        );
+    }
+    run_with(
+        &run,
+        Operator {
+            script: Some(FILM_SCRIPT.to_string()),
+            console_speed: Some(speed.map_or(Speed::Max, Speed::Times)),
+        },
+    )
+}
+
+/// The console-teletype echo demonstration, at the real machine's speed (or `--fast`).
+#[allow(clippy::print_stderr)]
+fn echo(args: &DemoArgs) -> Result<ExitCode> {
     let mut system = System::new(MachineOptions::default());
     system.machine.load_image(DEMO_IMAGE);
     system.machine.load_address(DEMO_START);

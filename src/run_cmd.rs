@@ -95,6 +95,37 @@ pub fn run_default() -> Result<ExitCode> {
 
 /// Runs `manip8 run`.
 pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
+    let script = match &args.script {
+        Some(path) => Some(
+            std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the script {}", path.display()))?,
+        ),
+        None => None,
+    };
+    run_with(
+        args,
+        Operator {
+            script,
+            console_speed: None,
+        },
+    )
+}
+
+/// What a run takes besides its command line (`args.script` is not read: the lines are here).
+pub(crate) struct Operator {
+    /// The scripted operator's lines, one a line; `None`: the terminal or standard input.
+    pub script: Option<String>,
+    /// The console's speed at the start; `None`: `--speed`/`--realtime`, else real time.
+    pub console_speed: Option<crate::tui::Speed>,
+}
+
+/// Runs `manip8 run` with `args`, the operator given by `operator` (`manip8 demo` plays the
+/// film's embedded script through here).
+pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode> {
+    let Operator {
+        script,
+        console_speed,
+    } = operator;
     let (mut scenario, scenario_label) = load_scenario(&args.scenario)?;
     if args.corner_sensors {
         scenario.options.corner_sensors = true;
@@ -113,13 +144,6 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
         Pacing::Immediate => OperatorPacing::Immediate,
     });
     let firmware = load_firmware(&mut rs, args.firmware.as_deref())?;
-    let script = match &args.script {
-        Some(path) => Some(
-            std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read the script {}", path.display()))?,
-        ),
-        None => None,
-    };
     // Open the output files before running, so that a bad path is bad input, not a lost run.
     let report_file = args.report.as_deref().map(create).transpose()?;
     let transcript_file = args.transcript.as_deref().map(create).transpose()?;
@@ -131,6 +155,7 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
             && std::io::stdin().is_terminal()
             && std::io::stdout().is_terminal());
     let table_size = scenario.table_size;
+    let scripted = script.is_some();
     let keyboard = match script {
         Some(text) if tui => {
             rs.script_lines(text.lines().map(str::to_string));
@@ -163,13 +188,25 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     let svg_title = format!("manip8 run: {} on {}", firmware.label, scenario_label);
     let ended = if tui {
         // The console starts at real time unless a speed is given; keys change it.
-        let speed = crate::tui::Speed::Times(speed.unwrap_or(1.0));
+        let speed = console_speed.unwrap_or(crate::tui::Speed::Times(speed.unwrap_or(1.0)));
         let picture = crate::tui::Picture {
             recorder: recorder.as_mut(),
             path: args.svg.clone(),
             title: svg_title.clone(),
         };
-        crate::tui::run(&mut rs, table_size, speed, args.limit_time, picture)?
+        // With a script the console says when it is done (the same rule as the bare
+        // teletype's end), and keeps running for the operator to look or type on.
+        let end_quiet = scripted.then_some(args.end_quiet);
+        crate::tui::run(
+            &mut rs,
+            table_size,
+            crate::tui::Options {
+                speed,
+                limit: args.limit_time,
+                end_quiet,
+            },
+            picture,
+        )?
     } else {
         drive(
             &mut rs,

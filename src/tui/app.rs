@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use pdp8::time::{MILLISECOND, Nanos};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use rig::RigSystem;
+use rig::{OperatorPacing, RigSystem, SessionStop};
 use table::Table;
 
 use super::belief::Addresses;
@@ -84,8 +84,13 @@ pub struct App {
     window: Option<(Instant, Nanos)>,
     /// Emulated seconds per host second over the last window.
     pub ratio: Option<f64>,
-    /// A message for the status line (where Ctrl-P wrote the picture).
+    /// A message for the status line (where Ctrl-P wrote the picture, the script's end).
     pub notice: Option<String>,
+    /// With a scripted operator: how long the program must have wanted input with nothing
+    /// printed and no motor pulse, once the lines are used up, for the script to be done.
+    pub end_quiet: Option<Nanos>,
+    /// When the scripted operator's dialogue was found done (emulated time).
+    pub script_done: Option<Nanos>,
 }
 
 impl App {
@@ -105,6 +110,8 @@ impl App {
             window: None,
             ratio: None,
             notice: None,
+            end_quiet: None,
+            script_done: None,
         }
     }
 
@@ -156,9 +163,23 @@ impl App {
         self.catch_up(rs);
     }
 
+    /// Runs to `t`: the scripted operator's lines as the program asks for them (the rig's
+    /// pacing, as `manip8 run --script` types them), then, once they are used up and the
+    /// program has been idle for [`App::end_quiet`], a notice that the script is done.
     fn run_chunk(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
         if rs.pending_script() > 0 {
             rs.run_script(t);
+        } else if let (Some(quiet), None) = (self.end_quiet, self.script_done) {
+            // No line is left, so the pacing now only decides when the dialogue is over: the
+            // same moment `manip8 run` ends a scripted run.
+            rs.set_operator_pacing(OperatorPacing::Settled(quiet));
+            if rs.run_script(t) == SessionStop::ScriptDone {
+                self.script_done = Some(rs.now());
+                self.notice = Some(format!(
+                    "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
+                    rs.now() as f64 / 1e9
+                ));
+            }
         }
         if rs.now() < t {
             rs.run_until(t);

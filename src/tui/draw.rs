@@ -291,11 +291,15 @@ fn draw_panel(frame: &mut Frame<'_>, area: Rect, app: &App, rs: &RigSystem<Table
             app.speed.label()
         )),
     ];
-    let mut lines = lines;
+    // The panel has room for three lines, so a notice (where Ctrl-P wrote the picture, the
+    // script's end) goes in its bottom border.
+    let mut block = Block::default().borders(Borders::ALL).title(" PDP-8/I ");
     if let Some(notice) = &app.notice {
-        lines.push(Line::raw(notice.clone()));
+        block = block.title_bottom(Line::styled(
+            format!(" {notice} "),
+            Style::default().add_modifier(Modifier::BOLD),
+        ));
     }
-    let block = Block::default().borders(Borders::ALL).title(" PDP-8/I ");
     frame.render_widget(Paragraph::new(lines).block(block), area);
 }
 

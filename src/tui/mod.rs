@@ -54,6 +54,19 @@ impl Picture<'_> {
     }
 }
 
+/// How the console runs.
+#[derive(Debug, Clone, Copy)]
+pub struct Options {
+    /// The speed at the start (Ctrl-R changes it).
+    pub speed: Speed,
+    /// Stop after this much emulated time.
+    pub limit: Option<Nanos>,
+    /// With a scripted operator: once its lines are used up, the console says the script is
+    /// done when the program has wanted input with nothing printed and no motor pulse for this
+    /// long (`--end-quiet`); the machine keeps running for the operator.
+    pub end_quiet: Option<Nanos>,
+}
+
 /// Restores the terminal when dropped (the normal end and an error alike).
 struct Guard;
 
@@ -63,21 +76,23 @@ impl Drop for Guard {
     }
 }
 
-/// Runs the console until the operator quits or `limit` of emulated time has passed; the
-/// machine must have been started. Returns how it ended (quit is `Interrupted`).
+/// Runs the console until the operator quits or `options.limit` of emulated time has passed;
+/// the machine must have been started. Returns how it ended (quit is `Interrupted`).
 pub fn run(
     rs: &mut RigSystem<Table>,
     table_size: [f64; 2],
-    speed: Speed,
-    limit: Option<Nanos>,
+    options: Options,
     mut picture: Picture<'_>,
 ) -> Result<Ended> {
-    let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
+    let deadline = options
+        .limit
+        .map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
     // ratatui::init enters raw mode and the alternate screen and installs a panic hook that
     // restores the terminal before the panic message is printed.
     let mut terminal = ratatui::try_init().context("opening the terminal for the console")?;
     let _guard = Guard;
-    let mut app = App::new(table_size, speed);
+    let mut app = App::new(table_size, options.speed);
+    app.end_quiet = options.end_quiet;
     let outcome = loop {
         let frame_start = Instant::now();
         app.frame(rs, frame_start, deadline);

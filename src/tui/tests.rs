@@ -290,3 +290,58 @@ fn a_grasp_is_named_over_the_table() {
         screen(&b)
     );
 }
+
+#[test]
+fn a_scripted_operator_plays_the_film_onto_the_paper_and_the_console_says_when_it_is_done() {
+    let (mut rs, mut app) = film();
+    // As `manip8 demo` runs it: `manip8 run`'s settled pacing, the film's script, and the
+    // end of the dialogue judged after 5 s of quiet.
+    rs.set_operator_pacing(rig::OperatorPacing::Settled(S / 2));
+    rs.script_lines(crate::demo::FILM_SCRIPT.lines());
+    app.end_quiet = Some(5 * S);
+    app.run_to(&mut rs, 60 * S);
+    // A minute in, the lines up to the first carry have been typed and echoed; not done yet.
+    assert!(
+        app.paper.text().contains("CY\nCARRY TO (08,14)\nREADY\n"),
+        "{}",
+        app.paper.text()
+    );
+    assert_eq!(app.script_done, None);
+    app.run_to(&mut rs, 200 * S);
+    let paper = app.paper.text();
+    assert_eq!(rs.pending_script(), 0);
+    // Every collision of the film was answered (B1 once, W ten times) and the last carry ran.
+    assert_eq!(paper.matches("COLLISION\n").count(), 11, "{paper}");
+    assert!(
+        paper.ends_with("PK\nNAME=B1\nWIDTH=0.75 IN\nREADY\nCY\nCARRY TO (03,03)\nREADY\n"),
+        "{paper}"
+    );
+    // Done 5 s after the last character printed (the jaws were still by then), at the first
+    // instruction boundary from then on.
+    let last_print = rs
+        .transcript()
+        .printed()
+        .last()
+        .map(|(at, _)| at)
+        .expect("printed");
+    let done = app.script_done.expect("the script is done");
+    assert!(
+        done >= last_print + 5 * S && done < last_print + 5 * S + 20_000,
+        "{done} {last_print}"
+    );
+    // The notice is in the panel's bottom border; the paper's last lines are on the screen.
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        row(&b, 23).contains("the script is done (at "),
+        "{}",
+        screen(&b)
+    );
+    let paper_rows: Vec<String> = (1..18)
+        .map(|y| row(&b, y).chars().skip(37).collect::<String>())
+        .collect();
+    assert!(
+        paper_rows.iter().any(|r| r.starts_with("CARRY TO (03,03)")),
+        "{}",
+        screen(&b)
+    );
+}
