@@ -317,7 +317,7 @@ pub const HELP: &[&str] = &[
     "Table",
     "  █ wall  ▒ block (letter at its centre)  ▌ jaws' fingers",
     "  magenta: the firmware's belief (w WALTBL, letter OBTABL)",
-    "  cyan · the planned path (3300–3377)  red X lost pulses",
+    "  cyan · planned path (3300–3377)  red X collision (touch, lost pulses)",
     "Start: IS and the jaws' grid point (film: 02,02), FS and the goal, GO.",
 ];
 
