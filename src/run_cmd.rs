@@ -95,6 +95,37 @@ pub fn run_default() -> Result<ExitCode> {
 
 /// Runs `manip8 run`.
 pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
+    let script = match &args.script {
+        Some(path) => Some(
+            std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the script {}", path.display()))?,
+        ),
+        None => None,
+    };
+    run_with(
+        args,
+        Operator {
+            script,
+            console_speed: None,
+        },
+    )
+}
+
+/// What a run takes besides its command line (`args.script` is not read: the lines are here).
+pub(crate) struct Operator {
+    /// The scripted operator's lines, one a line; `None`: the terminal or standard input.
+    pub script: Option<String>,
+    /// The console's speed at the start; `None`: `--speed`/`--realtime`, else real time.
+    pub console_speed: Option<crate::tui::Speed>,
+}
+
+/// Runs `manip8 run` with `args`, the operator given by `operator` (`manip8 demo` plays the
+/// film's embedded script through here).
+pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode> {
+    let Operator {
+        script,
+        console_speed,
+    } = operator;
     let (mut scenario, scenario_label) = load_scenario(&args.scenario)?;
     if args.corner_sensors {
         scenario.options.corner_sensors = true;
@@ -113,13 +144,6 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
         Pacing::Immediate => OperatorPacing::Immediate,
     });
     let firmware = load_firmware(&mut rs, args.firmware.as_deref())?;
-    let script = match &args.script {
-        Some(path) => Some(
-            std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read the script {}", path.display()))?,
-        ),
-        None => None,
-    };
     // Open the output files before running, so that a bad path is bad input, not a lost run.
     let report_file = args.report.as_deref().map(create).transpose()?;
     let transcript_file = args.transcript.as_deref().map(create).transpose()?;
@@ -131,6 +155,7 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
             && std::io::stdin().is_terminal()
             && std::io::stdout().is_terminal());
     let table_size = scenario.table_size;
+    let scripted = script.is_some();
     let keyboard = match script {
         Some(text) if tui => {
             rs.script_lines(text.lines().map(str::to_string));
@@ -163,19 +188,34 @@ pub fn run(args: &RunCmdArgs) -> Result<ExitCode> {
     let svg_title = format!("manip8 run: {} on {}", firmware.label, scenario_label);
     let ended = if tui {
         // The console starts at real time unless a speed is given; keys change it.
-        let speed = crate::tui::Speed::Times(speed.unwrap_or(1.0));
+        let speed = console_speed.unwrap_or(crate::tui::Speed::Times(speed.unwrap_or(1.0)));
         let picture = crate::tui::Picture {
             recorder: recorder.as_mut(),
             path: args.svg.clone(),
             title: svg_title.clone(),
         };
-        crate::tui::run(&mut rs, table_size, speed, args.limit_time, picture)?
+        // With a script the console says when it is done (the same rule as the bare
+        // teletype's end), and keeps running for the operator to look or type on.
+        let end_quiet = scripted.then_some(args.end_quiet);
+        crate::tui::run(
+            &mut rs,
+            table_size,
+            crate::tui::Options {
+                speed,
+                limit: args.limit_time,
+                end_quiet,
+            },
+            picture,
+        )?
     } else {
         drive(
             &mut rs,
             &keyboard,
-            speed,
-            args.limit_time,
+            Pace {
+                speed,
+                limit: args.limit_time,
+                end_quiet: args.end_quiet,
+            },
             recorder.as_mut(),
         )?
     };
@@ -307,14 +347,39 @@ fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmw
     Ok(Firmware { label, start })
 }
 
+/// How [`drive`] paces a run and when it ends it.
+#[derive(Debug, Clone, Copy)]
+struct Pace {
+    /// Emulated time per wall-clock second (1.0 is real time); `None` as fast as possible.
+    speed: Option<f64>,
+    /// Stop after this much emulated time.
+    limit: Option<Nanos>,
+    /// Once the script is used up, end the run when the program has wanted input with the
+    /// teletype quiet and the jaws still for this long (`--end-quiet`); 0 ends it at once.
+    end_quiet: Nanos,
+}
+
 /// Runs the session to its end and says how it ended.
+///
+/// The end of a script is not the end of the work: the operator's last line may start a
+/// command that plans silently and then moves the jaws (`CY` runs Ford's algorithm for a
+/// while before the carry). So when the scripted operator would type a line and has none left,
+/// the run goes on as an operator who has said everything would watch it: it ends once the
+/// program wants input and nothing has been printed and no motor pulse issued for
+/// `pace.end_quiet` (the scripted operator's pacing becomes [`OperatorPacing::Settled`] with
+/// that time, so the rig decides it at exact emulated times, as it decides every line).
 fn drive(
     rs: &mut RigSystem<Table>,
     keyboard: &Keyboard,
-    speed: Option<f64>,
-    limit: Option<Nanos>,
+    pace: Pace,
     mut recorder: Option<&mut Recorder>,
 ) -> Result<Ended> {
+    let Pace {
+        speed,
+        limit,
+        end_quiet,
+    } = pace;
+    let mut settling = end_quiet == 0;
     let deadline = limit.map_or(Nanos::MAX, |t| rs.now().saturating_add(t));
     // A picture samples the jaws every 10 ms, so it needs the short slices.
     let slice =
@@ -335,7 +400,13 @@ fn drive(
         let stopped = match keyboard {
             Keyboard::Script => match rs.run_script(slice_end) {
                 SessionStop::Halted => Some(Outcome::Halted),
-                SessionStop::ScriptDone => Some(Outcome::InputUsedUp),
+                SessionStop::ScriptDone if settling => Some(Outcome::InputUsedUp),
+                SessionStop::ScriptDone => {
+                    // Now wait, as the operator would, for the program to have finished.
+                    settling = true;
+                    rs.set_operator_pacing(OperatorPacing::Settled(end_quiet));
+                    None
+                }
                 SessionStop::Deadline | SessionStop::Breakpoint(_) => None,
             },
             Keyboard::Terminal(_) => match rs.run_until(slice_end) {

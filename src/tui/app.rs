@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use pdp8::time::{MILLISECOND, Nanos};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use rig::RigSystem;
+use rig::{OperatorPacing, RigSystem, SessionStop};
 use table::Table;
 
 use super::belief::Addresses;
@@ -76,7 +76,7 @@ pub struct App {
     pub collisions: Vec<[f64; 2]>,
     /// Lost pulses seen so far (all motors).
     lost: u64,
-    /// When the contact flag was last set, as last seen (a new time is a new touch).
+    /// When the rig's contact flag was last set, as last seen.
     touched: Option<Nanos>,
     /// The wall-clock moment and emulated time the pacing counts from.
     base: Option<(Instant, Nanos)>,
@@ -84,8 +84,13 @@ pub struct App {
     window: Option<(Instant, Nanos)>,
     /// Emulated seconds per host second over the last window.
     pub ratio: Option<f64>,
-    /// A message for the status line (where Ctrl-P wrote the picture).
+    /// A message for the status line (where Ctrl-P wrote the picture, the script's end).
     pub notice: Option<String>,
+    /// With a scripted operator: how long the program must have wanted input with nothing
+    /// printed and no motor pulse, once the lines are used up, for the script to be done.
+    pub end_quiet: Option<Nanos>,
+    /// When the scripted operator's dialogue was found done (emulated time).
+    pub script_done: Option<Nanos>,
 }
 
 impl App {
@@ -105,6 +110,8 @@ impl App {
             window: None,
             ratio: None,
             notice: None,
+            end_quiet: None,
+            script_done: None,
         }
     }
 
@@ -156,9 +163,23 @@ impl App {
         self.catch_up(rs);
     }
 
+    /// Runs to `t`: the scripted operator's lines as the program asks for them (the rig's
+    /// pacing, as `manip8 run --script` types them), then, once they are used up and the
+    /// program has been idle for [`App::end_quiet`], a notice that the script is done.
     fn run_chunk(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
         if rs.pending_script() > 0 {
             rs.run_script(t);
+        } else if let (Some(quiet), None) = (self.end_quiet, self.script_done) {
+            // No line is left, so the pacing now only decides when the dialogue is over: the
+            // same moment `manip8 run` ends a scripted run.
+            rs.set_operator_pacing(OperatorPacing::Settled(quiet));
+            if rs.run_script(t) == SessionStop::ScriptDone {
+                self.script_done = Some(rs.now());
+                self.notice = Some(format!(
+                    "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
+                    rs.now() as f64 / 1e9
+                ));
+            }
         }
         if rs.now() < t {
             rs.run_until(t);
@@ -202,16 +223,14 @@ impl App {
         self.paper.update(rs.transcript().entries());
     }
 
-    /// Marks where the jaws were when a motor lost pulses (they were blocked) or a contact
-    /// sensor closed (the rig's contact flag was set anew: a touch the planner recovers from).
+    /// Marks where the jaws were when a motor lost pulses (they were blocked) or the contact
+    /// flag was newly set (a sensor closed, usually before any pulse is lost): a collision.
     fn note_collisions(&mut self, rs: &RigSystem<Table>) {
         let truth = rs.plant().truth();
         let l = truth.lost_pulses;
         let lost = l.x + l.y;
         let touched = rs.rig().state().contact_flag_at;
-        let touch = touched.is_some() && touched != self.touched;
-        self.touched = touched;
-        if lost > self.lost || touch {
+        if lost > self.lost || touched != self.touched {
             let at = [truth.jaws.actual_x_in, truth.jaws.actual_y_in];
             let fresh = self
                 .collisions
@@ -222,6 +241,7 @@ impl App {
             }
         }
         self.lost = lost;
+        self.touched = touched;
     }
 }
 

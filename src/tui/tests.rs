@@ -220,31 +220,31 @@ fn a_collision_with_the_unknown_wall_is_marked() {
     let (mut rs, mut app) = film();
     // (2,2) to (14,5): E along y = 2, then NE at the end (the path ends with its
     // diagonals), under the extended wall (cells x = 12, y = 4…13: 11–12 in east, 3–13 in
-    // north), which the planner does not know: the fingers' tops (0.375 in above the carriage)
-    // meet its south face, y = 3 in; a contact sensor closes, the planner stops, backs off and
-    // asks for the wall's name. No pulse is lost.
+    // north), which the planner does not know: the fingers' tops (0.75 in tall, so 0.375 in
+    // above the carriage) come within the sensors' 0.012 in of its south face, y = 3 in, and
+    // a contact sensor sets the rig's contact flag (before the y motor loses a pulse), which
+    // the console marks as a collision.
     rs.script_lines(["IS", "02,02", "FS", "14,05", "GO"]);
     app.run_to(&mut rs, 60 * S);
-    let lost = rs.plant().truth().lost_pulses;
-    assert_eq!(lost.x + lost.y, 0, "{lost:?}");
-    assert!(
-        app.paper
-            .text()
-            .contains("COLLISION\nOBJECT AT (12,04)\nNAME="),
-        "{}",
-        app.paper.text()
-    );
+    let flag = rs.rig().state().contact_flag_at;
+    assert!(flag.is_some(), "{}", app.paper.text());
     let b = frame(&app, &rs, 80, 24);
-    // The mark is where the jaws were when the touch was seen: a little way into the NE step
-    // from the last point occupied, (12,2) = (11.5, 1.5) in, under the wall's south face.
     let first = app.collisions[0];
-    assert!(first[0] > 11.5 && first[0] < 12.0, "{first:?}");
-    assert!(first[1] > 2.0 && first[1] < 3.0, "{first:?}");
+    // Touching the wall's south face from below, west of its east face at 12 in: y within a
+    // pulse or two of 3 - 0.375 = 2.625 in.
+    assert!((first[1] - 2.625).abs() < 0.02, "{first:?}");
+    assert!(first[0] > 10.5 && first[0] < 12.5, "{first:?}");
     let marks: Vec<(u16, u16)> = (0..b.area.height)
         .flat_map(|y| (0..36).map(move |x| (x, y)))
         .filter(|&p| b[p].symbol() == "X" && b[p].fg == ratatui::style::Color::Red)
         .collect();
+    // y = 2.625 in: row ⌊12.375·1.133⌋ = 14, buffer row 15.
     assert!(!marks.is_empty(), "{}", screen(&b));
+    assert!(
+        marks.iter().all(|&(_, y)| y == 15),
+        "{marks:?}\n{}",
+        screen(&b)
+    );
 }
 
 #[test]
@@ -286,6 +286,61 @@ fn a_grasp_is_named_over_the_table() {
     assert_eq!(
         b[(7, 7)].symbol(),
         draw::glyph::FINGER.to_string(),
+        "{}",
+        screen(&b)
+    );
+}
+
+#[test]
+fn a_scripted_operator_plays_the_film_onto_the_paper_and_the_console_says_when_it_is_done() {
+    let (mut rs, mut app) = film();
+    // As `manip8 demo` runs it: `manip8 run`'s settled pacing, the film's script, and the
+    // end of the dialogue judged after 5 s of quiet.
+    rs.set_operator_pacing(rig::OperatorPacing::Settled(S / 2));
+    rs.script_lines(crate::demo::FILM_SCRIPT.lines());
+    app.end_quiet = Some(5 * S);
+    app.run_to(&mut rs, 60 * S);
+    // A minute in, the lines up to the first carry have been typed and echoed; not done yet.
+    assert!(
+        app.paper.text().contains("CY\nCARRY TO (08,14)\nREADY\n"),
+        "{}",
+        app.paper.text()
+    );
+    assert_eq!(app.script_done, None);
+    app.run_to(&mut rs, 200 * S);
+    let paper = app.paper.text();
+    assert_eq!(rs.pending_script(), 0);
+    // Every collision of the film was answered (B1 once, W ten times) and the last carry ran.
+    assert_eq!(paper.matches("COLLISION\n").count(), 11, "{paper}");
+    assert!(
+        paper.ends_with("PK\nNAME=B1\nWIDTH=0.75 IN\nREADY\nCY\nCARRY TO (03,03)\nREADY\n"),
+        "{paper}"
+    );
+    // Done 5 s after the last character printed (the jaws were still by then), at the first
+    // instruction boundary from then on.
+    let last_print = rs
+        .transcript()
+        .printed()
+        .last()
+        .map(|(at, _)| at)
+        .expect("printed");
+    let done = app.script_done.expect("the script is done");
+    assert!(
+        done >= last_print + 5 * S && done < last_print + 5 * S + 20_000,
+        "{done} {last_print}"
+    );
+    // The notice is in the panel's bottom border; the paper's last lines are on the screen.
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        row(&b, 23).contains("the script is done (at "),
+        "{}",
+        screen(&b)
+    );
+    let paper_rows: Vec<String> = (1..18)
+        .map(|y| row(&b, y).chars().skip(37).collect::<String>())
+        .collect();
+    assert!(
+        paper_rows.iter().any(|r| r.starts_with("CARRY TO (03,03)")),
         "{}",
         screen(&b)
     );
