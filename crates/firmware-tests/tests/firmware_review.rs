@@ -1,0 +1,424 @@
+//! A critical review of part 2 of the planner (collision recovery, EST, RT, TF/TN, PK/CY,
+//! grip sensing), by test. Tests marked `#[ignore = "bug: …"]` fail on the firmware as it is
+//! and say what is wrong; the others pin down behaviour that was checked and found right.
+//! Expected values are worked out by hand from docs/firmware.md and docs/table.md.
+#![allow(clippy::print_stdout)]
+
+use firmware_tests::{Session, addr};
+use pdp8::time::{MILLISECOND, Nanos, SECOND};
+use rig::{OperatorPacing, SessionStop};
+
+const S: Nanos = SECOND;
+
+/// Runs the dialogue like `firmware_touch.rs`'s `converse`: `lines` typed by the scripted
+/// operator; whenever the program asks `NAME=` after a collision, `answer` gives the reply.
+/// Returns whether the program came back to READY with nothing left to type.
+fn converse(
+    s: &mut Session,
+    lines: &[&str],
+    answer: &mut dyn FnMut(&str) -> String,
+    limit: Nanos,
+) -> bool {
+    s.sys
+        .set_operator_pacing(OperatorPacing::Settled(500 * MILLISECOND));
+    s.sys.script_lines(lines.iter().copied());
+    let deadline = s.sys.now() + limit;
+    while s.sys.now() < deadline {
+        match s.sys.run_script(deadline) {
+            SessionStop::ScriptDone => {
+                let text = s.text();
+                if text.ends_with("NAME=") {
+                    let reply = answer(&text);
+                    s.sys.script_lines([reply]);
+                } else if text.ends_with("READY\n") && !s.sys.console().printer_busy() {
+                    return true;
+                } else {
+                    s.sys.run_for(100 * MILLISECOND);
+                }
+            }
+            SessionStop::Breakpoint(_) => {}
+            SessionStop::Halted | SessionStop::Deadline => return false,
+        }
+    }
+    false
+}
+
+fn never(_: &str) -> String {
+    panic!("no collision expected")
+}
+
+/// A session on a table with the jaws at grid point `jaws` (opening `opening` inches) and
+/// blocks `(name, centre in inches)`.
+fn table(jaws: (i32, i32), opening: f64, blocks: &[(&str, [f64; 2])]) -> Session {
+    let mut toml = format!(
+        "[jaws]\ngrid = [{}, {}]\nopening = {opening:.2}\n",
+        jaws.0, jaws.1
+    );
+    for (name, at) in blocks {
+        toml.push_str(&format!(
+            "[[block]]\nname = \"{name}\"\nat = [{:.3}, {:.3}]\n",
+            at[0], at[1]
+        ));
+    }
+    let scenario = table::Scenario::from_toml(&toml, "review").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    s.sys
+        .set_operator_pacing(OperatorPacing::Settled(500 * MILLISECOND));
+    s
+}
+
+/// Grid point (x, y) as the table's inches.
+fn grid(x: i32, y: i32) -> [f64; 2] {
+    [f64::from(x) - 0.5, f64::from(y) - 0.5]
+}
+
+fn xy(x: u16, y: u16) -> u16 {
+    16 * x + y
+}
+
+fn w(s: &Session, name: &str) -> u16 {
+    s.word(s.symbol(name))
+}
+
+fn lost(s: &Session) -> u64 {
+    let t = s.sys.plant().truth();
+    t.lost_pulses.x + t.lost_pulses.y + t.lost_pulses.jaw
+}
+
+fn opening(s: &Session) -> i32 {
+    s.sys.plant().truth().jaws.opening_pulses
+}
+
+fn block_at(s: &Session, name: &str) -> (f64, f64) {
+    let t = s.sys.plant().truth();
+    let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
+    (b.x_in, b.y_in)
+}
+
+/// Starts `lines` and runs until `until` holds (or `limit` passes); returns whether it held.
+fn run_until(
+    s: &mut Session,
+    lines: &[&str],
+    until: &mut dyn FnMut(&Session) -> bool,
+    limit: Nanos,
+) -> bool {
+    s.sys.script_lines(lines.iter().copied());
+    let deadline = s.sys.now() + limit;
+    while s.sys.now() < deadline {
+        if until(s) {
+            return true;
+        }
+        s.sys.run_for(MILLISECOND);
+    }
+    false
+}
+
+/// The compass directions of the path digits as (dx, dy).
+const DIRS: [(i32, i32); 8] = [
+    (0, 1),
+    (1, 1),
+    (1, 0),
+    (1, -1),
+    (0, -1),
+    (-1, -1),
+    (-1, 0),
+    (-1, 1),
+];
+
+/// Shut jaws at (8, 8), an unknown block on the neighbour in direction `d`; IS 08,08, FS to
+/// that neighbour, GO: the jaws meet the block in the first step. Returns the session and the
+/// text after GO.
+fn hit(d: usize, opening: f64, block: [f64; 2], goal: (i32, i32)) -> (Session, String) {
+    let mut s = table((8, 8), opening, &[("B", block)]);
+    let fs = format!("{:02},{:02}", goal.0, goal.1);
+    let mut asked = 0;
+    let done = converse(
+        &mut s,
+        &["IS", "08,08", "FS", &fs, "GO"],
+        &mut |_| {
+            asked += 1;
+            "B1".to_string()
+        },
+        120 * S,
+    );
+    let text = s.text();
+    assert!(done, "direction {d}: {text}");
+    let after = text.rsplit_once("GO\n").map(|(_, t)| t.to_string());
+    (s, after.unwrap_or_default())
+}
+
+#[test]
+fn shut_jaws_estimate_the_block_hit_from_each_of_the_eight_directions() {
+    for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+        let (bx, by) = (8 + dx, 8 + dy);
+        let (s, after) = hit(d, 0.0, grid(bx, by), (bx, by));
+        // The estimate is the block's point; named B1 it holds the goal: NO PATH.
+        let expect = format!("COLLISION\nOBJECT AT ({bx:02},{by:02})\nNAME=B1\nNO PATH\nREADY\n");
+        assert_eq!(after, expect, "direction {d}");
+        // Undone exactly: back on (8, 8), nothing left over, nothing lost, B1 entered.
+        assert_eq!(s.jaws(), (750, 750), "direction {d}");
+        assert_eq!(
+            (w(&s, "LASTXY"), w(&s, "PART")),
+            (xy(8, 8), 0),
+            "direction {d}"
+        );
+        assert_eq!(lost(&s), 0, "direction {d}");
+        assert_eq!(s.word(addr::OBCNT), 1);
+        assert_eq!(
+            s.word(addr::OBTABL + 1),
+            xy(bx as u16, by as u16),
+            "direction {d}"
+        );
+        assert_eq!((w(&s, "PATHOK"), w(&s, "PKIND"), w(&s, "GOING")), (0, 0, 0));
+        let b = block_at(&s, "B");
+        let g = grid(bx, by);
+        assert!(
+            (b.0 - g[0]).abs() < 0.02 && (b.1 - g[1]).abs() < 0.02,
+            "direction {d}: B was not pushed: {b:?}"
+        );
+    }
+}
+
+/// Wide-open jaws (1.5 in: the fingers' outer faces 1.0 in from the centre, their ends
+/// 0.375 in north and south), an unknown block where it does not touch them, one step into
+/// it. `(direction, block's grid point, the goal of the one-step path)`.
+fn open_case(d: usize, b: (i32, i32)) {
+    let (dx, dy) = DIRS[d];
+    let goal = (8 + dx, 8 + dy);
+    let (s, after) = hit(d, 1.5, grid(b.0, b.1), goal);
+    let expect = format!("COLLISION\nOBJECT AT ({:02},{:02})\nNAME=B1\n", b.0, b.1);
+    assert!(after.starts_with(&expect), "direction {d}: {after}");
+    assert_eq!(lost(&s), 0, "direction {d}");
+    assert_eq!(s.word(addr::OBTABL + 1), xy(b.0 as u16, b.1 as u16));
+}
+
+#[test]
+fn open_jaws_estimate_a_face_contact_and_a_diagonal_end_contact() {
+    // East and west: the outer face meets a block two points away (face at 1.0 in, the
+    // block's near face at 1.625 in: 62 pulses into the step); its centre h + 25 + 37 beyond.
+    open_case(2, (10, 8));
+    open_case(6, (6, 8));
+    // Diagonally onto a neighbour's block: the leading finger's end meets its near face
+    // 25 pulses into the step; 75 ahead, 40 + 25 to the side: the block's point.
+    open_case(1, (9, 9));
+    open_case(3, (9, 7));
+    open_case(5, (7, 7));
+    open_case(7, (7, 9));
+}
+
+#[test]
+fn open_jaws_straddle_a_block_met_along_y() {
+    for d in [0, 4] {
+        let (dx, dy) = DIRS[d];
+        let (bx, by) = (8 + dx, 8 + dy);
+        let (s, after) = hit(d, 1.5, grid(bx, by), (bx, by));
+        assert_eq!(after, "READY\n", "direction {d}");
+        assert_eq!(s.jaws(), (100 * bx - 50, 100 * by - 50));
+        assert_eq!(lost(&s), 0);
+    }
+}
+
+#[test]
+#[ignore = "bug: EST puts a lone finger's end 40 pulses to the side whatever the opening; \
+            with open jaws the finger is h + 12 out, so the block is estimated a point short"]
+fn open_jaws_moving_along_y_onto_a_diagonal_neighbour_estimate_its_point() {
+    // North with the block on (9, 9): only the east finger's north end (0.875 in east of
+    // the centre) meets it; the block is at (9, 9), not (8, 9).
+    open_case(0, (9, 9));
+    open_case(4, (7, 7));
+}
+
+/// A named at (5, 6) on the grasp path, an unknown B beside it on (6, 6): PK A1 from (5, 3).
+#[test]
+#[ignore = "bug: a collision in PK's final approach (open jaws) with B beside the object is \
+            estimated at the object's own point: OBJECT OFF ITS POINT instead of B's (06,06)"]
+fn a_neighbour_met_in_pks_final_approach_is_estimated_at_its_point() {
+    let mut s = table((5, 3), 0.0, &[("A", grid(5, 6)), ("B", grid(6, 6))]);
+    let done = converse(
+        &mut s,
+        &["NM", "05,06", "A1", "IS", "05,03", "PK", "A1"],
+        &mut |_| "B1".to_string(),
+        120 * S,
+    );
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(
+        text.contains("PK\nNAME=A1\nCOLLISION\nOBJECT AT (06,06)\nNAME=B1\n"),
+        "{text}"
+    );
+    assert_eq!(lost(&s), 0);
+}
+
+/// A at (5, 5), the jaws shut at `jaws`, A named and the jaws registered with IS.
+fn one_block(jaws: (i32, i32)) -> Session {
+    one_at(jaws, (5, 5))
+}
+
+/// A at `a`, the jaws shut at `jaws`, A named and the jaws registered with IS.
+fn one_at(jaws: (i32, i32), a: (i32, i32)) -> Session {
+    let mut s = table(jaws, 0.0, &[("A", grid(a.0, a.1))]);
+    let nm = format!("{:02},{:02}", a.0, a.1);
+    let is = format!("{:02},{:02}", jaws.0, jaws.1);
+    assert!(converse(
+        &mut s,
+        &["NM", &nm, "A1", "IS", &is],
+        &mut never,
+        60 * S
+    ));
+    s
+}
+
+/// Types H now and runs until READY.
+fn h(s: &mut Session) {
+    s.sys.type_text("H");
+    assert!(s.until_ready(20 * S), "{}", s.text());
+}
+
+/// GO east from (5, 2) to (9, 2), H part of the way into the second step.
+fn stopped_on_row_2() -> Session {
+    let mut s = one_block((5, 2));
+    assert!(converse(&mut s, &["FS", "09,02"], &mut never, 30 * S));
+    assert!(run_until(
+        &mut s,
+        &["GO"],
+        &mut |s| s.jaws().0 >= 580,
+        10 * S
+    ));
+    h(&mut s);
+    assert!(s.text().ends_with("GO\nH\nREADY\n"), "{}", s.text());
+    s
+}
+
+#[test]
+#[ignore = "bug: H leaves STOPF set (RSTOP, MSTOP, RTB never clear it) and OPENJ/GRIP do \
+            not clear it: OP after an H does not move the jaws, CL says JAWS SHUT at once"]
+fn op_after_an_h_opens_the_jaws() {
+    let mut s = stopped_on_row_2();
+    assert!(converse(&mut s, &["OP"], &mut never, 10 * S));
+    assert!(s.text().ends_with("OP\nREADY\n"), "{}", s.text());
+    assert_eq!(opening(&s), 150, "the jaws wide open");
+}
+
+#[test]
+#[ignore = "bug: an abandoned PK leaves PKIND = 1 (only NOPTH, PDONE and SOFF clear it; IS \
+            and FS do not): the next plain path's end is taken for PK's, NOTHING GRASPED, \
+            and the object's place is forgotten"]
+fn a_plain_path_after_an_abandoned_pk_is_plain() {
+    let mut s = one_block((5, 2));
+    assert!(run_until(
+        &mut s,
+        &["PK", "A1"],
+        &mut |s| s.jaws().1 >= 180,
+        30 * S
+    ));
+    h(&mut s);
+    // Back to (5, 2) (the switches still hold 5000 after LOAD ADD: RT plans but does not go).
+    assert!(converse(&mut s, &["RT"], &mut never, 30 * S));
+    assert_eq!(s.jaws(), (450, 150));
+    // The operator gives up the grasp: a plain path east.
+    assert!(converse(
+        &mut s,
+        &["IS", "05,02", "FS", "08,02", "GO"],
+        &mut never,
+        60 * S
+    ));
+    let text = s.text();
+    assert!(text.ends_with("GO\nREADY\n"), "{text}");
+    assert_eq!(s.jaws(), (750, 150));
+    assert_eq!(
+        s.word(addr::OBTABL + 1),
+        xy(5, 5),
+        "A1 is still known at (5, 5)"
+    );
+    assert_eq!(w(&s, "PKIND"), 0);
+}
+
+#[test]
+#[ignore = "bug: H during PK's CLOSE is taken for jaws that shut on nothing: JAWS SHUT, \
+            NOTHING GRASPED, the object's place forgotten, no H typed"]
+fn h_during_the_grip_of_pk_stops_and_says_h() {
+    let mut s = one_block((5, 2));
+    // The jaws on A's point, wide open, then closing onto A (0.75 in: 75 pulses to go).
+    let mut was_open = false;
+    assert!(run_until(
+        &mut s,
+        &["PK", "A1"],
+        &mut |s| {
+            was_open |= opening(s) == 150 && s.jaws().1 == 450;
+            was_open && opening(s) <= 120
+        },
+        60 * S
+    ));
+    h(&mut s);
+    let text = s.text();
+    assert!(text.ends_with("PK\nNAME=A1\nH\nREADY\n"), "{text}");
+    assert_eq!(s.word(addr::OBTABL + 1), xy(5, 5), "A1 is where it was");
+    assert_eq!((w(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+}
+
+#[test]
+#[ignore = "bug: H during the OPEN of a PK path ends the OPEN unfinished; CN then goes on \
+            with the last move, the jaws only part open, and they meet the object"]
+fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
+    let mut s = one_block((5, 2));
+    assert!(run_until(
+        &mut s,
+        &["PK", "A1"],
+        &mut |s| s.jaws().1 == 350 && (30..=60).contains(&opening(s)),
+        60 * S
+    ));
+    h(&mut s);
+    assert!(converse(&mut s, &["CN"], &mut |_| "NX".to_string(), 60 * S));
+    let text = s.text();
+    assert!(text.ends_with("CN\nWIDTH=0.75 IN\nREADY\n"), "{text}");
+    assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
+    assert_eq!(w(&s, "HELD"), xy(5, 5));
+}
+
+#[test]
+#[ignore = "bug: GOING stays set through SENSE's dialogue, so an H typed at the NAME= prompt \
+            (a name beginning with H) is taken by the interrupt service as a stop and lost"]
+fn an_object_hit_can_be_named_with_an_h() {
+    let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
+    let done = converse(
+        &mut s,
+        &["IS", "05,02", "FS", "05,08", "GO"],
+        &mut |_| "H1".to_string(),
+        120 * S,
+    );
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(
+        text.contains("COLLISION\nOBJECT AT (05,05)\nNAME=H1\n"),
+        "{text}"
+    );
+    assert_eq!(s.word(addr::OBTABL), 0o1061, "H1 in OBTABL");
+    assert_eq!(s.jaws(), (450, 750), "round H1 to (5, 8)");
+}
+
+#[test]
+#[ignore = "bug: SENSE estimates from LASTXY = 0 (no IS yet, or after a manual step from part \
+            of the way): EPUL(0) gives -50 and the program asks a name for a made-up point"]
+fn a_collision_with_no_state_known_enters_nothing() {
+    // No IS: the jaws at (5, 5) shut, B east of them 0.55 in north of the row, so that only
+    // the east face's north third meets it.
+    let mut s = table((5, 5), 0.0, &[("B", [5.5, 5.05])]);
+    let mut asked = false;
+    let done = converse(
+        &mut s,
+        &["ES"],
+        &mut |_| {
+            asked = true;
+            "B1".to_string()
+        },
+        30 * S,
+    );
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(text.contains("ES\nCOLLISION\n"), "{text}");
+    assert!(
+        !asked,
+        "no name asked for a point estimated from no state: {text}"
+    );
+    assert_eq!(s.word(addr::OBCNT), 0, "{text}");
+}
