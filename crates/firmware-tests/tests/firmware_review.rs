@@ -5,6 +5,7 @@
 #![allow(clippy::print_stdout)]
 
 use firmware_tests::{Session, addr};
+use pdp8::devices::teletype::CHARACTER_TIME;
 use pdp8::time::{MILLISECOND, Nanos, SECOND};
 use rig::{OperatorPacing, SessionStop};
 
@@ -421,4 +422,101 @@ fn a_collision_with_no_state_known_enters_nothing() {
         "no name asked for a point estimated from no state: {text}"
     );
     assert_eq!(s.word(addr::OBCNT), 0, "{text}");
+}
+
+/// PK of an object on the grid's top or bottom row: the grasp-axis reconnection must not
+/// open a move from off the grid.
+fn pk_on_an_edge_row(jaws: (i32, i32), a: (i32, i32), tp: &str) {
+    let mut s = one_at(jaws, a);
+    assert!(converse(&mut s, &["PK", "A1", "TP"], &mut never, 60 * S));
+    let text = s.text();
+    assert!(
+        text.ends_with(&format!(
+            "PK\nNAME=A1\nWIDTH=0.75 IN\nREADY\nTP\n{tp}\nREADY\n"
+        )),
+        "{text}"
+    );
+    assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
+    assert_eq!(w(&s, "HELD"), xy(a.0 as u16, a.1 as u16));
+}
+
+#[test]
+#[ignore = "bug: PLAN's PK reconnection sets the N and S bits of the object's mask whatever \
+            its row; on row 15 the S move comes from index 225+ (2341.., zero: D = 0), \
+            GTPATH loops between it and the object: NO PATH"]
+fn pk_of_an_object_on_the_top_row() {
+    pk_on_an_edge_row((5, 12), (5, 15), "00809");
+}
+
+#[test]
+fn pk_of_an_object_on_the_bottom_row() {
+    pk_on_an_edge_row((5, 4), (5, 1), "44849");
+}
+
+/// IS 05,05, FS 09,05 on an empty table, GO: four steps east. Returns the session with GO
+/// typed and the step after the first about to be looked at by DOSTEP.
+fn four_steps_east() -> Session {
+    let mut s = table((5, 5), 0.0, &[]);
+    assert!(converse(
+        &mut s,
+        &["IS", "05,05", "FS", "09,05"],
+        &mut never,
+        30 * S
+    ));
+    s.sys.script_lines(["GO"]);
+    s
+}
+
+/// The time DOSTEP tests the flags (its SZA CLA after TAD STOPF, TAD CONTF) before the second
+/// of the four steps east.
+fn second_step_test_time() -> Nanos {
+    let mut s = four_steps_east();
+    let test = s.symbol("DOSTEP") + 5;
+    assert_eq!(s.word(test), 0o7640, "SZA CLA");
+    s.sys.machine_mut().set_breakpoint(test);
+    let deadline = s.sys.now() + 10 * S;
+    while s.sys.now() < deadline {
+        if let SessionStop::Breakpoint(_) = s.sys.run_script(deadline)
+            && w(&s, "STEPN") == 1
+        {
+            return s.sys.now();
+        }
+    }
+    panic!("the second step was not reached")
+}
+
+/// The same run again (it is deterministic), with H typed so that its frame ends `offset`
+/// after DOSTEP's test (the line takes 100 ms); the jaws must stay on (6, 5), and CN must
+/// take them to (9, 5).
+fn h_near_the_second_steps_start(offset: i64) {
+    let at = second_step_test_time();
+    let mut s = four_steps_east();
+    let key = at.checked_add_signed(offset).expect("time") - CHARACTER_TIME;
+    while s.sys.now() < key {
+        s.sys.run_script(key);
+    }
+    s.sys.type_text("H");
+    assert!(s.until_ready(10 * S), "{}", s.text());
+    assert!(s.text().ends_with("GO\nH\nREADY\n"), "{}", s.text());
+    s.sys.run_for(S);
+    assert_eq!(s.jaws(), (550, 450), "stopped on (6, 5)");
+    assert!(converse(&mut s, &["CN"], &mut never, 30 * S));
+    assert_eq!(s.jaws(), (850, 450), "at (9, 5)");
+    assert_eq!(w(&s, "LASTXY"), xy(9, 5));
+    assert_eq!(lost(&s), 0);
+}
+
+#[test]
+fn an_h_just_before_dosteps_test_stops_the_next_step() {
+    // Taken 20 us before the test: DOSTEP sees STOPF and the step does not begin.
+    h_near_the_second_steps_start(-20_000);
+}
+
+#[test]
+#[ignore = "bug: DOSTEP tests STOPF and CONTF with the interrupt on, before its IOF: an H \
+            (or a contact) taken in between is seen only after MRLD and PCLI have started \
+            the step; the jaws run on after H's READY, uncounted, and CN repeats the step"]
+fn an_h_between_dosteps_test_and_its_iof_stops_the_step() {
+    // Taken 1 us after the test, before the IOF at SGO (about 9 us later).
+    h_near_the_second_steps_start(1_000);
 }
