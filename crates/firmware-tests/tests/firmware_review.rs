@@ -520,3 +520,203 @@ fn an_h_between_dosteps_test_and_its_iof_stops_the_step() {
     // Taken 1 us after the test, before the IOF at SGO (about 9 us later).
     h_near_the_second_steps_start(1_000);
 }
+
+#[test]
+#[ignore = "bug: a collision in CY's withdrawal (after the OPEN has released the object) \
+            replans CY to the destination the jaws are on: NO PATH, and the jaws are left \
+            open round the object"]
+fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
+    let mut s = table((5, 2), 0.0, &[("A", grid(5, 5)), ("B", grid(12, 12))]);
+    assert!(converse(
+        &mut s,
+        &["NM", "05,05", "A1", "IS", "05,02", "PK", "A1"],
+        &mut never,
+        60 * S
+    ));
+    assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
+    // CY 05,08: north three times, OPEN (A released on (5, 8)), back south, CLOSE.
+    assert!(run_until(
+        &mut s,
+        &["CY", "05,08"],
+        &mut |s| s.jaws().1 == 750 && opening(s) == 150,
+        60 * S
+    ));
+    assert_eq!((w(&s, "HELD"), s.word(addr::OBTABL + 1)), (0, xy(5, 8)));
+    // Someone puts B down behind the east finger: its south end meets B's north face 0.84 in
+    // into the withdrawal.
+    s.sys
+        .with_rig(|rig, _| rig.plant_mut().place_block("B", [5.5, 5.9]))
+        .expect("room for B");
+    let done = converse(&mut s, &[], &mut |_| "B1".to_string(), 60 * S);
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(text.contains("CARRY TO (05,08)\nCOLLISION\n"), "{text}");
+    assert!(!text.contains("NO PATH"), "{text}");
+    assert_eq!(opening(&s), 0, "the jaws shut again");
+    assert_eq!(s.sys.plant().truth().grasped, None);
+    assert_eq!(s.word(addr::OBTABL + 1), xy(5, 8));
+    assert_eq!(lost(&s), 0);
+}
+
+#[test]
+fn sensors_on_again_after_a_push_see_the_object_pushed() {
+    // A not named: the path runs through it.
+    let mut s = table((5, 2), 0.0, &[("A", grid(5, 5))]);
+    assert!(converse(&mut s, &["IS", "05,02"], &mut never, 30 * S));
+    // TF: north to (5, 7), pushing A from (5, 5) ahead of the fingers' ends.
+    assert!(converse(
+        &mut s,
+        &["TF", "FS", "05,07", "GO"],
+        &mut never,
+        60 * S
+    ));
+    assert!(
+        s.text().ends_with("GO\nTOUCHED WITH SENSORS OFF\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    let a = block_at(&s, "A");
+    assert!(a.1 > 7.0 && a.1 < 7.5, "A pushed to about 7.25 in: {a:?}");
+    // TN and on north: A, resting against the ends (or just off them), is met at once.
+    let done = converse(
+        &mut s,
+        &["TN", "IS", "05,07", "FS", "05,10", "GO"],
+        &mut |_| "NX".to_string(),
+        60 * S,
+    );
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(
+        text.contains("FINAL STATE=(05,10)\nREADY\nGO\nCOLLISION\nOBJECT AT (05,08)\n"),
+        "{text}"
+    );
+}
+
+#[test]
+#[ignore = "bug (part 1): PATHOK survives the end of a plain path, so a second GO runs the \
+            old path again from the goal: here off the table's east end, pulses lost and LASTXY \
+            past the grid"]
+fn go_twice_does_not_run_the_path_from_the_goal() {
+    let mut s = table((13, 5), 0.0, &[]);
+    assert!(converse(
+        &mut s,
+        &["IS", "13,05", "FS", "15,05", "GO", "GO"],
+        &mut never,
+        60 * S
+    ));
+    let text = s.text();
+    assert!(text.ends_with("GO\nREADY\nGO\n?\nREADY\n"), "{text}");
+    assert_eq!(s.jaws(), (1450, 450));
+    assert_eq!(lost(&s), 0);
+    assert_eq!(w(&s, "LASTXY"), xy(15, 5));
+}
+
+#[test]
+#[ignore = "bug: GOING stays set from the collision through the replanning, so an H typed \
+            while PLAN runs sets STOPF, which RUN then clears: the H is lost and the jaws go on"]
+fn an_h_typed_while_a_collision_is_replanned_stops_the_jaws() {
+    let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
+    assert!(converse(
+        &mut s,
+        &["IS", "05,02", "FS", "05,08"],
+        &mut never,
+        30 * S
+    ));
+    // GO north into B; named B1; H typed as soon as the name's line is echoed (the key's
+    // frame ends 100 ms later, inside Ford's algorithm: about 0.5 s on this grid).
+    assert!(run_until(
+        &mut s,
+        &["GO"],
+        &mut |s| s.text().ends_with("NAME="),
+        30 * S
+    ));
+    s.sys.type_text("B1\n");
+    assert!(run_until(
+        &mut s,
+        &[],
+        &mut |s| s.text().ends_with("NAME=B1\n"),
+        5 * S
+    ));
+    let plal = s.symbol("PLAL");
+    s.sys.type_text("H");
+    let t0 = s.sys.now();
+    // Ford's algorithm returns (PLAL) after the H's frame has arrived.
+    s.sys.machine_mut().set_breakpoint(plal);
+    let mut returned = None;
+    while returned.is_none() && s.sys.now() < t0 + 5 * S {
+        if let pdp8::machine::StopReason::Breakpoint(_) = s.sys.run_for(10 * MILLISECOND) {
+            returned = Some(s.sys.now());
+        }
+    }
+    s.sys.machine_mut().clear_breakpoint(plal);
+    let returned = returned.expect("PLAN ran");
+    assert!(
+        returned > t0 + CHARACTER_TIME,
+        "the H arrives while the path is replanned"
+    );
+    assert!(s.until_ready(30 * S), "{}", s.text());
+    let text = s.text();
+    assert!(text.ends_with("NAME=B1\nH\nREADY\n"), "{text}");
+    assert_eq!(s.jaws(), (450, 150), "still on (5, 2)");
+}
+
+#[test]
+fn after_a_collision_cn_and_go_are_refused_and_rt_stays() {
+    // North into an unknown B at (8, 9), named: NO PATH to its point.
+    let (mut s, after) = hit(0, 0.0, grid(8, 9), (8, 9));
+    assert!(after.ends_with("NAME=B1\nNO PATH\nREADY\n"), "{after}");
+    assert!(converse(&mut s, &["CN", "GO", "RT"], &mut never, 30 * S));
+    assert!(
+        s.text()
+            .ends_with("CN\n?\nREADY\nGO\n?\nREADY\nRT\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.jaws(), (750, 750));
+    assert_eq!((w(&s, "LASTXY"), w(&s, "PART")), (xy(8, 8), 0));
+}
+
+#[test]
+fn nm_during_a_stopped_path_ends_it_and_rt_goes_back_only() {
+    let mut s = stopped_on_row_2();
+    let part = w(&s, "PART");
+    assert!((1..100).contains(&part), "part of the way: {part}");
+    assert!(converse(
+        &mut s,
+        &["NM", "08,08", "B1", "CN", "RT"],
+        &mut never,
+        30 * S
+    ));
+    assert!(
+        s.text()
+            .ends_with("NAME=B1\nREADY\nCN\n?\nREADY\nRT\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.jaws(), (550, 150), "back on (6, 2)");
+    assert_eq!((w(&s, "LASTXY"), w(&s, "PART")), (xy(6, 2), 0));
+    assert_eq!(lost(&s), 0);
+}
+
+#[test]
+fn rt_after_cy_does_nothing_and_the_state_is_plain() {
+    let mut s = one_block((5, 2));
+    assert!(converse(
+        &mut s,
+        &["PK", "A1", "CY", "05,08", "RT"],
+        &mut never,
+        120 * S
+    ));
+    let text = s.text();
+    assert!(
+        text.ends_with("CARRY TO (05,08)\nREADY\nRT\nREADY\n"),
+        "{text}"
+    );
+    assert_eq!(s.jaws(), (450, 650), "on (5, 7), shut");
+    assert_eq!(opening(&s), 0);
+    let state = ["HELD", "PKIND", "PATHOK", "EQOK", "STOPPD", "PART", "GOING"].map(|n| w(&s, n));
+    assert_eq!(state, [0, 0, 0, 0, 0, 0, 0]);
+    assert_eq!(s.word(addr::JAWS), 0);
+    assert_eq!(w(&s, "LASTXY"), xy(5, 7));
+    assert_eq!(s.word(addr::OBTABL + 1), xy(5, 8));
+}
