@@ -720,3 +720,49 @@ fn rt_after_cy_does_nothing_and_the_state_is_plain() {
     assert_eq!(w(&s, "LASTXY"), xy(5, 7));
     assert_eq!(s.word(addr::OBTABL + 1), xy(5, 8));
 }
+
+#[test]
+#[ignore = "bug: after H and a manual step, CN runs the interrupted step again in full \
+            (STEPN still points to it, PCNT is 0), not the next one as docs/firmware.md says"]
+fn cn_after_a_manual_step_goes_on_with_the_next_step() {
+    let mut s = stopped_on_row_2();
+    let (x, _) = s.jaws();
+    assert!(converse(&mut s, &["NR", "CN"], &mut never, 30 * S));
+    assert!(s.text().ends_with("NR\nREADY\nCN\nREADY\n"), "{}", s.text());
+    // Steps 3 and 4 of the four east: 200 pulses east of where the H stopped the jaws.
+    assert_eq!(s.jaws(), (x + 200, 250));
+}
+
+#[test]
+#[ignore = "bug: CY does not refuse an unknown state (LASTXY = 0) as PK and RT do: INDEX(0) \
+            is -9 (the link rotates into the y*16), and ALGRTM's D(A) := 0 writes 0 into \
+            1767, page 7's literal (ERROR): NM's bad-name JMP I (ERROR) then goes to 0000"]
+fn cy_with_the_state_unknown_is_refused() {
+    let mut s = one_block((5, 2));
+    assert!(converse(&mut s, &["PK", "A1"], &mut never, 60 * S));
+    assert_eq!(w(&s, "HELD"), xy(5, 5));
+    // CY north, H part of the way into the first step, a manual step east: state unknown.
+    assert!(run_until(
+        &mut s,
+        &["CY", "05,10"],
+        &mut |s| s.jaws().1 >= 480,
+        30 * S
+    ));
+    h(&mut s);
+    assert!(converse(&mut s, &["ES"], &mut never, 30 * S));
+    assert_eq!(w(&s, "LASTXY"), 0);
+    let literal = s.word(0o1767);
+    assert_eq!(literal, s.symbol("ERROR"), "page 7's (ERROR)");
+    let done = converse(&mut s, &["CY", "05,12"], &mut never, 60 * S);
+    let text = s.text();
+    assert!(done, "{text}");
+    assert_eq!(s.word(0o1767), literal, "page 7's literal pool intact");
+    assert!(text.ends_with("ES\nREADY\nCY\n?\nREADY\n"), "{text}");
+    // A bad name at NM comes back with "?".
+    let done = converse(&mut s, &["NM", "12,12", "A#"], &mut never, 30 * S);
+    assert!(
+        done && s.text().ends_with("NAME=A#?\nREADY\n"),
+        "{}",
+        s.text()
+    );
+}
