@@ -766,3 +766,19 @@ fn cy_with_the_state_unknown_is_refused() {
         s.text()
     );
 }
+
+#[test]
+#[ignore = "bug: GRIP takes an H for jaws that shut (its DOSTEP's non-zero return goes to \
+            GPNO): CL stopped by H types JAWS SHUT, not H"]
+fn h_during_cl_types_h() {
+    let mut s = table((5, 5), 1.5, &[]);
+    assert!(run_until(
+        &mut s,
+        &["CL"],
+        &mut |s| opening(s) <= 120,
+        10 * S
+    ));
+    h(&mut s);
+    assert!(s.text().ends_with("CL\nH\nREADY\n"), "{}", s.text());
+    assert!(opening(&s) > 0, "stopped part of the way");
+}
