@@ -782,3 +782,45 @@ fn h_during_cl_types_h() {
     assert!(s.text().ends_with("CL\nH\nREADY\n"), "{}", s.text());
     assert!(opening(&s) > 0, "stopped part of the way");
 }
+
+#[test]
+#[ignore = "bug: IGNOR (NX: contacts ignored for one step) is cleared only by ARRIVE; when H \
+            stops that step, the retreat RT makes afterwards ignores contacts too, and pushes \
+            what it meets instead of stopping"]
+fn after_nx_and_h_the_retreat_still_feels_contacts() {
+    let mut s = table((5, 2), 0.0, &[("B", grid(5, 5)), ("C", grid(12, 12))]);
+    assert!(converse(
+        &mut s,
+        &["IS", "05,02", "FS", "05,08"],
+        &mut never,
+        30 * S
+    ));
+    // North into B, answered NX: the same path again, its next step pushing B; H in it.
+    assert!(run_until(
+        &mut s,
+        &["GO"],
+        &mut |s| s.text().ends_with("NAME="),
+        30 * S
+    ));
+    s.sys.type_text("NX\n");
+    assert!(run_until(&mut s, &[], &mut |s| s.jaws().1 >= 380, 10 * S));
+    h(&mut s);
+    assert_eq!(w(&s, "IGNOR"), 1, "the NX step did not arrive");
+    // C put down 0.1 in behind the fingers' south ends; RT must stop on it.
+    let y = f64::from(s.jaws().1) / 100.0 - 0.375 - 0.1 - 0.375;
+    s.sys
+        .with_rig(|rig, _| rig.plant_mut().place_block("C", [4.5, y]))
+        .expect("room for C");
+    assert!(converse(&mut s, &["RT"], &mut never, 30 * S));
+    assert!(
+        s.text().ends_with("RT\nRETREAT BLOCKED\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    let c = block_at(&s, "C");
+    assert!(
+        (c.1 - y).abs() < 0.02,
+        "C was not pushed: {c:?} (put at {y})"
+    );
+    assert_eq!(lost(&s), 0);
+}
