@@ -80,6 +80,10 @@ pub const SOURCES: &[(&str, &str)] = &[
         "sense2.pa",
         include_str!("../../../firmware/planner/sense2.pa"),
     ),
+    (
+        "reloc.pa",
+        include_str!("../../../firmware/planner/reloc.pa"),
+    ),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 
