@@ -84,6 +84,10 @@ pub const SOURCES: &[(&str, &str)] = &[
         "reloc.pa",
         include_str!("../../../firmware/planner/reloc.pa"),
     ),
+    (
+        "retrt.pa",
+        include_str!("../../../firmware/planner/retrt.pa"),
+    ),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 

@@ -40,7 +40,7 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
     // The thesis: about 2000 words of program. Ours counts the tables and rings too (176
     // words) and is larger (docs/firmware.md reports it page by page); the bound keeps it
     // inside the map with room to spare.
-    assert!(words <= 2900, "{words} words");
+    assert!(words <= 3000, "{words} words");
     assert!(words >= 1000, "{words} words: the planner is not all there");
     assert_eq!(asm.symbol("START").map(|s| s.value), Some(addr::START));
 }

@@ -220,8 +220,6 @@ fn open_jaws_straddle_a_block_met_along_y() {
 }
 
 #[test]
-#[ignore = "bug: EST puts a lone finger's end 40 pulses to the side whatever the opening; \
-            with open jaws the finger is h + 12 out, so the block is estimated a point short"]
 fn open_jaws_moving_along_y_onto_a_diagonal_neighbour_estimate_its_point() {
     // North with the block on (9, 9): only the east finger's north end (0.875 in east of
     // the centre) meets it; the block is at (9, 9), not (8, 9).
@@ -231,8 +229,6 @@ fn open_jaws_moving_along_y_onto_a_diagonal_neighbour_estimate_its_point() {
 
 /// A named at (5, 6) on the grasp path, an unknown B beside it on (6, 6): PK A1 from (5, 3).
 #[test]
-#[ignore = "bug: a collision in PK's final approach (open jaws) with B beside the object is \
-            estimated at the object's own point: OBJECT OFF ITS POINT instead of B's (06,06)"]
 fn a_neighbour_met_in_pks_final_approach_is_estimated_at_its_point() {
     let mut s = table((5, 3), 0.0, &[("A", grid(5, 6)), ("B", grid(6, 6))]);
     let done = converse(
@@ -291,8 +287,6 @@ fn stopped_on_row_2() -> Session {
 }
 
 #[test]
-#[ignore = "bug: H leaves STOPF set (RSTOP, MSTOP, RTB never clear it) and OPENJ/GRIP do \
-            not clear it: OP after an H does not move the jaws, CL says JAWS SHUT at once"]
 fn op_after_an_h_opens_the_jaws() {
     let mut s = stopped_on_row_2();
     assert!(converse(&mut s, &["OP"], &mut never, 10 * S));
@@ -301,9 +295,6 @@ fn op_after_an_h_opens_the_jaws() {
 }
 
 #[test]
-#[ignore = "bug: an abandoned PK leaves PKIND = 1 (only NOPTH, PDONE and SOFF clear it; IS \
-            and FS do not): the next plain path's end is taken for PK's, NOTHING GRASPED, \
-            and the object's place is forgotten"]
 fn a_plain_path_after_an_abandoned_pk_is_plain() {
     let mut s = one_block((5, 2));
     assert!(run_until(
@@ -335,8 +326,6 @@ fn a_plain_path_after_an_abandoned_pk_is_plain() {
 }
 
 #[test]
-#[ignore = "bug: H during PK's CLOSE is taken for jaws that shut on nothing: JAWS SHUT, \
-            NOTHING GRASPED, the object's place forgotten, no H typed"]
 fn h_during_the_grip_of_pk_stops_and_says_h() {
     let mut s = one_block((5, 2));
     // The jaws on A's point, wide open, then closing onto A (0.75 in: 75 pulses to go).
@@ -358,8 +347,6 @@ fn h_during_the_grip_of_pk_stops_and_says_h() {
 }
 
 #[test]
-#[ignore = "bug: H during the OPEN of a PK path ends the OPEN unfinished; CN then goes on \
-            with the last move, the jaws only part open, and they meet the object"]
 fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
     let mut s = one_block((5, 2));
     assert!(run_until(
@@ -377,8 +364,6 @@ fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
 }
 
 #[test]
-#[ignore = "bug: GOING stays set through SENSE's dialogue, so an H typed at the NAME= prompt \
-            (a name beginning with H) is taken by the interrupt service as a stop and lost"]
 fn an_object_hit_can_be_named_with_an_h() {
     let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
     let done = converse(
@@ -398,8 +383,6 @@ fn an_object_hit_can_be_named_with_an_h() {
 }
 
 #[test]
-#[ignore = "bug: SENSE estimates from LASTXY = 0 (no IS yet, or after a manual step from part \
-            of the way): EPUL(0) gives -50 and the program asks a name for a made-up point"]
 fn a_collision_with_no_state_known_enters_nothing() {
     // No IS: the jaws at (5, 5) shut, B east of them 0.55 in north of the row, so that only
     // the east face's north third meets it.
@@ -416,7 +399,10 @@ fn a_collision_with_no_state_known_enters_nothing() {
     );
     let text = s.text();
     assert!(done, "{text}");
-    assert!(text.contains("ES\nCOLLISION\n"), "{text}");
+    assert!(
+        text.contains("ES\nCOLLISION, NO STATE KNOWN\nREADY\n"),
+        "{text}"
+    );
     assert!(
         !asked,
         "no name asked for a point estimated from no state: {text}"
@@ -441,9 +427,6 @@ fn pk_on_an_edge_row(jaws: (i32, i32), a: (i32, i32), tp: &str) {
 }
 
 #[test]
-#[ignore = "bug: PLAN's PK reconnection sets the N and S bits of the object's mask whatever \
-            its row; on row 15 the S move comes from index 225+ (2341.., zero: D = 0), \
-            GTPATH loops between it and the object: NO PATH"]
 fn pk_of_an_object_on_the_top_row() {
     pk_on_an_edge_row((5, 12), (5, 15), "00809");
 }
@@ -471,8 +454,11 @@ fn four_steps_east() -> Session {
 /// of the four steps east.
 fn second_step_test_time() -> Nanos {
     let mut s = four_steps_east();
-    let test = s.symbol("DOSTEP") + 5;
-    assert_eq!(s.word(test), 0o7640, "SZA CLA");
+    // DOSTEP's first SZA CLA (after TAD STOPF, TAD CONTF).
+    let dostep = s.symbol("DOSTEP");
+    let test = (dostep + 1..dostep + 12)
+        .find(|&a| s.word(a) == 0o7640)
+        .expect("SZA CLA");
     s.sys.machine_mut().set_breakpoint(test);
     let deadline = s.sys.now() + 10 * S;
     while s.sys.now() < deadline {
@@ -513,18 +499,12 @@ fn an_h_just_before_dosteps_test_stops_the_next_step() {
 }
 
 #[test]
-#[ignore = "bug: DOSTEP tests STOPF and CONTF with the interrupt on, before its IOF: an H \
-            (or a contact) taken in between is seen only after MRLD and PCLI have started \
-            the step; the jaws run on after H's READY, uncounted, and CN repeats the step"]
 fn an_h_between_dosteps_test_and_its_iof_stops_the_step() {
     // Taken 1 us after the test, before the IOF at SGO (about 9 us later).
     h_near_the_second_steps_start(1_000);
 }
 
 #[test]
-#[ignore = "bug: a collision in CY's withdrawal (after the OPEN has released the object) \
-            replans CY to the destination the jaws are on: NO PATH, and the jaws are left \
-            open round the object"]
 fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
     let mut s = table((5, 2), 0.0, &[("A", grid(5, 5)), ("B", grid(12, 12))]);
     assert!(converse(
@@ -593,9 +573,6 @@ fn sensors_on_again_after_a_push_see_the_object_pushed() {
 }
 
 #[test]
-#[ignore = "bug (part 1): PATHOK survives the end of a plain path, so a second GO runs the \
-            old path again from the goal: here off the table's east end, pulses lost and LASTXY \
-            past the grid"]
 fn go_twice_does_not_run_the_path_from_the_goal() {
     let mut s = table((13, 5), 0.0, &[]);
     assert!(converse(
@@ -612,8 +589,6 @@ fn go_twice_does_not_run_the_path_from_the_goal() {
 }
 
 #[test]
-#[ignore = "bug: GOING stays set from the collision through the replanning, so an H typed \
-            while PLAN runs sets STOPF, which RUN then clears: the H is lost and the jaws go on"]
 fn an_h_typed_while_a_collision_is_replanned_stops_the_jaws() {
     let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
     assert!(converse(
@@ -657,7 +632,9 @@ fn an_h_typed_while_a_collision_is_replanned_stops_the_jaws() {
     assert!(s.until_ready(30 * S), "{}", s.text());
     let text = s.text();
     assert!(text.ends_with("NAME=B1\nH\nREADY\n"), "{text}");
-    assert_eq!(s.jaws(), (450, 150), "still on (5, 2)");
+    // B is met 25 pulses into the step from (5, 4); the undo brings the jaws back there, and
+    // the H stops the new path's first step before it issues a pulse.
+    assert_eq!(s.jaws(), (450, 350), "still on (5, 4)");
 }
 
 #[test]
@@ -722,21 +699,27 @@ fn rt_after_cy_does_nothing_and_the_state_is_plain() {
 }
 
 #[test]
-#[ignore = "bug: after H and a manual step, CN runs the interrupted step again in full \
-            (STEPN still points to it, PCNT is 0), not the next one as docs/firmware.md says"]
-fn cn_after_a_manual_step_goes_on_with_the_next_step() {
+fn cn_after_a_manual_step_from_part_of_the_way_is_refused() {
+    // The jaws are off the grid after the H; a manual step from there leaves them somewhere
+    // that is no state (MANCHK): the path and the stopped step are forgotten with the state,
+    // so CN (and GO) are refused until the operator registers the jaws with IS.
     let mut s = stopped_on_row_2();
-    let (x, _) = s.jaws();
-    assert!(converse(&mut s, &["NR", "CN"], &mut never, 30 * S));
-    assert!(s.text().ends_with("NR\nREADY\nCN\nREADY\n"), "{}", s.text());
-    // Steps 3 and 4 of the four east: 200 pulses east of where the H stopped the jaws.
-    assert_eq!(s.jaws(), (x + 200, 250));
+    let (x, y) = s.jaws();
+    assert!(converse(&mut s, &["NR", "CN", "GO"], &mut never, 30 * S));
+    assert!(
+        s.text()
+            .ends_with("NR\nREADY\nCN\n?\nREADY\nGO\n?\nREADY\n"),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.jaws(), (x, y + 100));
+    assert_eq!(
+        (w(&s, "LASTXY"), w(&s, "PATHOK"), w(&s, "STOPPD")),
+        (0, 0, 0)
+    );
 }
 
 #[test]
-#[ignore = "bug: CY does not refuse an unknown state (LASTXY = 0) as PK and RT do: INDEX(0) \
-            is -9 (the link rotates into the y*16), and ALGRTM's D(A) := 0 writes 0 into \
-            1767, page 7's literal (ERROR): NM's bad-name JMP I (ERROR) then goes to 0000"]
 fn cy_with_the_state_unknown_is_refused() {
     let mut s = one_block((5, 2));
     assert!(converse(&mut s, &["PK", "A1"], &mut never, 60 * S));
@@ -751,12 +734,18 @@ fn cy_with_the_state_unknown_is_refused() {
     h(&mut s);
     assert!(converse(&mut s, &["ES"], &mut never, 30 * S));
     assert_eq!(w(&s, "LASTXY"), 0);
-    let literal = s.word(0o1767);
-    assert_eq!(literal, s.symbol("ERROR"), "page 7's (ERROR)");
-    let done = converse(&mut s, &["CY", "05,12"], &mut never, 60 * S);
+    // Page 7's literal (ERROR): the word near the page's top that holds ERROR's address (the
+    // word INDEX(0) used to let ALGRTM overwrite).
+    let error = s.symbol("ERROR");
+    let at = (0o1740..=0o1777u16)
+        .find(|&a| s.word(a) == error)
+        .expect("page 7's (ERROR)");
+    let literal = s.word(at);
+    // Refused before it asks for the destination.
+    let done = converse(&mut s, &["CY"], &mut never, 60 * S);
     let text = s.text();
     assert!(done, "{text}");
-    assert_eq!(s.word(0o1767), literal, "page 7's literal pool intact");
+    assert_eq!(s.word(at), literal, "page 7's literal pool intact");
     assert!(text.ends_with("ES\nREADY\nCY\n?\nREADY\n"), "{text}");
     // A bad name at NM comes back with "?".
     let done = converse(&mut s, &["NM", "12,12", "A#"], &mut never, 30 * S);
@@ -768,8 +757,6 @@ fn cy_with_the_state_unknown_is_refused() {
 }
 
 #[test]
-#[ignore = "bug: GRIP takes an H for jaws that shut (its DOSTEP's non-zero return goes to \
-            GPNO): CL stopped by H types JAWS SHUT, not H"]
 fn h_during_cl_types_h() {
     let mut s = table((5, 5), 1.5, &[]);
     assert!(run_until(
@@ -784,9 +771,6 @@ fn h_during_cl_types_h() {
 }
 
 #[test]
-#[ignore = "bug: IGNOR (NX: contacts ignored for one step) is cleared only by ARRIVE; when H \
-            stops that step, the retreat RT makes afterwards ignores contacts too, and pushes \
-            what it meets instead of stopping"]
 fn after_nx_and_h_the_retreat_still_feels_contacts() {
     let mut s = table((5, 2), 0.0, &[("B", grid(5, 5)), ("C", grid(12, 12))]);
     assert!(converse(
