@@ -484,3 +484,49 @@ fn tp_types_the_perturbed_paths_of_pk_and_cy() {
     assert!(near(block_at(&s, "A"), inches(5.0, 8.0)));
     assert_eq!(s.jaws(), (450, 650), "back at (5, 7), shut");
 }
+
+#[test]
+fn with_the_sensors_off_a_brush_while_opening_is_not_reported() {
+    // A block just east of the jaws: opening wide, the east finger's outer face meets it.
+    let toml = "[jaws]\ngrid = [5, 5]\nopening = 0.0\n[[block]]\nname = \"B\"\nat = [5.5, 4.5]\n";
+    let scenario = table::Scenario::from_toml(toml, "brush").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    assert!(converse(
+        &mut s,
+        &["TF", "OP"],
+        &mut |_| unreachable!(),
+        30 * S
+    ));
+    assert!(
+        s.sys.plant().truth().contact_counts.iter().any(|&c| c > 0),
+        "it was touched"
+    );
+    assert!(s.text().ends_with("OP\nREADY\n"), "{}", s.text());
+}
+
+#[test]
+fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
+    let mut s = one_block();
+    assert!(converse(
+        &mut s,
+        &["PK", "A1"],
+        &mut |_| unreachable!(),
+        60 * S
+    ));
+    start(&mut s, &["CY", "05,10"], 0);
+    let t0 = s.sys.now();
+    while s.jaws().1 < 450 + 30 && s.sys.now() < t0 + 20 * S {
+        s.sys.run_for(MILLISECOND);
+    }
+    s.sys.type_text("H");
+    assert!(s.until_ready(10 * S), "{}", s.text());
+    assert_ne!(word(&s, "PART"), 0);
+    assert!(converse(&mut s, &["OP"], &mut |_| unreachable!(), 30 * S));
+    assert_eq!(
+        s.word(addr::OBTABL + 1),
+        0,
+        "not on a point: its place is not known"
+    );
+    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!(s.sys.plant().truth().grasped, None);
+}
