@@ -530,3 +530,58 @@ fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
     assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
     assert_eq!(s.sys.plant().truth().grasped, None);
 }
+
+#[test]
+fn a_collision_while_carrying_is_recovered_with_the_full_jaws_graph() {
+    // A at (5, 5) named; C at (9, 5) unknown, in the way of a carry east along row 5.
+    let toml = "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n\
+                [[block]]\nname = \"C\"\ngrid = [9, 5]\n";
+    let scenario = table::Scenario::from_toml(toml, "carry").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    let script = [
+        "NM", "05,05", "A1", "IS", "05,02", "PK", "A1", "CY", "12,06",
+    ];
+    let done = converse(&mut s, &script, &mut |_| "C1".to_string(), 300 * S);
+    let text = s.text();
+    assert!(done, "{text}");
+    // The east finger's outer face meets C; C is entered at its point and the carry goes on
+    // round it (the full-jaws graph keeps a cell clear all round C) to the destination.
+    assert!(
+        text.contains("CARRY TO (12,06)\nCOLLISION\nOBJECT AT (09,05)\nNAME=C1\nREADY\n"),
+        "{text}"
+    );
+    assert!(
+        near(block_at(&s, "A"), inches(12.0, 6.0)),
+        "{:?}",
+        block_at(&s, "A")
+    );
+    assert!(
+        near(block_at(&s, "C"), inches(9.0, 5.0)),
+        "C was not pushed"
+    );
+    assert_eq!(lost(&s), (0, 0, 0));
+    let obtabl: Vec<u16> = (0..4).map(|k| s.word(addr::OBTABL + k)).collect();
+    assert_eq!((obtabl[1], obtabl[3]), (16 * 12 + 6, 16 * 9 + 5));
+    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+}
+
+#[test]
+fn carrying_along_y_an_object_straight_ahead_is_not_felt() {
+    // A limitation of the sensor layout, documented, not a feature: a held 0.75-in block's
+    // north face is flush with the fingers' ends, whose sensors sit at the fingers' centres,
+    // 0.5 in either side of the carriage; a block straight ahead (0.375 in either side) meets
+    // the held block between them, and no contact sensor closes: it is pushed.
+    let toml = "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n\
+                [[block]]\nname = \"C\"\ngrid = [5, 9]\n";
+    let scenario = table::Scenario::from_toml(toml, "ahead").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    let script = [
+        "NM", "05,05", "A1", "IS", "05,02", "PK", "A1", "CY", "05,12",
+    ];
+    let done = converse(&mut s, &script, &mut |_| "C1".to_string(), 300 * S);
+    let text = s.text();
+    assert!(done, "{text}");
+    assert!(!text.contains("COLLISION"), "{text}");
+    let c = block_at(&s, "C");
+    assert!(c.1 > 8.5 + 0.5, "C pushed north: {c:?}");
+}
