@@ -588,23 +588,30 @@ fn go_twice_does_not_run_the_path_from_the_goal() {
     assert_eq!(w(&s, "LASTXY"), xy(15, 5));
 }
 
-#[test]
-fn an_h_typed_while_a_collision_is_replanned_stops_the_jaws() {
-    let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
+/// The jaws shut at (5, 2) with `blocks` (B at (5, 5) among them), IS 05,02, FS 05,08, GO
+/// run until the program asks the name of what it hit.
+fn north_into_b(blocks: &[(&str, [f64; 2])]) -> Session {
+    let mut s = table((5, 2), 0.0, blocks);
     assert!(converse(
         &mut s,
         &["IS", "05,02", "FS", "05,08"],
         &mut never,
         30 * S
     ));
-    // GO north into B; named B1; H typed as soon as the name's line is echoed (the key's
-    // frame ends 100 ms later, inside Ford's algorithm: about 0.5 s on this grid).
     assert!(run_until(
         &mut s,
         &["GO"],
         &mut |s| s.text().ends_with("NAME="),
         30 * S
     ));
+    s
+}
+
+#[test]
+fn an_h_typed_while_a_collision_is_replanned_stops_the_jaws() {
+    // GO north into B; named B1; H typed as soon as the name's line is echoed (the key's
+    // frame ends 100 ms later, inside Ford's algorithm: about 0.5 s on this grid).
+    let mut s = north_into_b(&[("B", grid(5, 5))]);
     s.sys.type_text("B1\n");
     assert!(run_until(
         &mut s,
@@ -772,20 +779,8 @@ fn h_during_cl_types_h() {
 
 #[test]
 fn after_nx_and_h_the_retreat_still_feels_contacts() {
-    let mut s = table((5, 2), 0.0, &[("B", grid(5, 5)), ("C", grid(12, 12))]);
-    assert!(converse(
-        &mut s,
-        &["IS", "05,02", "FS", "05,08"],
-        &mut never,
-        30 * S
-    ));
     // North into B, answered NX: the same path again, its next step pushing B; H in it.
-    assert!(run_until(
-        &mut s,
-        &["GO"],
-        &mut |s| s.text().ends_with("NAME="),
-        30 * S
-    ));
+    let mut s = north_into_b(&[("B", grid(5, 5)), ("C", grid(12, 12))]);
     s.sys.type_text("NX\n");
     assert!(run_until(&mut s, &[], &mut |s| s.jaws().1 >= 380, 10 * S));
     h(&mut s);

@@ -316,10 +316,9 @@ fn a_grasp_that_closes_on_nothing_says_so() {
     assert_eq!(s.sys.plant().truth().grasped, None);
 }
 
-#[test]
-fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
+/// [`one_block`], then east along row 2 to (9, 2), stopped by H 30 pulses into the second step.
+fn stopped_in_the_second_step() -> Session {
     let mut s = one_block();
-    // East along row 2 to (9, 2); H during the second step.
     assert!(converse(
         &mut s,
         &["FS", "09,02"],
@@ -333,6 +332,12 @@ fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
     }
     s.sys.type_text("H");
     assert!(s.until_ready(10 * S), "{}", s.text());
+    s
+}
+
+#[test]
+fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
+    let mut s = stopped_in_the_second_step();
     let (x, _) = s.jaws();
     assert!(
         (551..650).contains(&x),
@@ -422,20 +427,7 @@ fn an_object_off_its_point_is_reported_plainly() {
 
 #[test]
 fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
-    let mut s = one_block();
-    assert!(converse(
-        &mut s,
-        &["FS", "09,02"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
-    start(&mut s, &["GO"], 0);
-    let t0 = s.sys.now();
-    while s.jaws().0 < 450 + 130 && s.sys.now() < t0 + 10 * S {
-        s.sys.run_for(MILLISECOND);
-    }
-    s.sys.type_text("H");
-    assert!(s.until_ready(10 * S), "{}", s.text());
+    let mut s = stopped_in_the_second_step();
     assert_ne!(word(&s, "PART"), 0);
     // A manual step from there: the jaws are off the grid, so no state is known.
     assert!(converse(&mut s, &["NR"], &mut |_| unreachable!(), 30 * S));
