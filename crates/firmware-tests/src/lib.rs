@@ -9,7 +9,7 @@ use std::collections::BinaryHeap;
 
 use pdp8::machine::StopReason;
 use pdp8::time::Nanos;
-use rig::{RigOptions, RigSystem, SessionStop};
+use rig::{OperatorPacing, RigOptions, RigSystem, SessionStop};
 use table::{Scenario, Table};
 
 /// The planner's sources in assembly order (`firmware/planner/order.txt`).
@@ -489,6 +489,40 @@ impl Session {
         }
         play.span = (start, self.sys.now());
         self.clear_play(all, play)
+    }
+
+    /// Runs a dialogue: `lines` typed by the scripted operator (Settled pacing, 0.5 s);
+    /// whenever the program asks `NAME=` for something it hit, `answer` (given the printout)
+    /// gives the reply. Returns whether the program came back to READY with nothing left to
+    /// type before `limit` more nanoseconds had passed.
+    pub fn converse(
+        &mut self,
+        lines: &[&str],
+        answer: &mut dyn FnMut(&str) -> String,
+        limit: Nanos,
+    ) -> bool {
+        self.sys
+            .set_operator_pacing(OperatorPacing::Settled(500 * pdp8::time::MILLISECOND));
+        self.sys.script_lines(lines.iter().copied());
+        let deadline = self.sys.now() + limit;
+        while self.sys.now() < deadline {
+            match self.sys.run_script(deadline) {
+                SessionStop::ScriptDone => {
+                    let text = self.text();
+                    if text.ends_with("NAME=") {
+                        let reply = answer(&text);
+                        self.sys.script_lines([reply]);
+                    } else if text.ends_with("READY\n") && !self.sys.console().printer_busy() {
+                        return true;
+                    } else {
+                        self.sys.run_for(100 * pdp8::time::MILLISECOND);
+                    }
+                }
+                SessionStop::Breakpoint(_) => {}
+                SessionStop::Halted | SessionStop::Deadline => return false,
+            }
+        }
+        false
     }
 
     fn clear_play(&mut self, all: [u16; 6], play: Play) -> Play {

@@ -11,39 +11,6 @@ use rig::{OperatorPacing, SessionStop};
 
 const S: Nanos = SECOND;
 
-/// Runs the dialogue like `firmware_touch.rs`'s `converse`: `lines` typed by the scripted
-/// operator; whenever the program asks `NAME=` after a collision, `answer` gives the reply.
-/// Returns whether the program came back to READY with nothing left to type.
-fn converse(
-    s: &mut Session,
-    lines: &[&str],
-    answer: &mut dyn FnMut(&str) -> String,
-    limit: Nanos,
-) -> bool {
-    s.sys
-        .set_operator_pacing(OperatorPacing::Settled(500 * MILLISECOND));
-    s.sys.script_lines(lines.iter().copied());
-    let deadline = s.sys.now() + limit;
-    while s.sys.now() < deadline {
-        match s.sys.run_script(deadline) {
-            SessionStop::ScriptDone => {
-                let text = s.text();
-                if text.ends_with("NAME=") {
-                    let reply = answer(&text);
-                    s.sys.script_lines([reply]);
-                } else if text.ends_with("READY\n") && !s.sys.console().printer_busy() {
-                    return true;
-                } else {
-                    s.sys.run_for(100 * MILLISECOND);
-                }
-            }
-            SessionStop::Breakpoint(_) => {}
-            SessionStop::Halted | SessionStop::Deadline => return false,
-        }
-    }
-    false
-}
-
 fn never(_: &str) -> String {
     panic!("no collision expected")
 }
@@ -133,8 +100,7 @@ fn hit(d: usize, opening: f64, block: [f64; 2], goal: (i32, i32)) -> (Session, S
     let mut s = table((8, 8), opening, &[("B", block)]);
     let fs = format!("{:02},{:02}", goal.0, goal.1);
     let mut asked = 0;
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["IS", "08,08", "FS", &fs, "GO"],
         &mut |_| {
             asked += 1;
@@ -231,8 +197,7 @@ fn open_jaws_moving_along_y_onto_a_diagonal_neighbour_estimate_its_point() {
 #[test]
 fn a_neighbour_met_in_pks_final_approach_is_estimated_at_its_point() {
     let mut s = table((5, 3), 0.0, &[("A", grid(5, 6)), ("B", grid(6, 6))]);
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["NM", "05,06", "A1", "IS", "05,03", "PK", "A1"],
         &mut |_| "B1".to_string(),
         120 * S,
@@ -256,12 +221,7 @@ fn one_at(jaws: (i32, i32), a: (i32, i32)) -> Session {
     let mut s = table(jaws, 0.0, &[("A", grid(a.0, a.1))]);
     let nm = format!("{:02},{:02}", a.0, a.1);
     let is = format!("{:02},{:02}", jaws.0, jaws.1);
-    assert!(converse(
-        &mut s,
-        &["NM", &nm, "A1", "IS", &is],
-        &mut never,
-        60 * S
-    ));
+    assert!(s.converse(&["NM", &nm, "A1", "IS", &is], &mut never, 60 * S));
     s
 }
 
@@ -274,7 +234,7 @@ fn h(s: &mut Session) {
 /// GO east from (5, 2) to (9, 2), H part of the way into the second step.
 fn stopped_on_row_2() -> Session {
     let mut s = one_block((5, 2));
-    assert!(converse(&mut s, &["FS", "09,02"], &mut never, 30 * S));
+    assert!(s.converse(&["FS", "09,02"], &mut never, 30 * S));
     assert!(run_until(
         &mut s,
         &["GO"],
@@ -289,7 +249,7 @@ fn stopped_on_row_2() -> Session {
 #[test]
 fn op_after_an_h_opens_the_jaws() {
     let mut s = stopped_on_row_2();
-    assert!(converse(&mut s, &["OP"], &mut never, 10 * S));
+    assert!(s.converse(&["OP"], &mut never, 10 * S));
     assert!(s.text().ends_with("OP\nREADY\n"), "{}", s.text());
     assert_eq!(opening(&s), 150, "the jaws wide open");
 }
@@ -305,15 +265,10 @@ fn a_plain_path_after_an_abandoned_pk_is_plain() {
     ));
     h(&mut s);
     // Back to (5, 2) (the switches still hold 5000 after LOAD ADD: RT plans but does not go).
-    assert!(converse(&mut s, &["RT"], &mut never, 30 * S));
+    assert!(s.converse(&["RT"], &mut never, 30 * S));
     assert_eq!(s.jaws(), (450, 150));
     // The operator gives up the grasp: a plain path east.
-    assert!(converse(
-        &mut s,
-        &["IS", "05,02", "FS", "08,02", "GO"],
-        &mut never,
-        60 * S
-    ));
+    assert!(s.converse(&["IS", "05,02", "FS", "08,02", "GO"], &mut never, 60 * S));
     let text = s.text();
     assert!(text.ends_with("GO\nREADY\n"), "{text}");
     assert_eq!(s.jaws(), (750, 150));
@@ -356,7 +311,7 @@ fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
         60 * S
     ));
     h(&mut s);
-    assert!(converse(&mut s, &["CN"], &mut |_| "NX".to_string(), 60 * S));
+    assert!(s.converse(&["CN"], &mut |_| "NX".to_string(), 60 * S));
     let text = s.text();
     assert!(text.ends_with("CN\nWIDTH=0.75 IN\nREADY\n"), "{text}");
     assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
@@ -366,8 +321,7 @@ fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
 #[test]
 fn an_object_hit_can_be_named_with_an_h() {
     let mut s = table((5, 2), 0.0, &[("B", grid(5, 5))]);
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["IS", "05,02", "FS", "05,08", "GO"],
         &mut |_| "H1".to_string(),
         120 * S,
@@ -388,8 +342,7 @@ fn a_collision_with_no_state_known_enters_nothing() {
     // the east face's north third meets it.
     let mut s = table((5, 5), 0.0, &[("B", [5.5, 5.05])]);
     let mut asked = false;
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["ES"],
         &mut |_| {
             asked = true;
@@ -414,7 +367,7 @@ fn a_collision_with_no_state_known_enters_nothing() {
 /// open a move from off the grid.
 fn pk_on_an_edge_row(jaws: (i32, i32), a: (i32, i32), tp: &str) {
     let mut s = one_at(jaws, a);
-    assert!(converse(&mut s, &["PK", "A1", "TP"], &mut never, 60 * S));
+    assert!(s.converse(&["PK", "A1", "TP"], &mut never, 60 * S));
     let text = s.text();
     assert!(
         text.ends_with(&format!(
@@ -440,12 +393,7 @@ fn pk_of_an_object_on_the_bottom_row() {
 /// typed and the step after the first about to be looked at by DOSTEP.
 fn four_steps_east() -> Session {
     let mut s = table((5, 5), 0.0, &[]);
-    assert!(converse(
-        &mut s,
-        &["IS", "05,05", "FS", "09,05"],
-        &mut never,
-        30 * S
-    ));
+    assert!(s.converse(&["IS", "05,05", "FS", "09,05"], &mut never, 30 * S));
     s.sys.script_lines(["GO"]);
     s
 }
@@ -486,7 +434,7 @@ fn h_near_the_second_steps_start(offset: i64) {
     assert!(s.text().ends_with("GO\nH\nREADY\n"), "{}", s.text());
     s.sys.run_for(S);
     assert_eq!(s.jaws(), (550, 450), "stopped on (6, 5)");
-    assert!(converse(&mut s, &["CN"], &mut never, 30 * S));
+    assert!(s.converse(&["CN"], &mut never, 30 * S));
     assert_eq!(s.jaws(), (850, 450), "at (9, 5)");
     assert_eq!(w(&s, "LASTXY"), xy(9, 5));
     assert_eq!(lost(&s), 0);
@@ -507,8 +455,7 @@ fn an_h_between_dosteps_test_and_its_iof_stops_the_step() {
 #[test]
 fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
     let mut s = table((5, 2), 0.0, &[("A", grid(5, 5)), ("B", grid(12, 12))]);
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["NM", "05,05", "A1", "IS", "05,02", "PK", "A1"],
         &mut never,
         60 * S
@@ -527,7 +474,7 @@ fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
     s.sys
         .with_rig(|rig, _| rig.plant_mut().place_block("B", [5.5, 5.9]))
         .expect("room for B");
-    let done = converse(&mut s, &[], &mut |_| "B1".to_string(), 60 * S);
+    let done = s.converse(&[], &mut |_| "B1".to_string(), 60 * S);
     let text = s.text();
     assert!(done, "{text}");
     assert!(text.contains("CARRY TO (05,08)\nCOLLISION\n"), "{text}");
@@ -542,14 +489,9 @@ fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
 fn sensors_on_again_after_a_push_see_the_object_pushed() {
     // A not named: the path runs through it.
     let mut s = table((5, 2), 0.0, &[("A", grid(5, 5))]);
-    assert!(converse(&mut s, &["IS", "05,02"], &mut never, 30 * S));
+    assert!(s.converse(&["IS", "05,02"], &mut never, 30 * S));
     // TF: north to (5, 7), pushing A from (5, 5) ahead of the fingers' ends.
-    assert!(converse(
-        &mut s,
-        &["TF", "FS", "05,07", "GO"],
-        &mut never,
-        60 * S
-    ));
+    assert!(s.converse(&["TF", "FS", "05,07", "GO"], &mut never, 60 * S));
     assert!(
         s.text().ends_with("GO\nTOUCHED WITH SENSORS OFF\nREADY\n"),
         "{}",
@@ -558,8 +500,7 @@ fn sensors_on_again_after_a_push_see_the_object_pushed() {
     let a = block_at(&s, "A");
     assert!(a.1 > 7.0 && a.1 < 7.5, "A pushed to about 7.25 in: {a:?}");
     // TN and on north: A, resting against the ends (or just off them), is met at once.
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["TN", "IS", "05,07", "FS", "05,10", "GO"],
         &mut |_| "NX".to_string(),
         60 * S,
@@ -575,8 +516,7 @@ fn sensors_on_again_after_a_push_see_the_object_pushed() {
 #[test]
 fn go_twice_does_not_run_the_path_from_the_goal() {
     let mut s = table((13, 5), 0.0, &[]);
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["IS", "13,05", "FS", "15,05", "GO", "GO"],
         &mut never,
         60 * S
@@ -592,12 +532,7 @@ fn go_twice_does_not_run_the_path_from_the_goal() {
 /// run until the program asks the name of what it hit.
 fn north_into_b(blocks: &[(&str, [f64; 2])]) -> Session {
     let mut s = table((5, 2), 0.0, blocks);
-    assert!(converse(
-        &mut s,
-        &["IS", "05,02", "FS", "05,08"],
-        &mut never,
-        30 * S
-    ));
+    assert!(s.converse(&["IS", "05,02", "FS", "05,08"], &mut never, 30 * S));
     assert!(run_until(
         &mut s,
         &["GO"],
@@ -649,7 +584,7 @@ fn after_a_collision_cn_and_go_are_refused_and_rt_stays() {
     // North into an unknown B at (8, 9), named: NO PATH to its point.
     let (mut s, after) = hit(0, 0.0, grid(8, 9), (8, 9));
     assert!(after.ends_with("NAME=B1\nNO PATH\nREADY\n"), "{after}");
-    assert!(converse(&mut s, &["CN", "GO", "RT"], &mut never, 30 * S));
+    assert!(s.converse(&["CN", "GO", "RT"], &mut never, 30 * S));
     assert!(
         s.text()
             .ends_with("CN\n?\nREADY\nGO\n?\nREADY\nRT\nREADY\n"),
@@ -665,12 +600,7 @@ fn nm_during_a_stopped_path_ends_it_and_rt_goes_back_only() {
     let mut s = stopped_on_row_2();
     let part = w(&s, "PART");
     assert!((1..100).contains(&part), "part of the way: {part}");
-    assert!(converse(
-        &mut s,
-        &["NM", "08,08", "B1", "CN", "RT"],
-        &mut never,
-        30 * S
-    ));
+    assert!(s.converse(&["NM", "08,08", "B1", "CN", "RT"], &mut never, 30 * S));
     assert!(
         s.text()
             .ends_with("NAME=B1\nREADY\nCN\n?\nREADY\nRT\nREADY\n"),
@@ -685,12 +615,7 @@ fn nm_during_a_stopped_path_ends_it_and_rt_goes_back_only() {
 #[test]
 fn rt_after_cy_does_nothing_and_the_state_is_plain() {
     let mut s = one_block((5, 2));
-    assert!(converse(
-        &mut s,
-        &["PK", "A1", "CY", "05,08", "RT"],
-        &mut never,
-        120 * S
-    ));
+    assert!(s.converse(&["PK", "A1", "CY", "05,08", "RT"], &mut never, 120 * S));
     let text = s.text();
     assert!(
         text.ends_with("CARRY TO (05,08)\nREADY\nRT\nREADY\n"),
@@ -712,7 +637,7 @@ fn cn_after_a_manual_step_from_part_of_the_way_is_refused() {
     // so CN (and GO) are refused until the operator registers the jaws with IS.
     let mut s = stopped_on_row_2();
     let (x, y) = s.jaws();
-    assert!(converse(&mut s, &["NR", "CN", "GO"], &mut never, 30 * S));
+    assert!(s.converse(&["NR", "CN", "GO"], &mut never, 30 * S));
     assert!(
         s.text()
             .ends_with("NR\nREADY\nCN\n?\nREADY\nGO\n?\nREADY\n"),
@@ -729,7 +654,7 @@ fn cn_after_a_manual_step_from_part_of_the_way_is_refused() {
 #[test]
 fn cy_with_the_state_unknown_is_refused() {
     let mut s = one_block((5, 2));
-    assert!(converse(&mut s, &["PK", "A1"], &mut never, 60 * S));
+    assert!(s.converse(&["PK", "A1"], &mut never, 60 * S));
     assert_eq!(w(&s, "HELD"), xy(5, 5));
     // CY north, H part of the way into the first step, a manual step east: state unknown.
     assert!(run_until(
@@ -739,7 +664,7 @@ fn cy_with_the_state_unknown_is_refused() {
         30 * S
     ));
     h(&mut s);
-    assert!(converse(&mut s, &["ES"], &mut never, 30 * S));
+    assert!(s.converse(&["ES"], &mut never, 30 * S));
     assert_eq!(w(&s, "LASTXY"), 0);
     // Page 7's literal (ERROR): the word near the page's top that holds ERROR's address (the
     // word INDEX(0) used to let ALGRTM overwrite).
@@ -749,13 +674,13 @@ fn cy_with_the_state_unknown_is_refused() {
         .expect("page 7's (ERROR)");
     let literal = s.word(at);
     // Refused before it asks for the destination.
-    let done = converse(&mut s, &["CY"], &mut never, 60 * S);
+    let done = s.converse(&["CY"], &mut never, 60 * S);
     let text = s.text();
     assert!(done, "{text}");
     assert_eq!(s.word(at), literal, "page 7's literal pool intact");
     assert!(text.ends_with("ES\nREADY\nCY\n?\nREADY\n"), "{text}");
     // A bad name at NM comes back with "?".
-    let done = converse(&mut s, &["NM", "12,12", "A#"], &mut never, 30 * S);
+    let done = s.converse(&["NM", "12,12", "A#"], &mut never, 30 * S);
     assert!(
         done && s.text().ends_with("NAME=A#?\nREADY\n"),
         "{}",
@@ -790,7 +715,7 @@ fn after_nx_and_h_the_retreat_still_feels_contacts() {
     s.sys
         .with_rig(|rig, _| rig.plant_mut().place_block("C", [4.5, y]))
         .expect("room for C");
-    assert!(converse(&mut s, &["RT"], &mut never, 30 * S));
+    assert!(s.converse(&["RT"], &mut never, 30 * S));
     assert!(
         s.text().ends_with("RT\nRETREAT BLOCKED\nREADY\n"),
         "{}",

@@ -5,55 +5,9 @@
 
 use firmware_tests::{Session, addr, maze_cells};
 use pdp8::time::{MILLISECOND, Nanos, SECOND};
-use rig::{OperatorPacing, SessionStop};
+use rig::OperatorPacing;
 
 const S: Nanos = SECOND;
-
-/// Runs the dialogue: `lines` as the scripted operator; whenever the program asks for the
-/// name of something it hit, `answer` gives it. Returns when the program is back at READY
-/// with nothing left to type (or after `limit`); returns whether it got there.
-fn converse(
-    s: &mut Session,
-    lines: &[&str],
-    answer: &mut dyn FnMut(&str) -> String,
-    limit: Nanos,
-) -> bool {
-    s.sys
-        .set_operator_pacing(OperatorPacing::Settled(500 * MILLISECOND));
-    s.sys.script_lines(lines.iter().copied());
-    let deadline = s.sys.now() + limit;
-    while s.sys.now() < deadline {
-        match s.sys.run_script(deadline) {
-            SessionStop::ScriptDone => {
-                let text = s.text();
-                if text.ends_with("NAME=") {
-                    if std::env::var_os("TOUCH_DEBUG").is_some() {
-                        let w = |n: &str| s.word(s.symbol(n));
-                        println!(
-                            "{} CSENS {:04o} LASTXY {:04o} MOTOR {:04o} PART {} EX {} EY {}",
-                            text.lines().rev().nth(1).unwrap_or(""),
-                            w("CSENS"),
-                            w("LASTXY"),
-                            w("MOTOR"),
-                            w("PART"),
-                            w("EX"),
-                            w("EY")
-                        );
-                    }
-                    let reply = answer(&text);
-                    s.sys.script_lines([reply]);
-                } else if text.ends_with("READY\n") && !s.sys.console().printer_busy() {
-                    return true;
-                } else {
-                    s.sys.run_for(100 * MILLISECOND);
-                }
-            }
-            SessionStop::Breakpoint(_) => {}
-            SessionStop::Halted | SessionStop::Deadline => return false,
-        }
-    }
-    false
-}
 
 fn lost(s: &Session) -> (u64, u64, u64) {
     let t = s.sys.plant().truth();
@@ -65,8 +19,7 @@ fn the_maze_is_negotiated_with_its_walls_found_by_touch() {
     let mut s = Session::new("maze", &[]);
     assert_eq!(s.word(addr::WALCNT), 0, "the walls are not known");
     let mut asked = 0;
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &["IS", "01,01", "FS", "15,15", "GO"],
         &mut |_| {
             asked += 1;
@@ -112,8 +65,7 @@ fn the_doorway_blocker_is_moved_and_a_is_carried_through() {
         "PK", "A1", "CY", "12,13",
     ];
     let mut walls = 0;
-    let done = converse(
-        &mut s,
+    let done = s.converse(
         &script,
         &mut |_| {
             walls += 1;
@@ -190,7 +142,7 @@ fn one_block_from(jaws: (i32, i32), named: bool) -> Session {
     if named {
         lines.splice(0..0, ["NM", "05,05", "A1"]);
     }
-    assert!(converse(&mut s, &lines, &mut |_| unreachable!(), 60 * S));
+    assert!(s.converse(&lines, &mut |_| unreachable!(), 60 * S));
     s
 }
 
@@ -210,12 +162,7 @@ fn start(s: &mut Session, lines: &[&str], t: Nanos) {
 #[test]
 fn a_grip_gone_loose_while_carrying_is_tightened_again() {
     let mut s = one_block();
-    assert!(converse(
-        &mut s,
-        &["PK", "A1"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["PK", "A1"], &mut |_| unreachable!(), 60 * S));
     assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
     // Two steps into the carry the jaw drive slips five pulses.
     start(&mut s, &["CY", "05,10"], 3 * S);
@@ -243,12 +190,7 @@ fn a_grip_gone_loose_while_carrying_is_tightened_again() {
 #[test]
 fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
     let mut s = one_block();
-    assert!(converse(
-        &mut s,
-        &["PK", "A1"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["PK", "A1"], &mut |_| unreachable!(), 60 * S));
     start(&mut s, &["CY", "05,12"], 3 * S);
     let dropped = s
         .sys
@@ -270,19 +212,13 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
     assert!(a.1 < 11.0, "A was left behind: {a:?}");
     // PK of an object whose place is not known is refused; NM can name it again where it
     // lies (the operator looks), and PK then picks it up.
-    assert!(converse(
-        &mut s,
-        &["PK", "A1"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
+    assert!(s.converse(&["PK", "A1"], &mut |_| unreachable!(), 30 * S));
     assert!(s.text().ends_with("PK\nNAME=A1?\nREADY\n"), "{}", s.text());
     let here = ((a.0 + 0.5).round() as u16, (a.1 + 0.5).round() as u16);
     let point = format!("{:02},{:02}", here.0, here.1);
     let lastxy = word(&s, "LASTXY");
     let is = format!("{:02},{:02}", lastxy >> 4, lastxy & 0o17);
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["NM", &point, "A1", "IS", &is, "PK", "A1"],
         &mut |_| unreachable!(),
         120 * S
@@ -300,8 +236,7 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
 fn a_grasp_that_closes_on_nothing_says_so() {
     let mut s = one_block();
     // The operator names a phantom at (8, 5).
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["NM", "08,05", "P1", "PK", "P1"],
         &mut |_| unreachable!(),
         120 * S
@@ -319,12 +254,7 @@ fn a_grasp_that_closes_on_nothing_says_so() {
 /// [`one_block`], then east along row 2 to (9, 2), stopped by H 30 pulses into the second step.
 fn stopped_in_the_second_step() -> Session {
     let mut s = one_block();
-    assert!(converse(
-        &mut s,
-        &["FS", "09,02"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
+    assert!(s.converse(&["FS", "09,02"], &mut |_| unreachable!(), 30 * S));
     start(&mut s, &["GO"], 0);
     let t0 = s.sys.now();
     while s.jaws().0 < 450 + 130 && s.sys.now() < t0 + 10 * S {
@@ -348,7 +278,7 @@ fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
     s.sys
         .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
         .expect("room for A");
-    assert!(converse(&mut s, &["RT"], &mut |_| unreachable!(), 30 * S));
+    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 30 * S));
     let text = s.text();
     assert!(text.ends_with("RT\nRETREAT BLOCKED\nREADY\n"), "{text}");
     let part = word(&s, "PART");
@@ -361,7 +291,7 @@ fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
     s.sys
         .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.5, 10.5]))
         .expect("room for A");
-    assert!(converse(&mut s, &["RT"], &mut |_| unreachable!(), 60 * S));
+    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 60 * S));
     assert!(s.text().ends_with("RT\nREADY\n"), "{}", s.text());
     assert_eq!(
         s.jaws(),
@@ -375,8 +305,7 @@ fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
 fn with_the_sensors_off_the_jaws_push_and_the_program_says_so() {
     let mut s = one_block_from((5, 2), false);
     // North along column 5 through A with the sensors off: A is pushed ahead.
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["TF", "FS", "05,08", "GO"],
         &mut |_| unreachable!(),
         60 * S
@@ -389,8 +318,7 @@ fn with_the_sensors_off_the_jaws_push_and_the_program_says_so() {
     assert!(!near(block_at(&s, "A"), inches(5.0, 5.0)), "A was pushed");
     assert_eq!(s.word(addr::OBCNT), 0, "the tables are as they were");
     // TN: the same run north again meets A and asks for its name.
-    assert!(converse(
-        &mut s,
+    assert!(s.converse(
         &["TN", "IS", "05,08", "FS", "05,14", "GO"],
         &mut |_| "NX".to_string(),
         120 * S
@@ -410,12 +338,7 @@ fn an_object_off_its_point_is_reported_plainly() {
         .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.9, 4.5]))
         .expect("room");
     // West along row 5 to A's neighbour (6, 5): the west face meets A before the point.
-    assert!(converse(
-        &mut s,
-        &["FS", "06,05", "GO"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["FS", "06,05", "GO"], &mut |_| unreachable!(), 60 * S));
     let text = s.text();
     assert!(
         text.contains("COLLISION\nOBJECT AT (05,05)\nOBJECT OFF ITS POINT\nREADY\n"),
@@ -430,14 +353,9 @@ fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
     let mut s = stopped_in_the_second_step();
     assert_ne!(word(&s, "PART"), 0);
     // A manual step from there: the jaws are off the grid, so no state is known.
-    assert!(converse(&mut s, &["NR"], &mut |_| unreachable!(), 30 * S));
+    assert!(s.converse(&["NR"], &mut |_| unreachable!(), 30 * S));
     assert_eq!((word(&s, "LASTXY"), word(&s, "PART")), (0, 0));
-    assert!(converse(
-        &mut s,
-        &["RT", "PK", "A1"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
+    assert!(s.converse(&["RT", "PK", "A1"], &mut |_| unreachable!(), 30 * S));
     assert!(
         s.text()
             .ends_with("RT\n?\nREADY\nPK\n?\nREADY\nA1?\nREADY\n"),
@@ -445,12 +363,7 @@ fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
         s.text()
     );
     // IS registers them again.
-    assert!(converse(
-        &mut s,
-        &["IS", "06,03"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
+    assert!(s.converse(&["IS", "06,03"], &mut |_| unreachable!(), 30 * S));
     assert_eq!(word(&s, "LASTXY"), 16 * 6 + 3);
 }
 
@@ -458,20 +371,10 @@ fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
 fn tp_types_the_perturbed_paths_of_pk_and_cy() {
     let mut s = one_block();
     // PK from (5, 2) to A at (5, 5): north twice, OPEN, north onto A, CLOSE.
-    assert!(converse(
-        &mut s,
-        &["PK", "A1", "TP"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["PK", "A1", "TP"], &mut |_| unreachable!(), 60 * S));
     assert!(s.text().ends_with("TP\n00809\nREADY\n"), "{}", s.text());
     // CY to (5, 8): north three times into it, OPEN, back south, CLOSE.
-    assert!(converse(
-        &mut s,
-        &["CY", "05,08", "TP"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["CY", "05,08", "TP"], &mut |_| unreachable!(), 60 * S));
     assert!(s.text().ends_with("TP\n000849\nREADY\n"), "{}", s.text());
     assert!(near(block_at(&s, "A"), inches(5.0, 8.0)));
     assert_eq!(s.jaws(), (450, 650), "back at (5, 7), shut");
@@ -483,12 +386,7 @@ fn with_the_sensors_off_a_brush_while_opening_is_not_reported() {
     let toml = "[jaws]\ngrid = [5, 5]\nopening = 0.0\n[[block]]\nname = \"B\"\nat = [5.5, 4.5]\n";
     let scenario = table::Scenario::from_toml(toml, "brush").expect("scenario");
     let mut s = Session::with_scenario(&scenario, &[]);
-    assert!(converse(
-        &mut s,
-        &["TF", "OP"],
-        &mut |_| unreachable!(),
-        30 * S
-    ));
+    assert!(s.converse(&["TF", "OP"], &mut |_| unreachable!(), 30 * S));
     assert!(
         s.sys.plant().truth().contact_counts.iter().any(|&c| c > 0),
         "it was touched"
@@ -499,12 +397,7 @@ fn with_the_sensors_off_a_brush_while_opening_is_not_reported() {
 #[test]
 fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
     let mut s = one_block();
-    assert!(converse(
-        &mut s,
-        &["PK", "A1"],
-        &mut |_| unreachable!(),
-        60 * S
-    ));
+    assert!(s.converse(&["PK", "A1"], &mut |_| unreachable!(), 60 * S));
     start(&mut s, &["CY", "05,10"], 0);
     let t0 = s.sys.now();
     while s.jaws().1 < 450 + 30 && s.sys.now() < t0 + 20 * S {
@@ -513,7 +406,7 @@ fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
     s.sys.type_text("H");
     assert!(s.until_ready(10 * S), "{}", s.text());
     assert_ne!(word(&s, "PART"), 0);
-    assert!(converse(&mut s, &["OP"], &mut |_| unreachable!(), 30 * S));
+    assert!(s.converse(&["OP"], &mut |_| unreachable!(), 30 * S));
     assert_eq!(
         s.word(addr::OBTABL + 1),
         0,
@@ -523,19 +416,27 @@ fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
     assert_eq!(s.sys.plant().truth().grasped, None);
 }
 
+/// A named at (5, 5), an unknown C at `c`, the jaws shut at (5, 2): PK A1, then CY to `to`
+/// (C answered `C1` if it is met). Returns the session and its printout.
+fn carry_with_c_in_the_way(c: (i32, i32), to: &str) -> (Session, String) {
+    let toml = format!(
+        "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n\
+         [[block]]\nname = \"C\"\ngrid = [{}, {}]\n",
+        c.0, c.1
+    );
+    let scenario = table::Scenario::from_toml(&toml, "carry").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[]);
+    let script = ["NM", "05,05", "A1", "IS", "05,02", "PK", "A1", "CY", to];
+    let done = s.converse(&script, &mut |_| "C1".to_string(), 300 * S);
+    let text = s.text();
+    assert!(done, "{text}");
+    (s, text)
+}
+
 #[test]
 fn a_collision_while_carrying_is_recovered_with_the_full_jaws_graph() {
     // A at (5, 5) named; C at (9, 5) unknown, in the way of a carry east along row 5.
-    let toml = "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n\
-                [[block]]\nname = \"C\"\ngrid = [9, 5]\n";
-    let scenario = table::Scenario::from_toml(toml, "carry").expect("scenario");
-    let mut s = Session::with_scenario(&scenario, &[]);
-    let script = [
-        "NM", "05,05", "A1", "IS", "05,02", "PK", "A1", "CY", "12,06",
-    ];
-    let done = converse(&mut s, &script, &mut |_| "C1".to_string(), 300 * S);
-    let text = s.text();
-    assert!(done, "{text}");
+    let (s, text) = carry_with_c_in_the_way((9, 5), "12,06");
     // The east finger's outer face meets C; C is entered at its point and the carry goes on
     // round it (the full-jaws graph keeps a cell clear all round C) to the destination.
     assert!(
@@ -563,16 +464,7 @@ fn carrying_along_y_an_object_straight_ahead_is_not_felt() {
     // north face is flush with the fingers' ends, whose sensors sit at the fingers' centres,
     // 0.5 in either side of the carriage; a block straight ahead (0.375 in either side) meets
     // the held block between them, and no contact sensor closes: it is pushed.
-    let toml = "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n\
-                [[block]]\nname = \"C\"\ngrid = [5, 9]\n";
-    let scenario = table::Scenario::from_toml(toml, "ahead").expect("scenario");
-    let mut s = Session::with_scenario(&scenario, &[]);
-    let script = [
-        "NM", "05,05", "A1", "IS", "05,02", "PK", "A1", "CY", "05,12",
-    ];
-    let done = converse(&mut s, &script, &mut |_| "C1".to_string(), 300 * S);
-    let text = s.text();
-    assert!(done, "{text}");
+    let (s, text) = carry_with_c_in_the_way((5, 9), "05,12");
     assert!(!text.contains("COLLISION"), "{text}");
     let c = block_at(&s, "C");
     assert!(c.1 > 8.5 + 0.5, "C pushed north: {c:?}");
