@@ -329,12 +329,30 @@ impl Session {
     pub fn until_ready(&mut self, limit: Nanos) -> bool {
         let deadline = self.sys.now() + limit;
         while self.sys.now() < deadline {
-            if self.text().ends_with("READY\n") && !self.sys.console().printer_busy() {
+            if self.at_ready() {
                 return true;
             }
             self.sys.run_for(10 * pdp8::time::MILLISECOND);
         }
         false
+    }
+
+    /// Whether the printout ends with `READY` and the printer has finished it: the command
+    /// loop is back, waiting for a command.
+    pub fn at_ready(&self) -> bool {
+        self.text().ends_with("READY\n") && !self.sys.console().printer_busy()
+    }
+
+    /// The word at a label of the planner (a variable of page 0 or a page's own).
+    pub fn var(&self, name: &str) -> u16 {
+        self.word(self.symbol(name))
+    }
+
+    /// Where the table's block `name` is, its centre in inches (the truth).
+    pub fn block_at(&self, name: &str) -> (f64, f64) {
+        let t = self.sys.plant().truth();
+        let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
+        (b.x_in, b.y_in)
     }
 
     /// The printout so far.
@@ -476,10 +494,7 @@ impl Session {
         while self.sys.now() < deadline {
             let typed_all_read =
                 self.word(kin) == self.word(kout) && self.sys.pending_script() == 0;
-            if typed_all_read
-                && self.text().ends_with("READY\n")
-                && !self.sys.console().printer_busy()
-            {
+            if typed_all_read && self.at_ready() {
                 play.finished = true;
                 break;
             }
@@ -512,7 +527,7 @@ impl Session {
                     if text.ends_with("NAME=") {
                         let reply = answer(&text);
                         self.sys.script_lines([reply]);
-                    } else if text.ends_with("READY\n") && !self.sys.console().printer_busy() {
+                    } else if self.at_ready() {
                         return true;
                     } else {
                         self.sys.run_for(100 * pdp8::time::MILLISECOND);

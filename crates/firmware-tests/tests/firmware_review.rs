@@ -44,10 +44,6 @@ fn xy(x: u16, y: u16) -> u16 {
     16 * x + y
 }
 
-fn w(s: &Session, name: &str) -> u16 {
-    s.word(s.symbol(name))
-}
-
 fn lost(s: &Session) -> u64 {
     let t = s.sys.plant().truth();
     t.lost_pulses.x + t.lost_pulses.y + t.lost_pulses.jaw
@@ -55,12 +51,6 @@ fn lost(s: &Session) -> u64 {
 
 fn opening(s: &Session) -> i32 {
     s.sys.plant().truth().jaws.opening_pulses
-}
-
-fn block_at(s: &Session, name: &str) -> (f64, f64) {
-    let t = s.sys.plant().truth();
-    let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
-    (b.x_in, b.y_in)
 }
 
 /// Starts `lines` and runs until `until` holds (or `limit` passes); returns whether it held.
@@ -125,7 +115,7 @@ fn shut_jaws_estimate_the_block_hit_from_each_of_the_eight_directions() {
         // Undone exactly: back on (8, 8), nothing left over, nothing lost, B1 entered.
         assert_eq!(s.jaws(), (750, 750), "direction {d}");
         assert_eq!(
-            (w(&s, "LASTXY"), w(&s, "PART")),
+            (s.var("LASTXY"), s.var("PART")),
             (xy(8, 8), 0),
             "direction {d}"
         );
@@ -136,8 +126,8 @@ fn shut_jaws_estimate_the_block_hit_from_each_of_the_eight_directions() {
             xy(bx as u16, by as u16),
             "direction {d}"
         );
-        assert_eq!((w(&s, "PATHOK"), w(&s, "PKIND"), w(&s, "GOING")), (0, 0, 0));
-        let b = block_at(&s, "B");
+        assert_eq!((s.var("PATHOK"), s.var("PKIND"), s.var("GOING")), (0, 0, 0));
+        let b = s.block_at("B");
         let g = grid(bx, by);
         assert!(
             (b.0 - g[0]).abs() < 0.02 && (b.1 - g[1]).abs() < 0.02,
@@ -277,7 +267,7 @@ fn a_plain_path_after_an_abandoned_pk_is_plain() {
         xy(5, 5),
         "A1 is still known at (5, 5)"
     );
-    assert_eq!(w(&s, "PKIND"), 0);
+    assert_eq!(s.var("PKIND"), 0);
 }
 
 #[test]
@@ -298,7 +288,7 @@ fn h_during_the_grip_of_pk_stops_and_says_h() {
     let text = s.text();
     assert!(text.ends_with("PK\nNAME=A1\nH\nREADY\n"), "{text}");
     assert_eq!(s.word(addr::OBTABL + 1), xy(5, 5), "A1 is where it was");
-    assert_eq!((w(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
 }
 
 #[test]
@@ -315,7 +305,7 @@ fn cn_after_an_h_during_pks_open_finishes_the_grasp() {
     let text = s.text();
     assert!(text.ends_with("CN\nWIDTH=0.75 IN\nREADY\n"), "{text}");
     assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
-    assert_eq!(w(&s, "HELD"), xy(5, 5));
+    assert_eq!(s.var("HELD"), xy(5, 5));
 }
 
 #[test]
@@ -376,7 +366,7 @@ fn pk_on_an_edge_row(jaws: (i32, i32), a: (i32, i32), tp: &str) {
         "{text}"
     );
     assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
-    assert_eq!(w(&s, "HELD"), xy(a.0 as u16, a.1 as u16));
+    assert_eq!(s.var("HELD"), xy(a.0 as u16, a.1 as u16));
 }
 
 #[test]
@@ -411,7 +401,7 @@ fn second_step_test_time() -> Nanos {
     let deadline = s.sys.now() + 10 * S;
     while s.sys.now() < deadline {
         if let SessionStop::Breakpoint(_) = s.sys.run_script(deadline)
-            && w(&s, "STEPN") == 1
+            && s.var("STEPN") == 1
         {
             return s.sys.now();
         }
@@ -436,7 +426,7 @@ fn h_near_the_second_steps_start(offset: i64) {
     assert_eq!(s.jaws(), (550, 450), "stopped on (6, 5)");
     assert!(s.converse(&["CN"], &mut never, 30 * S));
     assert_eq!(s.jaws(), (850, 450), "at (9, 5)");
-    assert_eq!(w(&s, "LASTXY"), xy(9, 5));
+    assert_eq!(s.var("LASTXY"), xy(9, 5));
     assert_eq!(lost(&s), 0);
 }
 
@@ -468,7 +458,7 @@ fn a_collision_in_cys_withdrawal_still_leaves_the_jaws_shut() {
         &mut |s| s.jaws().1 == 750 && opening(s) == 150,
         60 * S
     ));
-    assert_eq!((w(&s, "HELD"), s.word(addr::OBTABL + 1)), (0, xy(5, 8)));
+    assert_eq!((s.var("HELD"), s.word(addr::OBTABL + 1)), (0, xy(5, 8)));
     // Someone puts B down behind the east finger: its south end meets B's north face 0.84 in
     // into the withdrawal.
     s.sys
@@ -497,7 +487,7 @@ fn sensors_on_again_after_a_push_see_the_object_pushed() {
         "{}",
         s.text()
     );
-    let a = block_at(&s, "A");
+    let a = s.block_at("A");
     assert!(a.1 > 7.0 && a.1 < 7.5, "A pushed to about 7.25 in: {a:?}");
     // TN and on north: A, resting against the ends (or just off them), is met at once.
     let done = s.converse(
@@ -525,7 +515,7 @@ fn go_twice_does_not_run_the_path_from_the_goal() {
     assert!(text.ends_with("GO\nREADY\nGO\n?\nREADY\n"), "{text}");
     assert_eq!(s.jaws(), (1450, 450));
     assert_eq!(lost(&s), 0);
-    assert_eq!(w(&s, "LASTXY"), xy(15, 5));
+    assert_eq!(s.var("LASTXY"), xy(15, 5));
 }
 
 /// The jaws shut at (5, 2) with `blocks` (B at (5, 5) among them), IS 05,02, FS 05,08, GO
@@ -592,13 +582,13 @@ fn after_a_collision_cn_and_go_are_refused_and_rt_stays() {
         s.text()
     );
     assert_eq!(s.jaws(), (750, 750));
-    assert_eq!((w(&s, "LASTXY"), w(&s, "PART")), (xy(8, 8), 0));
+    assert_eq!((s.var("LASTXY"), s.var("PART")), (xy(8, 8), 0));
 }
 
 #[test]
 fn nm_during_a_stopped_path_ends_it_and_rt_goes_back_only() {
     let mut s = stopped_on_row_2();
-    let part = w(&s, "PART");
+    let part = s.var("PART");
     assert!((1..100).contains(&part), "part of the way: {part}");
     assert!(s.converse(&["NM", "08,08", "B1", "CN", "RT"], &mut never, 30 * S));
     assert!(
@@ -608,7 +598,7 @@ fn nm_during_a_stopped_path_ends_it_and_rt_goes_back_only() {
         s.text()
     );
     assert_eq!(s.jaws(), (550, 150), "back on (6, 2)");
-    assert_eq!((w(&s, "LASTXY"), w(&s, "PART")), (xy(6, 2), 0));
+    assert_eq!((s.var("LASTXY"), s.var("PART")), (xy(6, 2), 0));
     assert_eq!(lost(&s), 0);
 }
 
@@ -623,10 +613,10 @@ fn rt_after_cy_does_nothing_and_the_state_is_plain() {
     );
     assert_eq!(s.jaws(), (450, 650), "on (5, 7), shut");
     assert_eq!(opening(&s), 0);
-    let state = ["HELD", "PKIND", "PATHOK", "EQOK", "STOPPD", "PART", "GOING"].map(|n| w(&s, n));
+    let state = ["HELD", "PKIND", "PATHOK", "EQOK", "STOPPD", "PART", "GOING"].map(|n| s.var(n));
     assert_eq!(state, [0, 0, 0, 0, 0, 0, 0]);
     assert_eq!(s.word(addr::JAWS), 0);
-    assert_eq!(w(&s, "LASTXY"), xy(5, 7));
+    assert_eq!(s.var("LASTXY"), xy(5, 7));
     assert_eq!(s.word(addr::OBTABL + 1), xy(5, 8));
 }
 
@@ -646,7 +636,7 @@ fn cn_after_a_manual_step_from_part_of_the_way_is_refused() {
     );
     assert_eq!(s.jaws(), (x, y + 100));
     assert_eq!(
-        (w(&s, "LASTXY"), w(&s, "PATHOK"), w(&s, "STOPPD")),
+        (s.var("LASTXY"), s.var("PATHOK"), s.var("STOPPD")),
         (0, 0, 0)
     );
 }
@@ -655,7 +645,7 @@ fn cn_after_a_manual_step_from_part_of_the_way_is_refused() {
 fn cy_with_the_state_unknown_is_refused() {
     let mut s = one_block((5, 2));
     assert!(s.converse(&["PK", "A1"], &mut never, 60 * S));
-    assert_eq!(w(&s, "HELD"), xy(5, 5));
+    assert_eq!(s.var("HELD"), xy(5, 5));
     // CY north, H part of the way into the first step, a manual step east: state unknown.
     assert!(run_until(
         &mut s,
@@ -665,7 +655,7 @@ fn cy_with_the_state_unknown_is_refused() {
     ));
     h(&mut s);
     assert!(s.converse(&["ES"], &mut never, 30 * S));
-    assert_eq!(w(&s, "LASTXY"), 0);
+    assert_eq!(s.var("LASTXY"), 0);
     // Page 7's literal (ERROR): the word near the page's top that holds ERROR's address (the
     // word INDEX(0) used to let ALGRTM overwrite).
     let error = s.symbol("ERROR");
@@ -709,7 +699,7 @@ fn after_nx_and_h_the_retreat_still_feels_contacts() {
     s.sys.type_text("NX\n");
     assert!(run_until(&mut s, &[], &mut |s| s.jaws().1 >= 380, 10 * S));
     h(&mut s);
-    assert_eq!(w(&s, "IGNOR"), 1, "the NX step did not arrive");
+    assert_eq!(s.var("IGNOR"), 1, "the NX step did not arrive");
     // C put down 0.1 in behind the fingers' south ends; RT must stop on it.
     let y = f64::from(s.jaws().1) / 100.0 - 0.375 - 0.1 - 0.375;
     s.sys
@@ -721,7 +711,7 @@ fn after_nx_and_h_the_retreat_still_feels_contacts() {
         "{}",
         s.text()
     );
-    let c = block_at(&s, "C");
+    let c = s.block_at("C");
     assert!(
         (c.1 - y).abs() < 0.02,
         "C was not pushed: {c:?} (put at {y})"

@@ -81,14 +81,14 @@ fn the_doorway_blocker_is_moved_and_a_is_carried_through() {
     );
     // B out of the door at (10, 3); A through it at X (12, 13); both where OBTABL says.
     assert!(
-        near(block_at(&s, "B"), inches(10.0, 3.0)),
+        near(s.block_at("B"), inches(10.0, 3.0)),
         "{:?}",
-        block_at(&s, "B")
+        s.block_at("B")
     );
     assert!(
-        near(block_at(&s, "A"), inches(12.0, 13.0)),
+        near(s.block_at("A"), inches(12.0, 13.0)),
         "{:?}",
-        block_at(&s, "A")
+        s.block_at("A")
     );
     let obtabl: Vec<u16> = (0..4).map(|k| s.word(addr::OBTABL + k)).collect();
     assert_eq!((obtabl[1], obtabl[3]), (16 * 10 + 3, 16 * 12 + 13));
@@ -110,12 +110,6 @@ fn the_doorway_blocker_is_moved_and_a_is_carried_through() {
 /// Grid point (x, y) as the table's inches.
 fn inches(x: f64, y: f64) -> (f64, f64) {
     (x - 0.5, y - 0.5)
-}
-
-fn block_at(s: &Session, name: &str) -> (f64, f64) {
-    let t = s.sys.plant().truth();
-    let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
-    (b.x_in, b.y_in)
 }
 
 fn near(a: (f64, f64), b: (f64, f64)) -> bool {
@@ -146,10 +140,6 @@ fn one_block_from(jaws: (i32, i32), named: bool) -> Session {
     s
 }
 
-fn word(s: &Session, name: &str) -> u16 {
-    s.word(s.symbol(name))
-}
-
 /// Starts `lines` and runs `t` of emulated time (the program still at work).
 fn start(s: &mut Session, lines: &[&str], t: Nanos) {
     s.sys.script_lines(lines.iter().copied());
@@ -178,12 +168,12 @@ fn a_grip_gone_loose_while_carrying_is_tightened_again() {
         "{text}"
     );
     assert!(
-        near(block_at(&s, "A"), inches(5.0, 10.0)),
+        near(s.block_at("A"), inches(5.0, 10.0)),
         "{:?}",
-        block_at(&s, "A")
+        s.block_at("A")
     );
     assert_eq!(s.word(addr::OBTABL + 1), 16 * 5 + 10);
-    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
     assert_eq!(lost(&s).0 + lost(&s).1, 0);
 }
 
@@ -205,10 +195,10 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
     );
     // The tables: nothing held, empty jaws, A's place not known (0); the jaws stopped at the
     // step where the loose grip was found, not at the destination.
-    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
     assert_eq!(s.word(addr::OBTABL + 1), 0);
     assert_ne!(s.jaws(), (450, 1150));
-    let a = block_at(&s, "A");
+    let a = s.block_at("A");
     assert!(a.1 < 11.0, "A was left behind: {a:?}");
     // PK of an object whose place is not known is refused; NM can name it again where it
     // lies (the operator looks), and PK then picks it up.
@@ -216,7 +206,7 @@ fn an_object_dropped_while_carrying_is_reported_and_forgotten() {
     assert!(s.text().ends_with("PK\nNAME=A1?\nREADY\n"), "{}", s.text());
     let here = ((a.0 + 0.5).round() as u16, (a.1 + 0.5).round() as u16);
     let point = format!("{:02},{:02}", here.0, here.1);
-    let lastxy = word(&s, "LASTXY");
+    let lastxy = s.var("LASTXY");
     let is = format!("{:02},{:02}", lastxy >> 4, lastxy & 0o17);
     assert!(s.converse(
         &["NM", &point, "A1", "IS", &is, "PK", "A1"],
@@ -247,7 +237,7 @@ fn a_grasp_that_closes_on_nothing_says_so() {
         "{text}"
     );
     assert_eq!(s.word(addr::OBTABL + 3), 0, "P1's place is not known");
-    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
     assert_eq!(s.sys.plant().truth().grasped, None);
 }
 
@@ -281,10 +271,10 @@ fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
     assert!(s.converse(&["RT"], &mut |_| unreachable!(), 30 * S));
     let text = s.text();
     assert!(text.ends_with("RT\nRETREAT BLOCKED\nREADY\n"), "{text}");
-    let part = word(&s, "PART");
+    let part = s.var("PART");
     let (bx, _) = s.jaws();
     assert_eq!(i32::from(part), bx - 550, "PART is what is left to undo");
-    assert_eq!(word(&s, "LASTXY"), 16 * 6 + 2);
+    assert_eq!(s.var("LASTXY"), 16 * 6 + 2);
     // A taken away again: RT finishes the retreat exactly, then plans and goes (all the
     // switches down; after LOAD ADD 5000 they are not).
     s.sys.machine_mut().set_switches(0);
@@ -315,7 +305,7 @@ fn with_the_sensors_off_the_jaws_push_and_the_program_says_so() {
         text.ends_with("GO\nTOUCHED WITH SENSORS OFF\nREADY\n"),
         "{text}"
     );
-    assert!(!near(block_at(&s, "A"), inches(5.0, 5.0)), "A was pushed");
+    assert!(!near(s.block_at("A"), inches(5.0, 5.0)), "A was pushed");
     assert_eq!(s.word(addr::OBCNT), 0, "the tables are as they were");
     // TN: the same run north again meets A and asks for its name.
     assert!(s.converse(
@@ -351,10 +341,10 @@ fn an_object_off_its_point_is_reported_plainly() {
 #[test]
 fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
     let mut s = stopped_in_the_second_step();
-    assert_ne!(word(&s, "PART"), 0);
+    assert_ne!(s.var("PART"), 0);
     // A manual step from there: the jaws are off the grid, so no state is known.
     assert!(s.converse(&["NR"], &mut |_| unreachable!(), 30 * S));
-    assert_eq!((word(&s, "LASTXY"), word(&s, "PART")), (0, 0));
+    assert_eq!((s.var("LASTXY"), s.var("PART")), (0, 0));
     assert!(s.converse(&["RT", "PK", "A1"], &mut |_| unreachable!(), 30 * S));
     assert!(
         s.text()
@@ -364,7 +354,7 @@ fn a_manual_step_from_part_of_the_way_forgets_the_state_until_is() {
     );
     // IS registers them again.
     assert!(s.converse(&["IS", "06,03"], &mut |_| unreachable!(), 30 * S));
-    assert_eq!(word(&s, "LASTXY"), 16 * 6 + 3);
+    assert_eq!(s.var("LASTXY"), 16 * 6 + 3);
 }
 
 #[test]
@@ -376,7 +366,7 @@ fn tp_types_the_perturbed_paths_of_pk_and_cy() {
     // CY to (5, 8): north three times into it, OPEN, back south, CLOSE.
     assert!(s.converse(&["CY", "05,08", "TP"], &mut |_| unreachable!(), 60 * S));
     assert!(s.text().ends_with("TP\n000849\nREADY\n"), "{}", s.text());
-    assert!(near(block_at(&s, "A"), inches(5.0, 8.0)));
+    assert!(near(s.block_at("A"), inches(5.0, 8.0)));
     assert_eq!(s.jaws(), (450, 650), "back at (5, 7), shut");
 }
 
@@ -405,14 +395,14 @@ fn opening_on_the_held_object_part_of_the_way_into_a_step_loses_its_place() {
     }
     s.sys.type_text("H");
     assert!(s.until_ready(10 * S), "{}", s.text());
-    assert_ne!(word(&s, "PART"), 0);
+    assert_ne!(s.var("PART"), 0);
     assert!(s.converse(&["OP"], &mut |_| unreachable!(), 30 * S));
     assert_eq!(
         s.word(addr::OBTABL + 1),
         0,
         "not on a point: its place is not known"
     );
-    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
     assert_eq!(s.sys.plant().truth().grasped, None);
 }
 
@@ -444,18 +434,15 @@ fn a_collision_while_carrying_is_recovered_with_the_full_jaws_graph() {
         "{text}"
     );
     assert!(
-        near(block_at(&s, "A"), inches(12.0, 6.0)),
+        near(s.block_at("A"), inches(12.0, 6.0)),
         "{:?}",
-        block_at(&s, "A")
+        s.block_at("A")
     );
-    assert!(
-        near(block_at(&s, "C"), inches(9.0, 5.0)),
-        "C was not pushed"
-    );
+    assert!(near(s.block_at("C"), inches(9.0, 5.0)), "C was not pushed");
     assert_eq!(lost(&s), (0, 0, 0));
     let obtabl: Vec<u16> = (0..4).map(|k| s.word(addr::OBTABL + k)).collect();
     assert_eq!((obtabl[1], obtabl[3]), (16 * 12 + 6, 16 * 9 + 5));
-    assert_eq!((word(&s, "HELD"), s.word(addr::JAWS)), (0, 0));
+    assert_eq!((s.var("HELD"), s.word(addr::JAWS)), (0, 0));
 }
 
 #[test]
@@ -466,6 +453,6 @@ fn carrying_along_y_an_object_straight_ahead_is_not_felt() {
     // the held block between them, and no contact sensor closes: it is pushed.
     let (s, text) = carry_with_c_in_the_way((5, 9), "05,12");
     assert!(!text.contains("COLLISION"), "{text}");
-    let c = block_at(&s, "C");
+    let c = s.block_at("C");
     assert!(c.1 > 8.5 + 0.5, "C pushed north: {c:?}");
 }
