@@ -470,7 +470,7 @@ impl Machine {
 
     /// Whether an interrupt would be taken at this boundary.
     #[inline]
-    fn interrupt_takeable(&self) -> bool {
+    pub(crate) fn interrupt_takeable(&self) -> bool {
         self.cpu.ion && !self.cpu.ion_delay && self.io.requests.any()
     }
 

@@ -98,7 +98,7 @@ impl Machine {
             }
         } else {
             self.io.deliver_due(self.now);
-            if self.cpu.ion && !self.cpu.ion_delay && self.io.requests.any() {
+            if self.interrupt_takeable() {
                 self.step_cycle();
             } else {
                 self.step_instruction();
