@@ -110,15 +110,8 @@ impl<D: Device> Bench<D> {
         self.advance_to(start);
         let at = start + self.pulse_offset;
         let result = if self.device.device_codes().contains(&(code & 0o77)) {
-            let mut bus = Bus::new(
-                at,
-                self.id,
-                &mut self.scheduler,
-                &mut self.requests,
-                &mut self.stop,
-            );
-            self.device
-                .iot(code & 0o77, Pulses(pulses & 7), ac & 0o7777, &mut bus)
+            let (device, mut bus) = self.parts(at);
+            device.iot(code & 0o77, Pulses(pulses & 7), ac & 0o7777, &mut bus)
         } else {
             IotResult::unchanged(ac & 0o7777)
         };
@@ -146,14 +139,8 @@ impl<D: Device> Bench<D> {
     /// then sets the clock to `t` (a time in the past leaves the clock where it is).
     pub fn advance_to(&mut self, t: Nanos) {
         while let Some(event) = self.scheduler.pop_due(t) {
-            let mut bus = Bus::new(
-                event.at,
-                self.id,
-                &mut self.scheduler,
-                &mut self.requests,
-                &mut self.stop,
-            );
-            self.device.event(event.token, &mut bus);
+            let (device, mut bus) = self.parts(event.at);
+            device.event(event.token, &mut bus);
             self.delivered.push(Delivered {
                 at: event.at,
                 token: event.token,
@@ -190,27 +177,15 @@ impl<D: Device> Bench<D> {
     pub fn initialize(&mut self) {
         self.requests.set(self.id, false);
         self.scheduler.cancel_all(self.id);
-        let mut bus = Bus::new(
-            self.now,
-            self.id,
-            &mut self.scheduler,
-            &mut self.requests,
-            &mut self.stop,
-        );
-        self.device.initialize(&mut bus);
+        let (device, mut bus) = self.parts(self.now);
+        device.initialize(&mut bus);
     }
 
     /// Runs a host action that needs the bus (queueing typed keys, starting a reader) at `now`,
     /// between instructions, as the machine's host interface will.
     pub fn with_bus<R>(&mut self, f: impl FnOnce(&mut D, &mut Bus<'_>) -> R) -> R {
-        let mut bus = Bus::new(
-            self.now,
-            self.id,
-            &mut self.scheduler,
-            &mut self.requests,
-            &mut self.stop,
-        );
-        f(&mut self.device, &mut bus)
+        let (device, mut bus) = self.parts(self.now);
+        f(device, &mut bus)
     }
 
     /// Whether the device is requesting an interrupt.
@@ -241,6 +216,19 @@ impl<D: Device> Bench<D> {
     /// Every event delivered so far, in delivery order.
     pub fn delivered(&self) -> &[Delivered] {
         &self.delivered
+    }
+
+    /// The device and a bus for it at time `now`, over the bench's scheduler, lines and stop
+    /// flag (borrowed apart, so the device can be called with the bus).
+    fn parts(&mut self, now: Nanos) -> (&mut D, Bus<'_>) {
+        let bus = Bus::new(
+            now,
+            self.id,
+            &mut self.scheduler,
+            &mut self.requests,
+            &mut self.stop,
+        );
+        (&mut self.device, bus)
     }
 }
 
