@@ -19,10 +19,11 @@ use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses}
 use crate::scheduler::Scheduler;
 use crate::time::Nanos;
 
-/// The PDP-8/I memory cycle: the IOP pulses of an IOT begin this long after its start.
-pub const PDP8I_MEMORY_CYCLE: Nanos = 1_500;
-/// The PDP-8/I IOT instruction time (any IOP combination).
-pub const PDP8I_IOT_TIME: Nanos = 4_250;
+/// The PDP-8/I memory cycle: the IOP pulses of an IOT begin this long after its start (the
+/// model's own figure, [`crate::model::PDP8I_CYCLE`]).
+pub const PDP8I_MEMORY_CYCLE: Nanos = crate::model::PDP8I_CYCLE;
+/// The PDP-8/I IOT instruction time, any IOP combination ([`crate::model::PDP8I_IOT`]).
+pub const PDP8I_IOT_TIME: Nanos = crate::model::PDP8I_IOT;
 
 /// One event the bench delivered: when, and the device's token.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
