@@ -90,15 +90,33 @@ impl std::fmt::Display for Format {
 /// tape looks like strict RIM only if an origin directly precedes every data word and the
 /// checksum, which no assembler punches.)
 pub fn detect(bytes: &[u8]) -> Format {
-    if bin::decode(bytes).is_ok() {
-        Format::Bin
-    } else if rim::decode(bytes).is_ok_and(|t| t.is_strict()) {
-        Format::Rim
-    } else if bin::decode_unchecked(bytes).is_ok() {
-        Format::Bin
-    } else {
-        Format::Unknown
+    match decode_any(bytes) {
+        Decoded::Rim(_) => Format::Rim,
+        Decoded::Bin(Ok(_)) => Format::Bin,
+        Decoded::Bin(Err(_)) => Format::Unknown,
     }
+}
+
+/// The decoding [`detect`]'s rule settles on, kept so that [`load`] need not decode the tape
+/// again.
+enum Decoded {
+    /// Strict RIM (and not BIN with a good checksum).
+    Rim(rim::RimTape),
+    /// Everything else: what the BIN reader makes of the tape, its checksum not yet checked.
+    Bin(Result<bin::BinTape, TapeError>),
+}
+
+/// Decodes `bytes` once as BIN (unchecked) and, only if that gives no good checksum, as RIM:
+/// the rule of [`detect`].
+fn decode_any(bytes: &[u8]) -> Decoded {
+    let bin = bin::decode_unchecked(bytes);
+    if !bin.as_ref().is_ok_and(|t| t.first.checksum_ok())
+        && let Ok(tape) = rim::decode(bytes)
+        && tape.is_strict()
+    {
+        return Decoded::Rim(tape);
+    }
+    Decoded::Bin(bin)
 }
 
 /// A tape decoded for a direct load into memory.
@@ -118,18 +136,18 @@ pub struct LoadedTape {
 /// Detect the format and decode the tape for loading. A BIN tape must have a good checksum.
 /// If the tape is neither format, the error is what the BIN reader says about it.
 pub fn load(bytes: &[u8]) -> Result<LoadedTape, TapeError> {
-    match detect(bytes) {
-        Format::Rim => {
-            let tape = rim::decode(bytes)?;
-            Ok(LoadedTape {
-                format: Format::Rim,
-                image: tape.image(),
-                records: tape.records,
-                notes: tape.notes,
-            })
-        }
-        Format::Bin | Format::Unknown => {
-            let tape = bin::decode(bytes)?;
+    match decode_any(bytes) {
+        Decoded::Rim(tape) => Ok(LoadedTape {
+            format: Format::Rim,
+            image: tape.image(),
+            records: tape.records,
+            notes: tape.notes,
+        }),
+        Decoded::Bin(tape) => {
+            let tape = tape?;
+            if let Some(e) = tape.first.checksum_error() {
+                return Err(e);
+            }
             Ok(LoadedTape {
                 format: Format::Bin,
                 image: tape.image(),
