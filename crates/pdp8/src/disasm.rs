@@ -115,18 +115,12 @@ const MRI_NAMES: [&str; 6] = ["AND", "TAD", "ISZ", "DCA", "JMS", "JMP"];
 fn memory_reference(word: u16, address: u16) -> Option<String> {
     let name = MRI_NAMES[usize::from(word >> 9)];
     let indirect = word & 0o400 != 0;
-    let offset = word & 0o177;
-    let target = if word & 0o200 != 0 {
-        let page = address & 0o7600;
-        if page == 0 {
-            // A current-page reference from page zero: PAL would assemble the same address as a
-            // page-zero reference (page bit clear), so there is no source text for this word.
-            return None;
-        }
-        page | offset
-    } else {
-        offset
-    };
+    if word & 0o200 != 0 && address & 0o7600 == 0 {
+        // A current-page reference from page zero: PAL would assemble the same address as a
+        // page-zero reference (page bit clear), so there is no source text for this word.
+        return None;
+    }
+    let target = crate::cpu::direct_address(word, address);
     Some(format!(
         "{name}{} {target:04o}",
         if indirect { " I" } else { "" }
