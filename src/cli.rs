@@ -244,3 +244,14 @@ pub struct RunCmdArgs {
     #[arg(long)]
     pub no_tui: bool,
 }
+
+impl RunCmdArgs {
+    /// `manip8 run` with every option at its default, as clap gives it (the start of
+    /// `manip8` without a subcommand and of `manip8 demo`).
+    pub fn defaults() -> RunCmdArgs {
+        match Cli::parse_from(["manip8", "run"]).command {
+            Some(Command::Run(args)) => args,
+            _ => unreachable!("parsing `manip8 run` gives the run command"),
+        }
+    }
+}

@@ -20,7 +20,7 @@ use anyhow::{Context, Result};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
-use crate::cli::{Cli, Command, DemoArgs};
+use crate::cli::{DemoArgs, RunCmdArgs};
 use crate::run_cmd::{Operator, run_with};
 use crate::session::{Keyboard, SessionOptions};
 use crate::tape_cmd::run_on_console;
@@ -43,10 +43,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
 /// the chosen speed, in the console when standard output is a terminal.
 #[allow(clippy::print_stderr)]
 fn film(args: &DemoArgs) -> Result<ExitCode> {
-    let mut cli = <Cli as clap::Parser>::parse_from(["manip8", "run"]);
-    let Some(Command::Run(mut run)) = cli.command.take() else {
-        unreachable!("parsing `manip8 run` gives the run command");
-    };
+    let mut run = RunCmdArgs::defaults();
     let speed = if args.fast {
         None
     } else if args.realtime {

@@ -72,10 +72,7 @@ struct Firmware {
 /// The main job: `manip8 run` with its defaults (the planner on `film`), paced to the wall clock
 /// when the operator is at a terminal, so the teletype clatters at ten characters a second.
 pub fn run_default() -> Result<ExitCode> {
-    let mut args = <crate::cli::Cli as clap::Parser>::parse_from(["manip8", "run"]);
-    let Some(crate::cli::Command::Run(args)) = args.command.take() else {
-        unreachable!("parsing `manip8 run` gives the run command");
-    };
+    let args = RunCmdArgs::defaults();
     let interactive = std::io::stdin().is_terminal();
     // At a terminal the console opens (it explains itself); the bare teletype gets a banner.
     if interactive && !std::io::stdout().is_terminal() {
