@@ -33,8 +33,8 @@ use crate::svg::Recorder;
 use crate::tape_cmd::{exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
 
-/// The built-in rig demonstration's memory image, assembled at build time (address, word).
-/// The planner (docs/firmware.md), assembled at build time from `firmware/planner/`.
+/// The planner's memory image (docs/firmware.md), assembled at build time from
+/// `firmware/planner/` (address, word).
 pub(crate) const PLANNER_IMAGE: &[(u16, u16)] =
     include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
 /// Its start address (5000, as in the thesis).
@@ -154,15 +154,12 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
     let table_size = scenario.table_size;
     let scripted = script.is_some();
     let keyboard = match script {
-        Some(text) if tui => {
-            rs.script_lines(text.lines().map(str::to_string));
-            Keyboard::Script
-        }
-        None if tui => Keyboard::Script,
         Some(text) => {
             rs.script_lines(text.lines().map(str::to_string));
             Keyboard::Script
         }
+        // The console reads the terminal's keys itself.
+        None if tui => Keyboard::Script,
         None if std::io::stdin().is_terminal() => Keyboard::Terminal(RawTerminal::open()?),
         None => {
             let mut text = String::new();
