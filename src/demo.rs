@@ -16,7 +16,7 @@
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
@@ -24,7 +24,6 @@ use crate::cli::{DemoArgs, RunCmdArgs};
 use crate::run_cmd::{Operator, run_with};
 use crate::session::{Keyboard, SessionOptions};
 use crate::tape_cmd::run_on_console;
-use crate::terminal::RawTerminal;
 use crate::tui::Speed;
 
 /// The echo demonstration's memory image, assembled at build time (address, word).
@@ -85,15 +84,10 @@ fn echo(args: &DemoArgs) -> Result<ExitCode> {
     system.machine.load_address(DEMO_START);
     system.machine.start();
     let interactive = std::io::stdin().is_terminal();
-    let keyboard = if interactive {
+    if interactive {
         eprint!("manip8: PDP-8/I demonstration at {DEMO_START:04o}. Type to it; ^E stops.\r\n");
-        Keyboard::Terminal(RawTerminal::open()?)
-    } else {
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-            .context("reading the keyboard script from standard input (UTF-8 text)")?;
-        Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
-    };
+    }
+    let keyboard = Keyboard::host()?;
     let options = SessionOptions {
         realtime: interactive && !args.fast,
         until: None,

@@ -6,7 +6,7 @@
 //! device wakes it: the teletype wakes it on every printed character and when the program starts
 //! waiting for a key that no script will supply.
 
-use std::io::Write;
+use std::io::{IsTerminal, Read, Write};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -24,6 +24,23 @@ pub enum Keyboard {
     Script(String),
     /// The host terminal in raw mode (Ctrl-E stops the run, as SIMH's WRU does).
     Terminal(RawTerminal),
+}
+
+impl Keyboard {
+    /// The host's keyboard: the terminal when standard input is one, else standard input's
+    /// text typed ahead, each line break (LF or CR LF) a RETURN.
+    pub fn host() -> Result<Keyboard> {
+        if std::io::stdin().is_terminal() {
+            return Ok(Keyboard::Terminal(RawTerminal::open()?));
+        }
+        let mut text = String::new();
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .context("reading the keyboard script from standard input (UTF-8 text)")?;
+        Ok(Keyboard::Script(
+            text.replace("\r\n", "\r").replace('\n', "\r"),
+        ))
+    }
 }
 
 /// What the session should do.

@@ -1,6 +1,5 @@
 //! `manip8 tape`: load paper tapes into core and run them on the console.
 
-use std::io::{IsTerminal, Read};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -13,7 +12,6 @@ use pdp8::time::format_seconds;
 use crate::cli::{RunArgs, TapeArgs};
 use crate::input::expand_escapes;
 use crate::session::{self, Ended, Keyboard, Outcome, SessionOptions};
-use crate::terminal::RawTerminal;
 
 /// Exit status when a limit stopped the run.
 const EXIT_LIMIT: u8 = 3;
@@ -70,7 +68,7 @@ pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Builds the session's options; the keyboard is `--input`, else the terminal, else stdin.
+/// Builds the session's options; the keyboard is `--input`, else the host's ([`Keyboard::host`]).
 pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
     let keyboard = if let Some(text) = &run.input {
         Keyboard::Script(
@@ -78,14 +76,8 @@ pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
                 .map_err(anyhow::Error::msg)
                 .context("--input")?,
         )
-    } else if std::io::stdin().is_terminal() {
-        Keyboard::Terminal(RawTerminal::open()?)
     } else {
-        let mut text = String::new();
-        std::io::stdin()
-            .read_to_string(&mut text)
-            .context("reading the keyboard script from standard input (UTF-8 text)")?;
-        Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
+        Keyboard::host()?
     };
     let until = run
         .until
