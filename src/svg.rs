@@ -87,7 +87,8 @@ impl Recorder {
         if let Some(ok) = self.addresses.pathok
             && rs.machine().read(ok) != 0
         {
-            let path = Belief::read(rs.machine(), &self.addresses).path;
+            // Only the path: the object and wall tables are not drawn.
+            let path = Belief::read_path(rs.machine(), &self.addresses);
             if !path.is_empty() && self.paths.last() != Some(&path) {
                 self.paths.push(path);
             }

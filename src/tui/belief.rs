@@ -129,7 +129,9 @@ impl Belief {
         }
     }
 
-    fn read_path(machine: &Machine, at: &Addresses) -> Vec<Point> {
+    /// Reads the path alone, whatever PATHOK says (the picture's recorder checks PATHOK itself
+    /// and needs no tables); empty when it has no end digit or leaves the grid.
+    pub fn read_path(machine: &Machine, at: &Addresses) -> Vec<Point> {
         let k = machine.read(at.strtk);
         if k >= 225 {
             return Vec::new();
