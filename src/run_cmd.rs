@@ -28,7 +28,7 @@ use table::{Scenario, Table};
 
 use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::report::{Report, transcript_json};
-use crate::session::{Ended, Outcome};
+use crate::session::{Ended, Outcome, printable};
 use crate::svg::Recorder;
 use crate::tape_cmd::{exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
@@ -475,12 +475,11 @@ impl Printer {
         let entries = rs.transcript().entries();
         let mut bytes = Vec::new();
         for entry in &entries[from..] {
-            if let rig::TranscriptEntry::Printed { code, .. } = entry {
-                let c = code & 0o177;
-                if c != 0 && c != 0o177 {
-                    bytes.push(c);
-                    self.mid_line = c != b'\n';
-                }
+            if let rig::TranscriptEntry::Printed { code, .. } = entry
+                && let Some(c) = printable(*code)
+            {
+                bytes.push(c);
+                self.mid_line = c != b'\n';
             }
         }
         if !bytes.is_empty() {

@@ -230,6 +230,15 @@ pub fn run(
     })
 }
 
+/// What the ASR-33 prints for `code`: the 7-bit character, parity stripped, or `None` for NUL
+/// and RUBOUT (paper-tape leader and fill), which it does not print.
+pub fn printable(code: u8) -> Option<u8> {
+    match code & 0o177 {
+        0 | 0o177 => None,
+        c => Some(c),
+    }
+}
+
 /// What one look at the printer found.
 struct Printed {
     /// Something was printed.
@@ -255,11 +264,7 @@ fn print_output(
     }
     let mut bytes = Vec::with_capacity(codes.len());
     let mut found = false;
-    for code in codes {
-        let c = code & 0o177;
-        if c == 0 || c == 0o177 {
-            continue;
-        }
+    for c in codes.into_iter().filter_map(printable) {
         bytes.push(c);
         printed.push(char::from(c));
         if let Some(text) = until {
