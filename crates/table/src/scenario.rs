@@ -330,18 +330,11 @@ impl Ctx<'_> {
 impl Scenario {
     /// One of the built-in scenarios: `film`, `maze` or `doorway` (see [`BUILTIN_NAMES`]).
     pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
-        let text = match name {
-            "film" => FILM,
-            "maze" => MAZE,
-            "doorway" => DOORWAY,
-            _ => {
-                return Err(ScenarioError {
-                    scenario: name.to_string(),
-                    position: None,
-                    kind: ScenarioErrorKind::UnknownBuiltin(name.to_string()),
-                });
-            }
-        };
+        let text = Scenario::builtin_text(name).ok_or_else(|| ScenarioError {
+            scenario: name.to_string(),
+            position: None,
+            kind: ScenarioErrorKind::UnknownBuiltin(name.to_string()),
+        })?;
         Scenario::from_toml(text, name)
     }
 
