@@ -30,7 +30,7 @@ use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::report::{Report, transcript_json};
 use crate::session::{Ended, Outcome, printable};
 use crate::svg::Recorder;
-use crate::tape_cmd::{exit_code, load_tape, report};
+use crate::tape_cmd::{check_field_0, exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
 
 /// The planner's memory image (docs/firmware.md), assembled at build time from
@@ -330,12 +330,7 @@ fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmw
     for message in &messages {
         eprintln!("{message}");
     }
-    if let Some(field) = assembly.image.fields().into_iter().find(|f| *f != 0) {
-        bail!(
-            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
-            file.display()
-        );
-    }
+    check_field_0(file, &assembly.image)?;
     rs.load_image(&assembly.image);
     let start = assembly.symbol("START").map_or(0o200, |s| s.value);
     Ok(Firmware { label, start })

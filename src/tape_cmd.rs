@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
-use pdp8::tape::{self, Format};
+use pdp8::tape::{self, Format, Image};
 use pdp8::time::format_seconds;
 
 use crate::cli::{RunArgs, TapeArgs};
@@ -54,17 +54,23 @@ pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
     if loaded.format == Format::Unknown {
         bail!("{}: neither a BIN nor a RIM tape", file.display());
     }
-    if let Some(field) = loaded.image.fields().into_iter().find(|f| *f != 0) {
-        bail!(
-            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
-            file.display()
-        );
-    }
+    check_field_0(file, &loaded.image)?;
     for note in &loaded.notes {
         eprintln!("manip8: {}: note: {note}", file.display());
     }
     let words: Vec<(u16, u16)> = pdp8::loaders::image_words(&loaded.image).collect();
     system.machine.load_image(&words);
+    Ok(())
+}
+
+/// Refuses an image from `file` with words outside field 0: this machine has 4K words.
+pub fn check_field_0(file: &Path, image: &Image) -> Result<()> {
+    if let Some(field) = image.fields().into_iter().find(|f| *f != 0) {
+        bail!(
+            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
+            file.display()
+        );
+    }
     Ok(())
 }
 
