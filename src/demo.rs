@@ -16,15 +16,14 @@
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
-use crate::cli::{Cli, Command, DemoArgs};
+use crate::cli::{DemoArgs, RunCmdArgs};
 use crate::run_cmd::{Operator, run_with};
 use crate::session::{Keyboard, SessionOptions};
 use crate::tape_cmd::run_on_console;
-use crate::terminal::RawTerminal;
 use crate::tui::Speed;
 
 /// The echo demonstration's memory image, assembled at build time (address, word).
@@ -43,10 +42,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
 /// the chosen speed, in the console when standard output is a terminal.
 #[allow(clippy::print_stderr)]
 fn film(args: &DemoArgs) -> Result<ExitCode> {
-    let mut cli = <Cli as clap::Parser>::parse_from(["manip8", "run"]);
-    let Some(Command::Run(mut run)) = cli.command.take() else {
-        unreachable!("parsing `manip8 run` gives the run command");
-    };
+    let mut run = RunCmdArgs::defaults();
     let speed = if args.fast {
         None
     } else if args.realtime {
@@ -88,15 +84,10 @@ fn echo(args: &DemoArgs) -> Result<ExitCode> {
     system.machine.load_address(DEMO_START);
     system.machine.start();
     let interactive = std::io::stdin().is_terminal();
-    let keyboard = if interactive {
+    if interactive {
         eprint!("manip8: PDP-8/I demonstration at {DEMO_START:04o}. Type to it; ^E stops.\r\n");
-        Keyboard::Terminal(RawTerminal::open()?)
-    } else {
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
-            .context("reading the keyboard script from standard input (UTF-8 text)")?;
-        Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
-    };
+    }
+    let keyboard = Keyboard::host()?;
     let options = SessionOptions {
         realtime: interactive && !args.fast,
         until: None,

@@ -28,13 +28,13 @@ use table::{Scenario, Table};
 
 use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::report::{Report, transcript_json};
-use crate::session::{Ended, Outcome};
+use crate::session::{Ended, Outcome, printable};
 use crate::svg::Recorder;
-use crate::tape_cmd::{exit_code, load_tape, report};
+use crate::tape_cmd::{check_field_0, exit_code, load_tape, report};
 use crate::terminal::{Key, RawTerminal};
 
-/// The built-in rig demonstration's memory image, assembled at build time (address, word).
-/// The planner (docs/firmware.md), assembled at build time from `firmware/planner/`.
+/// The planner's memory image (docs/firmware.md), assembled at build time from
+/// `firmware/planner/` (address, word).
 pub(crate) const PLANNER_IMAGE: &[(u16, u16)] =
     include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
 /// Its start address (5000, as in the thesis).
@@ -72,10 +72,7 @@ struct Firmware {
 /// The main job: `manip8 run` with its defaults (the planner on `film`), paced to the wall clock
 /// when the operator is at a terminal, so the teletype clatters at ten characters a second.
 pub fn run_default() -> Result<ExitCode> {
-    let mut args = <crate::cli::Cli as clap::Parser>::parse_from(["manip8", "run"]);
-    let Some(crate::cli::Command::Run(args)) = args.command.take() else {
-        unreachable!("parsing `manip8 run` gives the run command");
-    };
+    let args = RunCmdArgs::defaults();
     let interactive = std::io::stdin().is_terminal();
     // At a terminal the console opens (it explains itself); the bare teletype gets a banner.
     if interactive && !std::io::stdout().is_terminal() {
@@ -157,15 +154,12 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
     let table_size = scenario.table_size;
     let scripted = script.is_some();
     let keyboard = match script {
-        Some(text) if tui => {
-            rs.script_lines(text.lines().map(str::to_string));
-            Keyboard::Script
-        }
-        None if tui => Keyboard::Script,
         Some(text) => {
             rs.script_lines(text.lines().map(str::to_string));
             Keyboard::Script
         }
+        // The console reads the terminal's keys itself.
+        None if tui => Keyboard::Script,
         None if std::io::stdin().is_terminal() => Keyboard::Terminal(RawTerminal::open()?),
         None => {
             let mut text = String::new();
@@ -336,12 +330,7 @@ fn load_firmware(rs: &mut RigSystem<Table>, file: Option<&Path>) -> Result<Firmw
     for message in &messages {
         eprintln!("{message}");
     }
-    if let Some(field) = assembly.image.fields().into_iter().find(|f| *f != 0) {
-        bail!(
-            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
-            file.display()
-        );
-    }
+    check_field_0(file, &assembly.image)?;
     rs.load_image(&assembly.image);
     let start = assembly.symbol("START").map_or(0o200, |s| s.value);
     Ok(Firmware { label, start })
@@ -481,12 +470,11 @@ impl Printer {
         let entries = rs.transcript().entries();
         let mut bytes = Vec::new();
         for entry in &entries[from..] {
-            if let rig::TranscriptEntry::Printed { code, .. } = entry {
-                let c = code & 0o177;
-                if c != 0 && c != 0o177 {
-                    bytes.push(c);
-                    self.mid_line = c != b'\n';
-                }
+            if let rig::TranscriptEntry::Printed { code, .. } = entry
+                && let Some(c) = printable(*code)
+            {
+                bytes.push(c);
+                self.mid_line = c != b'\n';
             }
         }
         if !bytes.is_empty() {

@@ -6,7 +6,7 @@
 //! device wakes it: the teletype wakes it on every printed character and when the program starts
 //! waiting for a key that no script will supply.
 
-use std::io::Write;
+use std::io::{IsTerminal, Read, Write};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -24,6 +24,23 @@ pub enum Keyboard {
     Script(String),
     /// The host terminal in raw mode (Ctrl-E stops the run, as SIMH's WRU does).
     Terminal(RawTerminal),
+}
+
+impl Keyboard {
+    /// The host's keyboard: the terminal when standard input is one, else standard input's
+    /// text typed ahead, each line break (LF or CR LF) a RETURN.
+    pub fn host() -> Result<Keyboard> {
+        if std::io::stdin().is_terminal() {
+            return Ok(Keyboard::Terminal(RawTerminal::open()?));
+        }
+        let mut text = String::new();
+        std::io::stdin()
+            .read_to_string(&mut text)
+            .context("reading the keyboard script from standard input (UTF-8 text)")?;
+        Ok(Keyboard::Script(
+            text.replace("\r\n", "\r").replace('\n', "\r"),
+        ))
+    }
 }
 
 /// What the session should do.
@@ -213,6 +230,15 @@ pub fn run(
     })
 }
 
+/// What the ASR-33 prints for `code`: the 7-bit character, parity stripped, or `None` for NUL
+/// and RUBOUT (paper-tape leader and fill), which it does not print.
+pub fn printable(code: u8) -> Option<u8> {
+    match code & 0o177 {
+        0 | 0o177 => None,
+        c => Some(c),
+    }
+}
+
 /// What one look at the printer found.
 struct Printed {
     /// Something was printed.
@@ -238,11 +264,7 @@ fn print_output(
     }
     let mut bytes = Vec::with_capacity(codes.len());
     let mut found = false;
-    for code in codes {
-        let c = code & 0o177;
-        if c == 0 || c == 0o177 {
-            continue;
-        }
+    for c in codes.into_iter().filter_map(printable) {
         bytes.push(c);
         printed.push(char::from(c));
         if let Some(text) = until {

@@ -1,19 +1,17 @@
 //! `manip8 tape`: load paper tapes into core and run them on the console.
 
-use std::io::{IsTerminal, Read};
 use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
-use pdp8::tape::{self, Format};
+use pdp8::tape::{self, Format, Image};
 use pdp8::time::format_seconds;
 
 use crate::cli::{RunArgs, TapeArgs};
 use crate::input::expand_escapes;
 use crate::session::{self, Ended, Keyboard, Outcome, SessionOptions};
-use crate::terminal::RawTerminal;
 
 /// Exit status when a limit stopped the run.
 const EXIT_LIMIT: u8 = 3;
@@ -56,12 +54,7 @@ pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
     if loaded.format == Format::Unknown {
         bail!("{}: neither a BIN nor a RIM tape", file.display());
     }
-    if let Some(field) = loaded.image.fields().into_iter().find(|f| *f != 0) {
-        bail!(
-            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
-            file.display()
-        );
-    }
+    check_field_0(file, &loaded.image)?;
     for note in &loaded.notes {
         eprintln!("manip8: {}: note: {note}", file.display());
     }
@@ -70,7 +63,18 @@ pub fn load_tape(system: &mut System, file: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Builds the session's options; the keyboard is `--input`, else the terminal, else stdin.
+/// Refuses an image from `file` with words outside field 0: this machine has 4K words.
+pub fn check_field_0(file: &Path, image: &Image) -> Result<()> {
+    if let Some(field) = image.fields().into_iter().find(|f| *f != 0) {
+        bail!(
+            "{}: has words for memory field {field}, but this machine has 4K words (field 0 only)",
+            file.display()
+        );
+    }
+    Ok(())
+}
+
+/// Builds the session's options; the keyboard is `--input`, else the host's ([`Keyboard::host`]).
 pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
     let keyboard = if let Some(text) = &run.input {
         Keyboard::Script(
@@ -78,14 +82,8 @@ pub fn session_options(run: &RunArgs, cont: u32) -> Result<SessionOptions> {
                 .map_err(anyhow::Error::msg)
                 .context("--input")?,
         )
-    } else if std::io::stdin().is_terminal() {
-        Keyboard::Terminal(RawTerminal::open()?)
     } else {
-        let mut text = String::new();
-        std::io::stdin()
-            .read_to_string(&mut text)
-            .context("reading the keyboard script from standard input (UTF-8 text)")?;
-        Keyboard::Script(text.replace("\r\n", "\r").replace('\n', "\r"))
+        Keyboard::host()?
     };
     let until = run
         .until
