@@ -124,13 +124,22 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
     e.finish()
 }
 
-/// The number (1-based; 1 for an empty text) and text of a source's last line, as the pass
-/// splits it (a final newline does not start another line; a `\r` before it is dropped).
+/// A source's lines as a pass reads them: split at `\n`, a final newline does not start
+/// another line, and a `\r` before a newline is dropped.
+pub(crate) fn source_lines(text: &str) -> impl Iterator<Item = &str> {
+    text.split_inclusive('\n').map(|l| {
+        let l = l.strip_suffix('\n').unwrap_or(l);
+        l.strip_suffix('\r').unwrap_or(l)
+    })
+}
+
+/// The number (1-based; 1 for an empty text) and text of a source's last line, as
+/// [`source_lines`] splits it.
 pub(crate) fn last_line(text: &str) -> (usize, &str) {
-    let body = text.strip_suffix('\n').unwrap_or(text);
-    let n = body.split('\n').count().max(1);
-    let last = body.rsplit('\n').next().unwrap_or("");
-    (n, last.strip_suffix('\r').unwrap_or(last))
+    source_lines(text)
+        .enumerate()
+        .last()
+        .map_or((1, ""), |(i, l)| (i + 1, l))
 }
 
 pub(crate) fn is_blank(c: char) -> bool {
@@ -338,12 +347,7 @@ impl<'a> Engine<'a> {
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
-            let mut lines: Vec<&str> = src.text.split('\n').collect();
-            if lines.last().is_some_and(|l| l.is_empty()) {
-                lines.pop();
-            }
-            for (li, raw) in lines.iter().enumerate() {
-                let raw = raw.strip_suffix('\r').unwrap_or(raw);
+            for (li, raw) in source_lines(&src.text).enumerate() {
                 self.line_no = li + 1;
                 self.chars = raw.chars().collect();
                 self.pos = 0;
