@@ -452,6 +452,8 @@ impl<'a> Engine<'a> {
 
     // ----- output ------------------------------------------------------------------------
 
+    /// Put a record on the tape: only in pass 2 and not under NOPUNCH. Every record goes
+    /// through here, so that rule lives in one place.
     pub(crate) fn record(&mut self, r: Record) {
         if self.pass == 2 && self.punch {
             self.records.push(r);
@@ -497,13 +499,12 @@ impl<'a> Engine<'a> {
             // No origin is added here even if the loader's address differs: `NOPUNCH`,
             // `*6600`, `ENPUNCH` is the idiom for code assembled for one place and punched
             // (loaded) at another, to be moved there at run time.
-            if self.punch {
-                self.records.push(Record::Data(word));
-            }
+            self.record(Record::Data(word));
+            let address = self.here();
             if let Some(cur) = self.cur.as_mut() {
                 cur.words.push(ListedWord {
                     field: self.field,
-                    address: (phys + self.reloc.unwrap_or(0)) & 0o7777,
+                    address,
                     physical: phys,
                     word,
                     relocated: self.reloc.is_some(),
@@ -538,11 +539,9 @@ impl<'a> Engine<'a> {
             if self.pass != 2 {
                 continue;
             }
-            if self.punch {
-                self.records.push(Record::Origin(base));
-                for &w in &words {
-                    self.records.push(Record::Data(w));
-                }
+            self.record(Record::Origin(base));
+            for &w in &words {
+                self.record(Record::Data(w));
             }
             let listed = words
                 .iter()
