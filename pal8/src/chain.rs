@@ -57,12 +57,7 @@ impl Engine<'_> {
             return None;
         }
         let value = if c.defined { c.value } else { 0 };
-        Some(ListValue {
-            value,
-            raw: i32::from(value),
-            defined: c.defined,
-            link: false,
-        })
+        Some(ListValue::word(value, c.defined, false))
     }
 
     /// End of a chain (`ENDCHK`), plus `=` and `,` which the statement code reports.
@@ -96,12 +91,7 @@ impl Engine<'_> {
         self.skip_blanks_only();
         if self.at_chain_end() {
             // A lone MRI is just its value.
-            return Some(ListValue {
-                value: opcode & 0o7777,
-                raw: i32::from(opcode & 0o7777),
-                defined: true,
-                link: false,
-            });
+            return Some(ListValue::word(opcode & 0o7777, true, false));
         }
         let mut op = opcode & 0o7777;
         let mut zero = false;
@@ -125,12 +115,7 @@ impl Engine<'_> {
             // PAL8 flags an instruction with `I` or `Z` but no address as IC.
             let tag = last_iz.unwrap_or_default();
             self.err("IC", self.pos, format!("address expected after `{tag}`"));
-            return Some(ListValue {
-                value: op,
-                raw: i32::from(op),
-                defined: true,
-                link: false,
-            });
+            return Some(ListValue::word(op, true, false));
         }
         let addr = self.chain(false);
         if let Some((col, v)) = addr.operate {
@@ -139,12 +124,7 @@ impl Engine<'_> {
         // An undefined address is 0 (`EXPXIT`), so the word is the bare opcode on page 0.
         let a = if addr.defined { addr.value } else { 0 };
         let (value, link) = self.resolve_mri(op, a, zero, addr.col);
-        Some(ListValue {
-            value,
-            raw: i32::from(value),
-            defined: addr.defined,
-            link,
-        })
+        Some(ListValue::word(value, addr.defined, link))
     }
 
     /// One left-to-right chain (`EXP1A`/`EXP3`): operands joined by `+ - ! & ^ %` and blanks.

@@ -48,6 +48,28 @@ pub(crate) struct ListValue {
     pub(crate) link: bool,
 }
 
+impl ListValue {
+    /// A 12-bit word, whose unmasked value is the word itself.
+    pub(crate) fn word(value: u16, defined: bool, link: bool) -> Self {
+        ListValue {
+            value,
+            raw: i32::from(value),
+            defined,
+            link,
+        }
+    }
+
+    /// An unmasked value (palbart's wider arithmetic) and its 12-bit word; no link.
+    pub(crate) fn raw(raw: i32, defined: bool) -> Self {
+        ListValue {
+            value: mask(raw),
+            raw,
+            defined,
+            link: false,
+        }
+    }
+}
+
 /// The operate class of a permanent symbol's value (0 for neutral ones: NOP/OPR and CLA,
 /// which are legal in every group).
 fn group_of(v: u16) -> u8 {
@@ -164,21 +186,11 @@ impl Engine<'_> {
                 self.operate_as_address(bad.col, mask(bad.value));
             }
             if !has_addr {
-                return Some(ListValue {
-                    value: op & 0o7777,
-                    raw: i32::from(op & 0o7777),
-                    defined,
-                    link: false,
-                });
+                return Some(ListValue::word(op & 0o7777, defined, false));
             }
             let addr_col = terms.iter().find(|t| !t.mri).map_or(first.col, |t| t.col);
             let (value, link) = self.resolve_mri(op, addr, zero, addr_col);
-            return Some(ListValue {
-                value,
-                raw: i32::from(value),
-                defined,
-                link,
-            });
+            return Some(ListValue::word(value, defined, link));
         }
         let mut value = 0i32;
         let mut seen = 0u8;
@@ -205,12 +217,7 @@ impl Engine<'_> {
             }
             seen |= groups;
         }
-        Some(ListValue {
-            value: mask(value),
-            raw: value,
-            defined,
-            link: false,
-        })
+        Some(ListValue::raw(value, defined))
     }
 
     /// Evaluate one blank-free expression (for `*` in palbart mode, which takes only one:
@@ -222,12 +229,7 @@ impl Engine<'_> {
             return None;
         }
         let t = self.eval_expr();
-        Some(ListValue {
-            value: mask(t.value),
-            raw: t.value,
-            defined: t.defined,
-            link: false,
-        })
+        Some(ListValue::raw(t.value, t.defined))
     }
 
     /// Report an illegal operate combination (OC) as [`Options::operate_check`] says: an
@@ -263,6 +265,7 @@ impl Engine<'_> {
         }
     }
 
+    /// A defined 0 at the cursor, with no flags: what an operand starts from.
     fn zero_term(&self) -> Term {
         Term {
             value: 0,
@@ -413,16 +416,7 @@ impl Engine<'_> {
     /// A symbol, number, `.`, `"c` or literal.
     pub(crate) fn operand(&mut self) -> Term {
         let col = self.pos;
-        let mut t = Term {
-            value: 0,
-            defined: true,
-            mri: false,
-            zero: false,
-            iz: false,
-            groups: 0,
-            col,
-            literal: false,
-        };
+        let mut t = self.zero_term();
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
