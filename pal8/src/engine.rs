@@ -6,7 +6,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::literals::Pool;
-use crate::permanent::{self, PermKind};
+use crate::permanent;
 use crate::{
     Assembly, Diagnostic, Image, ListedWord, ListingLine, Options, Record, Severity, Source,
     Symbol, SymbolKind,
@@ -161,10 +161,7 @@ impl<'a> Engine<'a> {
                 name.to_string(),
                 Sym {
                     value,
-                    kind: match kind {
-                        PermKind::Mri => SymbolKind::Mri,
-                        PermKind::Plain => SymbolKind::Permanent,
-                    },
+                    kind,
                     field: 0,
                     perm: true,
                     pass_seen: 0,
