@@ -26,7 +26,7 @@
 //!   the next operator.
 
 use crate::engine::{Engine, is_blank, is_letter};
-use crate::expr::{GOPR, ListValue, apply, starts_operand};
+use crate::expr::{GOPR, ListValue, apply, is_iz, is_operator, starts_operand};
 
 /// What a chain gives (before the MRI rule or the undefined-is-0 rule of its caller).
 struct Chain {
@@ -252,13 +252,4 @@ impl Engine<'_> {
             self.err("IC", self.pos, format!("operand expected after `{op}`"));
         }
     }
-}
-
-fn is_operator(c: char) -> bool {
-    matches!(c, '+' | '-' | '!' | '&' | '^' | '%')
-}
-
-/// The permanent `I` and `Z`, which PAL8 flags as such (not as MRIs).
-fn is_iz(name: &str, perm: bool) -> bool {
-    perm && (name == "I" || name == "Z")
 }

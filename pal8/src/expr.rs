@@ -128,6 +128,21 @@ pub(crate) fn starts_operand(c: char) -> bool {
     is_letter(c) || c.is_ascii_digit() || matches!(c, '.' | '"' | '(' | '[')
 }
 
+/// An operand, or the sign that may start an expression.
+fn starts_expression(c: char) -> bool {
+    starts_operand(c) || c == '-' || c == '+'
+}
+
+/// A binary operator (a blank is one too in PAL8's chain, handled there).
+pub(crate) fn is_operator(c: char) -> bool {
+    matches!(c, '+' | '-' | '!' | '&' | '^' | '%')
+}
+
+/// The permanent `I` and `Z`, which PAL8 flags as such (not as MRIs).
+pub(crate) fn is_iz(name: &str, perm: bool) -> bool {
+    perm && (name == "I" || name == "Z")
+}
+
 impl Engine<'_> {
     /// Evaluate an expression: in palbart mode a blank-separated list of expressions ORed
     /// together (palbart's model), in PAL8 mode [`Engine::eval_chain`]; up to a terminator (end of line, `/`,
@@ -142,7 +157,7 @@ impl Engine<'_> {
             self.skip_blanks();
             match self.peek() {
                 None | Some('/' | ';' | ')' | ']' | '<' | '=' | ',') => break,
-                Some(c) if starts_operand(c) || c == '-' || c == '+' => {
+                Some(c) if starts_expression(c) => {
                     let t = self.eval_expr();
                     terms.push(t);
                 }
@@ -225,7 +240,7 @@ impl Engine<'_> {
     pub(crate) fn eval_single(&mut self) -> Option<ListValue> {
         self.skip_blanks();
         let c = self.peek()?;
-        if !(starts_operand(c) || c == '-' || c == '+') {
+        if !starts_expression(c) {
             return None;
         }
         let t = self.eval_expr();
@@ -383,7 +398,7 @@ impl Engine<'_> {
     /// Apply any operators that follow `t`.
     fn continue_expr(&mut self, mut t: Term) -> Term {
         while let Some(op) = self.peek() {
-            if !matches!(op, '+' | '-' | '!' | '&' | '^' | '%') {
+            if !is_operator(op) {
                 break;
             }
             self.pos += 1;
@@ -427,7 +442,7 @@ impl Engine<'_> {
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
-                        t.iz = s.perm && (name == "Z" || name == "I");
+                        t.iz = is_iz(&name, s.perm);
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
                             if s.value & 0o7000 == 0o7000 {
