@@ -142,6 +142,16 @@ pub(crate) fn last_line(text: &str) -> (usize, &str) {
         .map_or((1, ""), |(i, l)| (i + 1, l))
 }
 
+/// The code and words for a page whose code and literals collide: ZE on page zero, PE on
+/// any other.
+fn page_full(page: usize) -> (&'static str, &'static str) {
+    if page == 0 {
+        ("ZE", "page zero")
+    } else {
+        ("PE", "current page")
+    }
+}
+
 pub(crate) fn is_blank(c: char) -> bool {
     matches!(c, ' ' | '\t' | '\x0c' | '\r' | '\0' | '\x0b' | '\x7f')
 }
@@ -233,11 +243,7 @@ impl<'a> Engine<'a> {
         } else {
             (severity, code, message.into())
         };
-        let file = self
-            .sources
-            .get(self.file)
-            .map(|s| s.name.clone())
-            .unwrap_or_default();
+        let file = self.source_name(self.file);
         self.diags.push(Diagnostic {
             code,
             severity,
@@ -247,6 +253,14 @@ impl<'a> Engine<'a> {
             message,
             source_line: self.chars.iter().collect(),
         });
+    }
+
+    /// The name of source `i`, as diagnostics show it.
+    fn source_name(&self, i: usize) -> String {
+        self.sources
+            .get(i)
+            .map(|s| s.name.clone())
+            .unwrap_or_default()
     }
 
     /// An error, reported in pass 2 only.
@@ -477,11 +491,7 @@ impl<'a> Engine<'a> {
         let page = usize::from(phys >> 7);
         let off = phys & 0o177;
         if self.pools[page].low() <= off {
-            let (code, what) = if page == 0 {
-                ("ZE", "page zero")
-            } else {
-                ("PE", "current page")
-            };
+            let (code, what) = page_full(page);
             self.err(
                 code,
                 col,
@@ -573,11 +583,7 @@ impl<'a> Engine<'a> {
             usize::from(self.loc >> 7)
         };
         let logical_page = if page_zero { 0 } else { self.here() & 0o7600 };
-        let (code, what) = if page == 0 {
-            ("ZE", "page zero")
-        } else {
-            ("PE", "current page")
-        };
+        let (code, what) = page_full(page);
         match self.pools[page].insert(value & 0o7777) {
             Some(off) => {
                 if off < self.code_high[page] {
@@ -928,11 +934,7 @@ impl<'a> Engine<'a> {
                 .partition(|u| u.name == name);
         self.forward_uses = rest;
         for u in mine.into_iter().filter(|u| u.value != value) {
-            let file = self
-                .sources
-                .get(u.file)
-                .map(|s| s.name.clone())
-                .unwrap_or_default();
+            let file = self.source_name(u.file);
             self.diags.push(Diagnostic {
                 code: "IE",
                 severity: Severity::Error,
