@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::fmt::Write;
 
-use crate::{Assembly, ListedWord, SymbolKind};
+use crate::{Assembly, Diagnostic, ListedWord, SymbolKind};
 
 fn word_cols(w: &ListedWord, link_mark: char) -> String {
     format!(
@@ -19,9 +19,12 @@ fn word_cols(w: &ListedWord, link_mark: char) -> String {
 /// Render the listing. `pal8_marks` selects PAL8's `'` link mark instead of palbart's `@`.
 pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
     let link_mark = if pal8_marks { '\'' } else { '@' };
-    let mut by_line: HashMap<(String, usize), Vec<usize>> = HashMap::new();
-    for (i, d) in asm.diagnostics.iter().enumerate() {
-        by_line.entry((d.file.clone(), d.line)).or_default().push(i);
+    let mut by_line: HashMap<(&str, usize), Vec<&Diagnostic>> = HashMap::new();
+    for d in &asm.diagnostics {
+        by_line
+            .entry((d.file.as_str(), d.line))
+            .or_default()
+            .push(d);
     }
     let mut out = String::new();
     let mut current: Option<usize> = None;
@@ -56,10 +59,9 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
                         let _ = writeln!(out, "{:5}              {}", l.line, text);
                     }
                 }
-                let name = asm.sources.get(s).cloned().unwrap_or_default();
+                let name = asm.sources.get(s).map_or("", String::as_str);
                 if let Some(ds) = by_line.get(&(name, l.line)) {
-                    for &i in ds {
-                        let d = &asm.diagnostics[i];
+                    for d in ds {
                         let _ = writeln!(
                             out,
                             "      *** {}[{}] column {}: {}",
