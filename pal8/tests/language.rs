@@ -7,6 +7,14 @@ fn asm_with(text: &str, options: &Options) -> Assembly {
     assemble(&[Source::new("t.pa", text)], options)
 }
 
+/// The options for palbart mode.
+fn palbart() -> Options {
+    Options {
+        palbart: true,
+        ..Options::default()
+    }
+}
+
 fn asm(text: &str) -> Assembly {
     asm_with(text, &Options::default())
 }
@@ -306,13 +314,7 @@ fn indirect_off_page_is_ii() {
 fn z_off_page_zero_is_iz() {
     let a = asm("*200\n\tTAD Z 300\n$\n");
     assert_eq!(error_codes(&a), vec!["IZ"]);
-    let b = asm_with(
-        "*200\n\tTAD Z 300\n$\n",
-        &Options {
-            palbart: true,
-            ..Options::default()
-        },
-    );
+    let b = asm_with("*200\n\tTAD Z 300\n$\n", &palbart());
     assert!(!b.has_errors());
 }
 
@@ -521,10 +523,7 @@ fn bin_tape_starts_with_palbarts_origin() {
 
 #[test]
 fn palbart_mode_quirks() {
-    let p = Options {
-        palbart: true,
-        ..Options::default()
-    };
+    let p = palbart();
     // 4000+4000 is 10000 in palbart's 16-bit arithmetic, so IFNZRO is true; in PAL8 it is 0.
     let src = "IFNZRO 4000+4000 <1>\n\t2\n$\n";
     assert_eq!(asm_with(src, &p).image.get(0, 0o200), Some(1));
@@ -576,13 +575,7 @@ fn reloc_literal_dump_differs_between_modes() {
             Record::Data(0o7402),
         ]
     );
-    let p = asm_with(
-        src,
-        &Options {
-            palbart: true,
-            ..Options::default()
-        },
-    );
+    let p = asm_with(src, &palbart());
     assert_eq!(
         p.records,
         vec![
@@ -599,10 +592,7 @@ fn reloc_literal_dump_differs_between_modes() {
 
 #[test]
 fn tabs_in_text_and_after_quote() {
-    let p = Options {
-        palbart: true,
-        ..Options::default()
-    };
+    let p = palbart();
     // palbart expands tabs to blanks first: in "\tTEXT /A\tB/" the second tab is at display
     // column 15 (0-based), so it becomes one blank (to column 16): "A B" = 0140 0200.
     let a = asm_with("\tTEXT /A\tB/\n\t\"\t\n$\n", &p);
@@ -671,13 +661,6 @@ fn dubl_constants_inside_a_false_conditional_are_skipped() {
 // ----- PAL8's expression chain (default mode) ----------------------------------------------
 // PAL8.PA's EXP reads one left-to-right chain in which a blank is the OR operator (OPTABL sends
 // SPACE and `!` to OP5); palbart ORs blank-separated expressions instead.
-
-fn palbart() -> Options {
-    Options {
-        palbart: true,
-        ..Options::default()
-    }
-}
 
 #[test]
 fn blank_is_an_or_operator_inside_the_chain() {
