@@ -6,7 +6,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::literals::Pool;
-use crate::permanent::{self, PermKind};
+use crate::permanent;
 use crate::{
     Assembly, Diagnostic, Image, ListedWord, ListingLine, Options, Record, Severity, Source,
     Symbol, SymbolKind,
@@ -124,13 +124,32 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
     e.finish()
 }
 
-/// The number (1-based; 1 for an empty text) and text of a source's last line, as the pass
-/// splits it (a final newline does not start another line; a `\r` before it is dropped).
+/// A source's lines as a pass reads them: split at `\n`, a final newline does not start
+/// another line, and a `\r` before a newline is dropped.
+pub(crate) fn source_lines(text: &str) -> impl Iterator<Item = &str> {
+    text.split_inclusive('\n').map(|l| {
+        let l = l.strip_suffix('\n').unwrap_or(l);
+        l.strip_suffix('\r').unwrap_or(l)
+    })
+}
+
+/// The number (1-based; 1 for an empty text) and text of a source's last line, as
+/// [`source_lines`] splits it.
 pub(crate) fn last_line(text: &str) -> (usize, &str) {
-    let body = text.strip_suffix('\n').unwrap_or(text);
-    let n = body.split('\n').count().max(1);
-    let last = body.rsplit('\n').next().unwrap_or("");
-    (n, last.strip_suffix('\r').unwrap_or(last))
+    source_lines(text)
+        .enumerate()
+        .last()
+        .map_or((1, ""), |(i, l)| (i + 1, l))
+}
+
+/// The code and words for a page whose code and literals collide: ZE on page zero, PE on
+/// any other.
+fn page_full(page: usize) -> (&'static str, &'static str) {
+    if page == 0 {
+        ("ZE", "page zero")
+    } else {
+        ("PE", "current page")
+    }
 }
 
 pub(crate) fn is_blank(c: char) -> bool {
@@ -152,10 +171,7 @@ impl<'a> Engine<'a> {
                 name.to_string(),
                 Sym {
                     value,
-                    kind: match kind {
-                        PermKind::Mri => SymbolKind::Mri,
-                        PermKind::Plain => SymbolKind::Permanent,
-                    },
+                    kind,
                     field: 0,
                     perm: true,
                     pass_seen: 0,
@@ -227,11 +243,7 @@ impl<'a> Engine<'a> {
         } else {
             (severity, code, message.into())
         };
-        let file = self
-            .sources
-            .get(self.file)
-            .map(|s| s.name.clone())
-            .unwrap_or_default();
+        let file = self.source_name(self.file);
         self.diags.push(Diagnostic {
             code,
             severity,
@@ -241,6 +253,14 @@ impl<'a> Engine<'a> {
             message,
             source_line: self.chars.iter().collect(),
         });
+    }
+
+    /// The name of source `i`, as diagnostics show it.
+    fn source_name(&self, i: usize) -> String {
+        self.sources
+            .get(i)
+            .map(|s| s.name.clone())
+            .unwrap_or_default()
     }
 
     /// An error, reported in pass 2 only.
@@ -338,12 +358,7 @@ impl<'a> Engine<'a> {
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
-            let mut lines: Vec<&str> = src.text.split('\n').collect();
-            if lines.last().is_some_and(|l| l.is_empty()) {
-                lines.pop();
-            }
-            for (li, raw) in lines.iter().enumerate() {
-                let raw = raw.strip_suffix('\r').unwrap_or(raw);
+            for (li, raw) in source_lines(&src.text).enumerate() {
                 self.line_no = li + 1;
                 self.chars = raw.chars().collect();
                 self.pos = 0;
@@ -448,6 +463,8 @@ impl<'a> Engine<'a> {
 
     // ----- output ------------------------------------------------------------------------
 
+    /// Put a record on the tape: only in pass 2 and not under NOPUNCH. Every record goes
+    /// through here, so that rule lives in one place.
     pub(crate) fn record(&mut self, r: Record) {
         if self.pass == 2 && self.punch {
             self.records.push(r);
@@ -474,11 +491,7 @@ impl<'a> Engine<'a> {
         let page = usize::from(phys >> 7);
         let off = phys & 0o177;
         if self.pools[page].low() <= off {
-            let (code, what) = if page == 0 {
-                ("ZE", "page zero")
-            } else {
-                ("PE", "current page")
-            };
+            let (code, what) = page_full(page);
             self.err(
                 code,
                 col,
@@ -493,13 +506,12 @@ impl<'a> Engine<'a> {
             // No origin is added here even if the loader's address differs: `NOPUNCH`,
             // `*6600`, `ENPUNCH` is the idiom for code assembled for one place and punched
             // (loaded) at another, to be moved there at run time.
-            if self.punch {
-                self.records.push(Record::Data(word));
-            }
+            self.record(Record::Data(word));
+            let address = self.here();
             if let Some(cur) = self.cur.as_mut() {
                 cur.words.push(ListedWord {
                     field: self.field,
-                    address: (phys + self.reloc.unwrap_or(0)) & 0o7777,
+                    address,
                     physical: phys,
                     word,
                     relocated: self.reloc.is_some(),
@@ -534,11 +546,9 @@ impl<'a> Engine<'a> {
             if self.pass != 2 {
                 continue;
             }
-            if self.punch {
-                self.records.push(Record::Origin(base));
-                for &w in &words {
-                    self.records.push(Record::Data(w));
-                }
+            self.record(Record::Origin(base));
+            for &w in &words {
+                self.record(Record::Data(w));
             }
             let listed = words
                 .iter()
@@ -573,11 +583,7 @@ impl<'a> Engine<'a> {
             usize::from(self.loc >> 7)
         };
         let logical_page = if page_zero { 0 } else { self.here() & 0o7600 };
-        let (code, what) = if page == 0 {
-            ("ZE", "page zero")
-        } else {
-            ("PE", "current page")
-        };
+        let (code, what) = page_full(page);
         match self.pools[page].insert(value & 0o7777) {
             Some(off) => {
                 if off < self.code_high[page] {
@@ -928,11 +934,7 @@ impl<'a> Engine<'a> {
                 .partition(|u| u.name == name);
         self.forward_uses = rest;
         for u in mine.into_iter().filter(|u| u.value != value) {
-            let file = self
-                .sources
-                .get(u.file)
-                .map(|s| s.name.clone())
-                .unwrap_or_default();
+            let file = self.source_name(u.file);
             self.diags.push(Diagnostic {
                 code: "IE",
                 severity: Severity::Error,

@@ -48,6 +48,28 @@ pub(crate) struct ListValue {
     pub(crate) link: bool,
 }
 
+impl ListValue {
+    /// A 12-bit word, whose unmasked value is the word itself.
+    pub(crate) fn word(value: u16, defined: bool, link: bool) -> Self {
+        ListValue {
+            value,
+            raw: i32::from(value),
+            defined,
+            link,
+        }
+    }
+
+    /// An unmasked value (palbart's wider arithmetic) and its 12-bit word; no link.
+    pub(crate) fn raw(raw: i32, defined: bool) -> Self {
+        ListValue {
+            value: mask(raw),
+            raw,
+            defined,
+            link: false,
+        }
+    }
+}
+
 /// The operate class of a permanent symbol's value (0 for neutral ones: NOP/OPR and CLA,
 /// which are legal in every group).
 fn group_of(v: u16) -> u8 {
@@ -106,6 +128,21 @@ pub(crate) fn starts_operand(c: char) -> bool {
     is_letter(c) || c.is_ascii_digit() || matches!(c, '.' | '"' | '(' | '[')
 }
 
+/// An operand, or the sign that may start an expression.
+fn starts_expression(c: char) -> bool {
+    starts_operand(c) || c == '-' || c == '+'
+}
+
+/// A binary operator (a blank is one too in PAL8's chain, handled there).
+pub(crate) fn is_operator(c: char) -> bool {
+    matches!(c, '+' | '-' | '!' | '&' | '^' | '%')
+}
+
+/// The permanent `I` and `Z`, which PAL8 flags as such (not as MRIs).
+pub(crate) fn is_iz(name: &str, perm: bool) -> bool {
+    perm && (name == "I" || name == "Z")
+}
+
 impl Engine<'_> {
     /// Evaluate an expression: in palbart mode a blank-separated list of expressions ORed
     /// together (palbart's model), in PAL8 mode [`Engine::eval_chain`]; up to a terminator (end of line, `/`,
@@ -120,7 +157,7 @@ impl Engine<'_> {
             self.skip_blanks();
             match self.peek() {
                 None | Some('/' | ';' | ')' | ']' | '<' | '=' | ',') => break,
-                Some(c) if starts_operand(c) || c == '-' || c == '+' => {
+                Some(c) if starts_expression(c) => {
                     let t = self.eval_expr();
                     terms.push(t);
                 }
@@ -164,21 +201,11 @@ impl Engine<'_> {
                 self.operate_as_address(bad.col, mask(bad.value));
             }
             if !has_addr {
-                return Some(ListValue {
-                    value: op & 0o7777,
-                    raw: i32::from(op & 0o7777),
-                    defined,
-                    link: false,
-                });
+                return Some(ListValue::word(op & 0o7777, defined, false));
             }
             let addr_col = terms.iter().find(|t| !t.mri).map_or(first.col, |t| t.col);
             let (value, link) = self.resolve_mri(op, addr, zero, addr_col);
-            return Some(ListValue {
-                value,
-                raw: i32::from(value),
-                defined,
-                link,
-            });
+            return Some(ListValue::word(value, defined, link));
         }
         let mut value = 0i32;
         let mut seen = 0u8;
@@ -205,12 +232,7 @@ impl Engine<'_> {
             }
             seen |= groups;
         }
-        Some(ListValue {
-            value: mask(value),
-            raw: value,
-            defined,
-            link: false,
-        })
+        Some(ListValue::raw(value, defined))
     }
 
     /// Evaluate one blank-free expression (for `*` in palbart mode, which takes only one:
@@ -218,16 +240,11 @@ impl Engine<'_> {
     pub(crate) fn eval_single(&mut self) -> Option<ListValue> {
         self.skip_blanks();
         let c = self.peek()?;
-        if !(starts_operand(c) || c == '-' || c == '+') {
+        if !starts_expression(c) {
             return None;
         }
         let t = self.eval_expr();
-        Some(ListValue {
-            value: mask(t.value),
-            raw: t.value,
-            defined: t.defined,
-            link: false,
-        })
+        Some(ListValue::raw(t.value, t.defined))
     }
 
     /// Report an illegal operate combination (OC) as [`Options::operate_check`] says: an
@@ -263,6 +280,7 @@ impl Engine<'_> {
         }
     }
 
+    /// A defined 0 at the cursor, with no flags: what an operand starts from.
     fn zero_term(&self) -> Term {
         Term {
             value: 0,
@@ -380,7 +398,7 @@ impl Engine<'_> {
     /// Apply any operators that follow `t`.
     fn continue_expr(&mut self, mut t: Term) -> Term {
         while let Some(op) = self.peek() {
-            if !matches!(op, '+' | '-' | '!' | '&' | '^' | '%') {
+            if !is_operator(op) {
                 break;
             }
             self.pos += 1;
@@ -413,16 +431,7 @@ impl Engine<'_> {
     /// A symbol, number, `.`, `"c` or literal.
     pub(crate) fn operand(&mut self) -> Term {
         let col = self.pos;
-        let mut t = Term {
-            value: 0,
-            defined: true,
-            mri: false,
-            zero: false,
-            iz: false,
-            groups: 0,
-            col,
-            literal: false,
-        };
+        let mut t = self.zero_term();
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
@@ -433,7 +442,7 @@ impl Engine<'_> {
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
-                        t.iz = s.perm && (name == "Z" || name == "I");
+                        t.iz = is_iz(&name, s.perm);
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
                             if s.value & 0o7000 == 0o7000 {
