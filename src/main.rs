@@ -26,6 +26,7 @@ mod cli;
 mod demo;
 mod experiment;
 mod firmware_cmd;
+mod ford_frames;
 mod formal;
 mod input;
 mod monitor;

@@ -110,6 +110,8 @@ pub struct App {
     pub front: super::front_panel::FrontPanel,
     /// Ctrl-T has opened the full front panel (it has the keyboard and the mouse).
     pub front_open: bool,
+    /// With `--svg-passes`: Ford's passes recorded as the planner runs (Ctrl-F writes them).
+    pub ford: Option<crate::ford_frames::FordWatch>,
 }
 
 impl App {
@@ -135,6 +137,7 @@ impl App {
             script_done: None,
             front: super::front_panel::FrontPanel::new(),
             front_open: false,
+            ford: None,
         }
     }
 
@@ -203,6 +206,9 @@ impl App {
     /// pacing, as `manip8 run --script` types them), then, once they are used up and the
     /// program has been idle for [`App::end_quiet`], a notice that the script is done.
     fn run_chunk(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
+        if self.ford.is_some() {
+            return self.run_chunk_watched(rs, t);
+        }
         if rs.pending_script() > 0 {
             rs.run_script(t);
         } else if let (Some(quiet), None) = (self.end_quiet, self.script_done) {
@@ -222,6 +228,35 @@ impl App {
         }
         self.note_collisions(rs);
         self.catch_up(rs);
+    }
+
+    /// [`App::run_chunk`] with Ford's passes recorded: the machine stops at the watch's
+    /// breakpoints (the start of each pass, ALGRTM's return) and runs on after each.
+    fn run_chunk_watched(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
+        let Some(mut watch) = self.ford.take() else {
+            return;
+        };
+        while rs.now() < t {
+            let at = rs.now();
+            let stop = if rs.pending_script() > 0 {
+                match rs.run_script(t) {
+                    SessionStop::Breakpoint(a) => Some(a),
+                    _ => None,
+                }
+            } else {
+                match rs.run_until(t) {
+                    pdp8::machine::StopReason::Breakpoint(a) => Some(a),
+                    _ => None,
+                }
+            };
+            match stop {
+                Some(a) => watch.on_breakpoint(rs.machine_mut(), a),
+                None if rs.now() == at => break,
+                None => {}
+            }
+        }
+        self.ford = Some(watch);
+        self.note_collisions(rs);
     }
 
     /// One frame's worth of running at the chosen speed, within [`FRAME_BUDGET`] of host time:

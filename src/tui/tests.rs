@@ -225,6 +225,9 @@ fn a_collision_with_the_unknown_wall_is_marked() {
     // above the carriage) come within the sensors' 0.012 in of its south face, y = 3 in, and
     // a contact sensor sets the rig's contact flag (before the y motor loses a pulse), which
     // the console marks as a collision.
+    // That is the path with first-direction ties (TIES, 0045, at 0): the thesis's tie rule
+    // (the default since issue 17) takes another path of the same cost.
+    rs.machine_mut().write(0o45, 0);
     rs.script_lines(["IS", "02,02", "FS", "14,05", "GO"]);
     app.run_to(&mut rs, 60 * S);
     let flag = rs.rig().state().contact_flag_at;
@@ -313,8 +316,9 @@ fn a_scripted_operator_plays_the_film_onto_the_paper_and_the_console_says_when_i
     app.run_to(&mut rs, 200 * S);
     let paper = app.paper.text();
     assert_eq!(rs.pending_script(), 0);
-    // Every collision of the film was answered (B1 once, W ten times) and the last carry ran.
-    assert_eq!(paper.matches("COLLISION\n").count(), 11, "{paper}");
+    // Every collision of the film was answered (B1 once, W four times: the wall points the
+    // thesis's tie rule's path meets) and the last carry ran.
+    assert_eq!(paper.matches("COLLISION\n").count(), 5, "{paper}");
     assert!(
         paper.ends_with("PK\nNAME=B1\nWIDTH=0.75 IN\nREADY\nCY\nCARRY TO (03,03)\nREADY\n"),
         "{paper}"
@@ -703,5 +707,25 @@ fn the_title_never_calls_the_planners_b1_by_the_scenarios_name() {
     assert_eq!(
         draw::table_title(&app, None, &believes(Some("B1"))),
         " truth + belief, planner holds B1 "
+    );
+}
+
+#[test]
+fn with_svg_passes_the_console_records_fords_passes() {
+    let (mut rs, mut app) = film();
+    app.ford = Some(crate::ford_frames::FordWatch::attach(rs.machine_mut(), 0).expect("labels"));
+    rs.script_lines(["IS", "02,02"]);
+    app.run_to(&mut rs, 20 * S);
+    assert!(
+        app.paper.text().ends_with("GR AT EQ. FS?\nREADY\n"),
+        "{}",
+        app.paper.text()
+    );
+    let watch = app.ford.as_ref().expect("still watching");
+    assert_eq!(watch.runs.len(), 1);
+    // One recorded pass for each pass the planner counted (PASSES, 0020).
+    assert_eq!(
+        watch.runs[0].sweeps.len(),
+        usize::from(rs.machine().read(0o20))
     );
 }

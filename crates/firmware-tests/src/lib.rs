@@ -176,14 +176,31 @@ impl Grid {
         (1..=15).contains(&x) && (1..=15).contains(&y)
     }
 
-    /// The grid the full-jaws graph is built on: every held point and its eight neighbours
-    /// held (the jaws with an object in them are a cell bigger all round), so that the
-    /// full-jaws graph is this grid's graph under the same edge rule as [`Grid::step`].
+    /// The grid the full-jaws graph is built on: every held point and its west and east
+    /// neighbours held (the fingers close along x and never rotate, so the object in the jaws
+    /// makes them bigger along x only: Chapter V's "making the objects bigger in the
+    /// directions in which the jaws are extended when open"), so that the full-jaws graph is
+    /// this grid's graph under the same edge rule as [`Grid::step`].
     pub fn full_jaws(&self) -> Self {
+        self.grown(&[(-1, 0), (0, 0), (1, 0)])
+    }
+
+    /// The full-jaws grid of the rule before (issue 17): every held point and all eight
+    /// neighbours held, the jaws with an object a cell bigger all round. Kept to measure what
+    /// the directional rule opens up.
+    pub fn full_jaws_all_round(&self) -> Self {
+        let all: Vec<(i32, i32)> = (-1..=1)
+            .flat_map(|dx| (-1..=1).map(move |dy| (dx, dy)))
+            .collect();
+        self.grown(&all)
+    }
+
+    /// Every point from which one of `offsets` lands on a held point, held.
+    fn grown(&self, offsets: &[(i32, i32)]) -> Self {
         let mut g = Grid::default();
         for x in 1..=15 {
             for y in 1..=15 {
-                let near = (-1..=1).any(|dx| (-1..=1).any(|dy| self.held(x + dx, y + dy)));
+                let near = offsets.iter().any(|&(dx, dy)| self.held(x + dx, y + dy));
                 g.held[(x - 1) as usize][(y - 1) as usize] = near;
             }
         }
@@ -235,6 +252,77 @@ impl Grid {
         }
         dist
     }
+}
+
+/// The thesis's sweep rule (Chapter IV), as a reference for the pass counts the firmware
+/// reports: passes of Ford's algorithm in one of two orders (lower-left first: index 0 to 224;
+/// upper-right first: 224 to 0), each order for two whole passes while a tally adds up the
+/// states improved, the other order taken when the tally is below `crit` (never with
+/// `one_order`); a pass that improves nothing ends it and is counted. Written from the
+/// thesis's sentence, not from the PAL-8 code.
+impl Grid {
+    /// The number of passes Ford's algorithm takes from `start` under the sweep rule.
+    pub fn ford_passes(
+        &self,
+        start: (i32, i32),
+        costs: &[u32; 8],
+        crit: u32,
+        one_order: bool,
+    ) -> u32 {
+        let mut d: Vec<Option<u32>> = vec![None; 225];
+        d[index(start.0, start.1)] = Some(0);
+        let point = |k: usize| ((k % 15) as i32 + 1, (k / 15) as i32 + 1);
+        let mut passes = 0;
+        let mut upper_right = false;
+        loop {
+            let mut tally = 0;
+            for _ in 0..2 {
+                passes += 1;
+                let mut improved = 0;
+                for n in 0..225 {
+                    let k = if upper_right { 224 - n } else { n };
+                    let alpha = point(k);
+                    let mut best = d[k];
+                    let mut better = false;
+                    for (dir, &(dx, dy)) in DIRS.iter().enumerate() {
+                        let beta = (alpha.0 - dx, alpha.1 - dy);
+                        if !Self::on_grid(beta.0, beta.1) || self.step(beta, dir) != Some(alpha) {
+                            continue;
+                        }
+                        if let Some(db) = d[index(beta.0, beta.1)] {
+                            let c = db + costs[dir];
+                            if best.is_none_or(|b| c < b) {
+                                best = Some(c);
+                                better = true;
+                            }
+                        }
+                    }
+                    if better {
+                        d[k] = best;
+                        improved += 1;
+                    }
+                }
+                if improved == 0 {
+                    return passes;
+                }
+                tally += improved;
+            }
+            if !one_order && tally < crit {
+                upper_right = !upper_right;
+            }
+        }
+    }
+}
+
+/// An assembly-time table option like [`MAZE`] for any walls: WALTBL preloaded with `cells`
+/// (1-based (x, y), one word 16x + y each) and WALCNT set, as PAL-8 text to pass to
+/// [`assemble`] (with a file name) — what an operator would enter with `NM … W` one by one.
+pub fn walls_option(cells: &[(i32, i32)]) -> String {
+    let mut text = format!("*36\n        {:04o}\n*WALTBL\n", cells.len());
+    for &(x, y) in cells {
+        text.push_str(&format!("        {:04o}\n", 16 * x + y));
+    }
+    text
 }
 
 /// The maze scenario's wall cells as 1-based (x, y), read from the scenario itself (not from
