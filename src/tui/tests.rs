@@ -634,13 +634,14 @@ fn film_lines_before_nth(stop: &str, n: usize) -> Vec<&'static str> {
 #[test]
 fn contact_marks_are_never_drawn_over_walls() {
     let (mut rs, mut app) = film();
-    // The whole film: ten touches along the unknown wall's west face, one at B1.
+    // The whole film: four touches along the unknown wall (the thesis's tie rule takes the
+    // film's route round its north end), one at B1.
     film_operator(
         &mut rs,
         &crate::demo::FILM_SCRIPT.lines().collect::<Vec<_>>(),
     );
     app.run_to(&mut rs, 200 * S);
-    assert!(app.collisions.len() >= 11, "{:?}", app.collisions);
+    assert!(app.collisions.len() >= 5, "{:?}", app.collisions);
     let wall = draw::glyph::WALL.to_string();
     // At 80 × 24 an inch is two columns and a row, so a cell is never shared by a wall and
     // the carriage beside it; at other sizes cells straddle a wall's face, so these too.
