@@ -527,6 +527,14 @@ impl Monitor {
 
     fn step(&self, system: &mut System, n: u64, out: &mut String) -> Result<()> {
         let m = &mut system.machine;
+        // The machine's slow path (the one history recording takes) keeps the IR up to date,
+        // the fast loop does not: with a one-entry history for the STEP, `E IR` and the front
+        // panel's IR lamps show the last instruction stepped. The same instructions run in the
+        // same time either way.
+        let borrowed_history = m.history().is_none();
+        if borrowed_history {
+            m.enable_history(1);
+        }
         m.cont();
         let mut left = n;
         let reason = loop {
@@ -539,6 +547,9 @@ impl Monitor {
             }
         };
         m.stop();
+        if borrowed_history {
+            m.disable_history();
+        }
         let printed = take_printed(system);
         out.push_str(&printed);
         if !printed.is_empty() && !printed.ends_with('\n') {
@@ -954,6 +965,10 @@ mod tests {
         assert_eq!(s.machine.now(), 7_500);
         assert_eq!(s.machine.cpu().ac, 3);
         assert!(!s.machine.is_running());
+        // The IR (E IR, the panel's lamps) holds the last instruction stepped, the IAC, not
+        // the JMP about to be fetched; the history borrowed for it is given back.
+        assert_eq!(s.machine.ir(), 0o7001);
+        assert!(s.machine.history().is_none());
         assert_eq!(
             String::from_utf8(out).unwrap(),
             "PC: 0201 (JMP 0200)  AC=0003 L=0 MQ=0000\n"

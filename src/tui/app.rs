@@ -164,7 +164,7 @@ impl App {
             KeyCode::Char('s' | 'S') if ctrl => {
                 let m = rs.machine_mut();
                 if m.is_running() {
-                    m.stop();
+                    super::front_panel::stop(m);
                 } else {
                     m.cont();
                 }

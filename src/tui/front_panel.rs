@@ -151,7 +151,7 @@ impl FrontPanel {
     pub fn press(&mut self, m: &mut Machine, key: PanelKey) -> bool {
         let running = m.is_running();
         match key {
-            PanelKey::Stop => m.stop(),
+            PanelKey::Stop => stop(m),
             // The 8/I ignores these while it runs.
             PanelKey::LoadAdd | PanelKey::Dep | PanelKey::Exam | PanelKey::Start if running => {}
             PanelKey::LoadAdd => m.load_address(m.cpu().sr),
@@ -374,6 +374,22 @@ impl FrontPanel {
             legend,
             Line::from(row7),
         ]
+    }
+}
+
+/// The STOP key, as the 8/I's: it "halts at the end of the current instruction". Between two
+/// runs of the machine the instruction in progress is the one whose fetch begins now (at PC),
+/// so it runs to its end by the slow path (`Machine::single_instruction`, exactly as the run
+/// would have run it: no emulated time is lost or gained) and RUN clears; the IR lamps then
+/// show the instruction the machine stopped at, as on the 8/I, and PC points past it. (The
+/// fast loop does not keep the IR up to date, so a bare `Machine::stop` after a run slice
+/// would leave the lamps on the word about to be fetched.) At a breakpoint, where a watcher
+/// (the Ford view's) wants the machine stopped before the instruction, it just stops.
+pub fn stop(m: &mut Machine) {
+    if m.is_running() && !m.is_breakpoint(m.cpu().pc) {
+        m.single_instruction();
+    } else {
+        m.stop();
     }
 }
 
@@ -611,6 +627,48 @@ mod tests {
             s.machine.device_mut(s.console).take_output(),
             vec![0o310, 0o311]
         );
+    }
+
+    /// After a run slice ended by a time limit (the consoles run the machine in 2 ms slices),
+    /// STOP leaves the IR lamps on the instruction the machine stopped at, as the 8/I's do
+    /// (STOP "halts at the end of the current instruction", /work/shared/research's panel
+    /// notes), not on the next word; the instruction runs exactly as the run would have run it.
+    #[test]
+    fn stop_after_a_time_slice_shows_the_instruction_it_stopped_at() {
+        // TAD 210 (3 µs); JMP 200 (1.5 µs): TAD starts at 0, 4.5, 9 µs, JMP at 3, 7.5, 12 µs.
+        let program = [(0o200, 0o1210), (0o201, 0o5200), (0o210, 1)];
+        let fresh = || {
+            let mut s = System::new(MachineOptions::default());
+            s.machine.load_image(&program);
+            s.machine.load_address(0o200);
+            s.machine
+        };
+        for (until, pc_after, opcode) in [(9_000u64, 0o201, "TAD"), (12_000, 0o200, "JMP")] {
+            let mut m = fresh();
+            let mut panel = FrontPanel::new();
+            assert!(panel.press(&mut m, PanelKey::Start));
+            m.run(RunLimit::until(until));
+            let (pc, count) = (m.cpu().pc, m.instructions());
+            panel.press(&mut m, PanelKey::Stop);
+            assert!(!m.is_running());
+            assert_eq!(m.instructions(), count + 1, "the instruction in progress ran");
+            assert_eq!(m.cpu().pc, pc_after, "PC past it (it was at {pc:04o})");
+            let text = draw(&panel, &m);
+            assert!(text.contains(&format!("{opcode}●")), "{text}");
+            let others = ["TAD", "JMP"].into_iter().filter(|o| *o != opcode);
+            for other in others {
+                assert!(text.contains(&format!("{other}○")), "{text}");
+            }
+            // The same as not stopping: a run straight to the same instruction count is at the
+            // same time with the same AC.
+            let mut straight = fresh();
+            straight.start();
+            straight.run(RunLimit::instructions(count + 1));
+            assert_eq!(
+                (straight.now(), straight.cpu().ac),
+                (m.now(), m.cpu().ac)
+            );
+        }
     }
 
     #[test]
