@@ -126,8 +126,6 @@ pub struct FordRun {
 #[derive(Debug)]
 pub struct FordWatch {
     labels: Labels,
-    /// The switch register the machine runs with (the planner reads bit SWMASK of it).
-    sr: u16,
     /// Where ALGRTM returns to, while it runs.
     returns_to: Option<u16>,
     current: Option<FordRun>,
@@ -136,14 +134,14 @@ pub struct FordWatch {
 }
 
 impl FordWatch {
-    /// Sets the breakpoints on `machine` (which runs the built-in planner with switches `sr`).
-    pub fn attach(machine: &mut Machine, sr: u16) -> Result<FordWatch> {
+    /// Sets the breakpoints on `machine` (which runs the built-in planner). A planning already
+    /// under way when it is attached is not recorded; the next one is.
+    pub fn attach(machine: &mut Machine) -> Result<FordWatch> {
         let labels = Labels::planner()?;
         machine.set_breakpoint(labels.algrtm.wrapping_add(1));
         machine.set_breakpoint(labels.pass.wrapping_add(1));
         Ok(FordWatch {
             labels,
-            sr,
             returns_to: None,
             current: None,
             runs: Vec::new(),
@@ -162,7 +160,9 @@ impl FordWatch {
             self.current = Some(FordRun {
                 start: machine.read(l.strtk),
                 crit: machine.read(CRIT),
-                one_order: self.sr & machine.read(SWMASK) != 0,
+                // The switches as the planner reads them now (the console's F-keys flip
+                // them while it runs).
+                one_order: machine.cpu().sr & machine.read(SWMASK) != 0,
                 held: held_points(machine, &l),
                 sweeps: Vec::new(),
             });
@@ -188,24 +188,44 @@ impl FordWatch {
             self.returns_to = None;
             if let Some(mut run) = self.current.take() {
                 run.sweeps.push(sweep_of(machine, &l));
-                // Fold each pass's order (noted at its start) into its end state.
-                let mut sweeps = Vec::new();
-                let mut order = false;
-                for s in run.sweeps {
-                    if s.d.is_empty() {
-                        order = s.upper_right;
-                    } else {
-                        sweeps.push(Sweep {
-                            upper_right: order,
-                            ..s
-                        });
-                    }
-                }
-                run.sweeps = sweeps;
+                run.sweeps = folded(&run.sweeps).0;
                 self.runs.push(run);
             }
         }
     }
+
+    /// The run of Ford's algorithm under way, as far as it has gone: the passes that have
+    /// ended (the one running is not shown until it ends, as the planner leaves D mid-sweep),
+    /// and in `next_order` the order of the pass running, once the planner has chosen it.
+    pub fn live(&self) -> Option<(FordRun, Option<bool>)> {
+        let run = self.current.as_ref()?;
+        let (sweeps, next_order) = folded(&run.sweeps);
+        Some((
+            FordRun {
+                sweeps,
+                ..run.clone()
+            },
+            next_order,
+        ))
+    }
+}
+
+/// Folds each pass's order (noted at its start as a sweep without D) into its end state;
+/// returns the passes and the order of a pass begun and not yet ended, if any.
+fn folded(recorded: &[Sweep]) -> (Vec<Sweep>, Option<bool>) {
+    let mut sweeps = Vec::new();
+    let mut order = None;
+    for s in recorded {
+        if s.d.is_empty() {
+            order = Some(s.upper_right);
+        } else {
+            sweeps.push(Sweep {
+                upper_right: order.take().unwrap_or(false),
+                ..s.clone()
+            });
+        }
+    }
+    (sweeps, order)
 }
 
 /// The graph as the pass that just ended left it (its order is filled in later).
@@ -273,7 +293,7 @@ pub fn plan_beside(scenario: &Scenario, run: &FordRun, sr: u16) -> Result<FordRu
     rs.machine_mut().load_address(crate::run_cmd::PLANNER_START);
     rs.machine_mut().set_switches(sr);
     rs.machine_mut().start();
-    let mut watch = FordWatch::attach(rs.machine_mut(), sr)?;
+    let mut watch = FordWatch::attach(rs.machine_mut())?;
     rs.script_lines(["IS".to_string(), format!("{x:02},{y:02}")]);
     let deadline = rs.now() + 120 * SECOND;
     while watch.runs.is_empty() && rs.now() < deadline {
@@ -367,6 +387,12 @@ pub fn frame_svg(panels: &[Panel<'_>], f: usize) -> String {
 
 /// The switch decision taken after pass `i` (0-based) of `run`, in words.
 pub fn decision(run: &FordRun, i: usize) -> String {
+    decision_with(run, i, None)
+}
+
+/// [`decision`], for a run under way: `next_order` is the order of the pass after the last
+/// one recorded, when the planner has begun it (see [`FordWatch::live`]).
+pub fn decision_with(run: &FordRun, i: usize, next_order: Option<bool>) -> String {
     let sweep = &run.sweeps[i];
     let order = |ur: bool| if ur { "upper-right" } else { "lower-left" };
     if sweep.changed == 0 {
@@ -384,16 +410,18 @@ pub fn decision(run: &FordRun, i: usize) -> String {
         return format!("tally {tally}; one order only (SR bit up): lower-left again");
     }
     let crit = run.crit;
-    match run.sweeps.get(i + 1) {
-        Some(next) if next.upper_right != sweep.upper_right => format!(
+    let next = run
+        .sweeps
+        .get(i + 1)
+        .map(|s| s.upper_right)
+        .or(next_order.filter(|_| i + 1 == run.sweeps.len()));
+    match next {
+        Some(next) if next != sweep.upper_right => format!(
             "tally {tally} < criterion {crit}: switch to {}",
-            order(next.upper_right)
+            order(next)
         ),
-        Some(next) => format!(
-            "tally {tally} >= criterion {crit}: keep {}",
-            order(next.upper_right)
-        ),
-        None => format!("tally {tally}"),
+        Some(next) => format!("tally {tally} >= criterion {crit}: keep {}", order(next)),
+        None => format!("tally {tally} against criterion {crit}"),
     }
 }
 

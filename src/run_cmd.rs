@@ -162,7 +162,8 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
     let svg_file = args.svg.as_deref().map(AtomicFile::create).transpose()?;
     // SIGINT and SIGTERM end the run as Ctrl-E does: the files are still written.
     let signals = Signals::install()?;
-    let beside = crate::ford_frames::prepare(args, &firmware.label, rs.machine_mut(), &scenario)?;
+    let mut beside =
+        crate::ford_frames::prepare(args, &firmware.label, rs.machine_mut(), &scenario)?;
 
     let tui = args.tui
         || (!args.no_tui
@@ -190,7 +191,7 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
     let mut watch = args
         .svg_passes
         .is_some()
-        .then(|| crate::ford_frames::FordWatch::attach(rs.machine_mut(), args.sr))
+        .then(|| crate::ford_frames::FordWatch::attach(rs.machine_mut()))
         .transpose()?;
     let speed = if args.realtime { Some(1.0) } else { args.speed };
     // The picture's record: always kept in the console (Ctrl-P draws it), else only for --svg.
@@ -203,7 +204,13 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
             recorder: recorder.as_mut(),
             path: args.svg.clone(),
             title: svg_title.clone(),
-            ford: watch.take().zip(args.svg_passes.clone()),
+            ford: crate::tui::FordSetup {
+                planner: firmware.label == "built-in planner",
+                watch: watch.take(),
+                dir: args.svg_passes.clone(),
+                beside: beside.take(),
+                label: scenario_label.clone(),
+            },
         };
         // With a script the console says when it is done (the same rule as the bare
         // teletype's end), and keeps running for the operator to look or type on.

@@ -110,8 +110,11 @@ pub struct App {
     pub front: super::front_panel::FrontPanel,
     /// Ctrl-T has opened the full front panel (it has the keyboard and the mouse).
     pub front_open: bool,
-    /// With `--svg-passes`: Ford's passes recorded as the planner runs (Ctrl-F writes them).
+    /// Ford's passes recorded as the planner runs: from the start with `--svg-passes`, else
+    /// from the first Ctrl-F (the watch's breakpoints keep the machine on its slower path).
     pub ford: Option<crate::ford_frames::FordWatch>,
+    /// The Ford page (Ctrl-F).
+    pub ford_view: super::ford_view::FordView,
 }
 
 impl App {
@@ -138,6 +141,7 @@ impl App {
             front: super::front_panel::FrontPanel::new(),
             front_open: false,
             ford: None,
+            ford_view: super::ford_view::FordView::default(),
         }
     }
 
@@ -161,6 +165,8 @@ impl App {
                 }
             }
             KeyCode::Char('b' | 'B') if ctrl => self.belief_layer = !self.belief_layer,
+            KeyCode::Char('f' | 'F') if ctrl => self.ford_key(rs),
+            code if self.ford_view.open && self.ford_view.key(code, self.ford.as_ref()) => {}
             KeyCode::Char('s' | 'S') if ctrl => {
                 let m = rs.machine_mut();
                 if m.is_running() {
@@ -189,6 +195,21 @@ impl App {
             }
         }
         Action::Continue
+    }
+
+    /// Ctrl-F: the Ford page open or closed. The first time, with the built-in planner, the
+    /// watch is attached: the plannings from then on are recorded.
+    fn ford_key(&mut self, rs: &mut RigSystem<Table>) {
+        self.ford_view.open = !self.ford_view.open;
+        if self.ford_view.open && self.ford.is_none() && self.ford_view.planner {
+            match crate::ford_frames::FordWatch::attach(rs.machine_mut()) {
+                Ok(watch) => {
+                    self.ford = Some(watch);
+                    self.ford_view.since = Some(rs.now());
+                }
+                Err(e) => self.notice = Some(format!("{e:#}")),
+            }
+        }
     }
 
     #[cfg(test)] // the console runs by frames; tests run to exact times
@@ -283,6 +304,8 @@ impl App {
             self.base = Some((Instant::now(), rs.now()));
         }
         self.catch_up(rs);
+        self.ford_view
+            .update(self.ford.as_ref(), rs.machine().cpu().sr);
         let (w, e) = *self.window.get_or_insert((now, rs.now()));
         let dt = now.duration_since(w).as_secs_f64();
         if dt >= 0.5 {

@@ -47,6 +47,7 @@ pub fn draw(frame: &mut Frame<'_>, app: &App, rs: &RigSystem<Table>) {
     let area = frame.area();
     let [top, panel] =
         Layout::vertical([Constraint::Min(8), Constraint::Length(PANEL_HEIGHT)]).areas(area);
+    let above_panel = top;
     // Ctrl-T: the full front panel above the compact one.
     let top = if app.front_open {
         let [top, front] = Layout::vertical([
@@ -75,6 +76,16 @@ pub fn draw(frame: &mut Frame<'_>, app: &App, rs: &RigSystem<Table>) {
         draw_paper(frame, paper_area, app);
     }
     draw_panel(frame, panel, app, rs);
+    if app.ford_view.open {
+        // Over the table and the paper, the compact panel left showing where the height
+        // allows; at 80 × 24 the whole screen.
+        let page = if above_panel.height >= super::ford_view::ROWS + 2 {
+            above_panel
+        } else {
+            area
+        };
+        super::ford_view::draw(frame, page, &app.ford_view, app.ford.as_ref());
+    }
     if let Some(page) = app.help {
         draw_help(frame, area, page);
     }
@@ -491,6 +502,7 @@ pub const HELP_KEYS: &[&str] = &[
     "  Ctrl-T      the full front panel (lamps, switches, keys; mouse)",
     "  Ctrl-P      the run's picture, SVG (to --svg FILE, else manip8-<ns>.svg)",
     "  Ctrl-B      the belief layer: the planner's objects and walls on top",
+    "  Ctrl-F      Ford's passes: D, arrows, tally, decision (←→↑↓; ^P frames)",
     "  PgUp/PgDn   scroll the paper",
     "  Ctrl-K      this help, then the planner's commands (Esc closes)",
     "  Ctrl-Q, Ctrl-C quit; Ctrl-E the monitor's prompt (CONT comes back)",

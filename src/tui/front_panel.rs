@@ -651,7 +651,11 @@ mod tests {
             let (pc, count) = (m.cpu().pc, m.instructions());
             panel.press(&mut m, PanelKey::Stop);
             assert!(!m.is_running());
-            assert_eq!(m.instructions(), count + 1, "the instruction in progress ran");
+            assert_eq!(
+                m.instructions(),
+                count + 1,
+                "the instruction in progress ran"
+            );
             assert_eq!(m.cpu().pc, pc_after, "PC past it (it was at {pc:04o})");
             let text = draw(&panel, &m);
             assert!(text.contains(&format!("{opcode}●")), "{text}");
@@ -664,10 +668,7 @@ mod tests {
             let mut straight = fresh();
             straight.start();
             straight.run(RunLimit::instructions(count + 1));
-            assert_eq!(
-                (straight.now(), straight.cpu().ac),
-                (m.now(), m.cpu().ac)
-            );
+            assert_eq!((straight.now(), straight.cpu().ac), (m.now(), m.cpu().ac));
         }
     }
 

@@ -8,6 +8,7 @@
 mod app;
 pub(crate) mod belief;
 mod draw;
+pub(crate) mod ford_view;
 pub(crate) mod front_panel;
 mod link_view;
 mod paper;
@@ -42,8 +43,24 @@ pub struct Picture<'a> {
     pub path: Option<std::path::PathBuf>,
     /// The picture's title.
     pub title: String,
-    /// With `--svg-passes DIR`: Ford's passes recorded, and where Ctrl-F writes their frames.
-    pub ford: Option<(crate::ford_frames::FordWatch, std::path::PathBuf)>,
+    /// Ford's passes: the page (Ctrl-F) and where Ctrl-P writes their frames from it.
+    pub ford: FordSetup,
+}
+
+/// What the console's Ford page (Ctrl-F, docs/console.md) starts with.
+#[derive(Debug, Default)]
+pub struct FordSetup {
+    /// Whether the firmware is the built-in planner (the page reads its graph).
+    pub planner: bool,
+    /// With `--svg-passes DIR`: the watch, attached before the run (else Ctrl-F attaches it).
+    pub watch: Option<crate::ford_frames::FordWatch>,
+    /// `--svg-passes DIR`: where Ctrl-P on the page writes the frames (else
+    /// `manip8-ford-<emulated ns>` here).
+    pub dir: Option<std::path::PathBuf>,
+    /// `--svg-passes-beside`: the second planner's scenario and its name.
+    pub beside: Option<(table::Scenario, String)>,
+    /// The run's scenario, for the page's title.
+    pub label: String,
 }
 
 impl Picture<'_> {
@@ -79,6 +96,28 @@ pub struct Options {
     pub signals: Option<crate::signals::Signals>,
 }
 
+/// Ctrl-P on the Ford page: the frames of the finished plannings (with the plannings beside,
+/// if any) into `dir`, else `manip8-ford-<emulated ns>` here; says where for the status line.
+fn write_ford_frames(app: &App, dir: Option<&std::path::Path>, now: Nanos) -> String {
+    let Some(watch) = &app.ford else {
+        return "no planning recorded yet".into();
+    };
+    let dir = dir.map_or_else(|| format!("manip8-ford-{now}").into(), |d| d.to_path_buf());
+    match crate::ford_frames::write_frames(
+        &dir,
+        &app.ford_view.label,
+        &watch.runs,
+        app.ford_view.beside_runs(),
+    ) {
+        Ok(files) => format!(
+            "{} frames of Ford's passes written to {}",
+            files.len(),
+            dir.display()
+        ),
+        Err(e) => format!("{e:#}"),
+    }
+}
+
 /// Restores the terminal when dropped (the normal end and an error alike).
 struct Guard;
 
@@ -109,10 +148,20 @@ pub fn run(
     let mut app = App::new(table_size, options.speed);
     app.end_quiet = options.end_quiet;
     let mut mouse = false;
-    let ford_dir = picture.ford.take().map(|(watch, dir)| {
-        app.ford = Some(watch);
-        dir
+    let ford = std::mem::take(&mut picture.ford);
+    if ford.watch.is_some() {
+        app.ford_view.since = Some(rs.now());
+    }
+    app.ford = ford.watch;
+    app.ford_view.planner = ford.planner;
+    app.ford_view.label = ford.label;
+    app.ford_view.beside = ford.beside.map(|(scenario, name)| ford_view::Beside {
+        scenario,
+        name,
+        runs: Vec::new(),
+        error: None,
     });
+    let ford_dir = ford.dir;
     let outcome = loop {
         let frame_start = Instant::now();
         app.frame(rs, frame_start, deadline);
@@ -141,30 +190,11 @@ pub fn run(
                         && k.modifiers.contains(KeyModifiers::CONTROL)
                         && matches!(k.code, KeyCode::Char('p' | 'P')) =>
                 {
-                    app.notice = Some(picture.write(rs));
-                }
-                Event::Key(k)
-                    if k.kind != KeyEventKind::Release
-                        && k.modifiers.contains(KeyModifiers::CONTROL)
-                        && matches!(k.code, KeyCode::Char('f' | 'F')) =>
-                {
-                    app.notice = Some(match (&app.ford, &ford_dir) {
-                        (Some(watch), Some(dir)) => {
-                            match crate::ford_frames::write_frames(
-                                dir,
-                                &picture.title,
-                                &watch.runs,
-                                None,
-                            ) {
-                                Ok(files) => format!(
-                                    "{} frames of Ford's passes written to {}",
-                                    files.len(),
-                                    dir.display()
-                                ),
-                                Err(e) => format!("{e:#}"),
-                            }
-                        }
-                        _ => "Ford's passes are recorded with --svg-passes DIR".into(),
+                    // On the Ford page, its frames; else the run's picture.
+                    app.notice = Some(if app.ford_view.open {
+                        write_ford_frames(&app, ford_dir.as_deref(), rs.now())
+                    } else {
+                        picture.write(rs)
                     });
                 }
                 Event::Key(k)

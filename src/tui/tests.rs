@@ -714,7 +714,7 @@ fn the_title_never_calls_the_planners_b1_by_the_scenarios_name() {
 #[test]
 fn with_svg_passes_the_console_records_fords_passes() {
     let (mut rs, mut app) = film();
-    app.ford = Some(crate::ford_frames::FordWatch::attach(rs.machine_mut(), 0).expect("labels"));
+    app.ford = Some(crate::ford_frames::FordWatch::attach(rs.machine_mut()).expect("labels"));
     rs.script_lines(["IS", "02,02"]);
     app.run_to(&mut rs, 20 * S);
     assert!(
@@ -728,5 +728,246 @@ fn with_svg_passes_the_console_records_fords_passes() {
     assert_eq!(
         watch.runs[0].sweeps.len(),
         usize::from(rs.machine().read(0o20))
+    );
+}
+
+/// The planner on `thesis-maze` with its walls told (as `--walls-known`), the console's Ford
+/// page set up as `manip8 run` sets it up, beside `maze` when asked.
+fn thesis_maze(beside: bool) -> (RigSystem<Table>, App) {
+    let scenario = Scenario::builtin("thesis-maze").expect("thesis-maze");
+    let mut rs = RigSystem::new(Table::new(&scenario).expect("table"), RigOptions::default());
+    rs.machine_mut().load_image(crate::run_cmd::PLANNER_IMAGE);
+    crate::ford_frames::tell_walls(rs.machine_mut(), &scenario).expect("walls");
+    let m = rs.machine_mut();
+    m.load_address(crate::run_cmd::PLANNER_START);
+    m.set_switches(0);
+    m.start();
+    let mut app = App::new(scenario.table_size, Speed::Times(1.0));
+    app.ford_view.planner = true;
+    app.ford_view.label = "thesis-maze".into();
+    if beside {
+        app.ford_view.beside = Some(super::ford_view::Beside {
+            scenario: Scenario::builtin("maze").expect("maze"),
+            name: "maze".into(),
+            runs: Vec::new(),
+            error: None,
+        });
+    }
+    (rs, app)
+}
+
+/// The Ford page at 80 × 24 after IS 05,09 on `thesis-maze`, stepped back to pass 4 (the
+/// planner's switch to the upper-right order), cell by cell. D and the arrows are the
+/// planner's (read from 2000–2777 at the PASS breakpoint): 0 at the start S, 2 a step N, E, S
+/// or W of it, 3 a diagonal step, each arrow pointing back to the state its D came from; the
+/// walls are the three long walls the planner was told of; the lower rows are not reached yet
+/// (the lower-left sweep cannot carry D down past the wall at y = 8 in the order it runs).
+const FORD_PAGE_80_BY_24: [&str; 24] = [
+    "┌ Ford: thesis-maze from (05,09), planning 1 of 1 ─────────────────────────────┐",
+    "│pass 4 of 6: lower-left first (k = 0 … 224)                                   │",
+    "│29 states improved (reversed)   CRIT 64                                       │",
+    "│tally 44 < criterion 64: switch to upper-right                                │",
+    "│15    ·    ·    ·    · ↘ 46 ↘ 42 → 38 ↘ 34 → 32 ↘ 30 ↘ 28 ↘ 27 ↓ 26 ↙ 27 ↓ 28 │",
+    "│14    ·    ·    ·    ·    · ↗ 43 ↘ 39 ↗ 35 ↘ 31 → 29 ↘ 27 ↘ 25 ↓ 24 ↓ 25 ↙ 26 │",
+    "│13    ·    ·    ·    ·    ·    · ↗ 40 → 36 ↗ 32 → 28 → 26 → 24 ↓ 22 ↙ 23 ↙ 24 │",
+    "│12 ████████████████████████████████████████████████████████████↓ 20 ↙ 21 ← 23 │",
+    "│11 → 10 ↘  8 ↘  6 ↘  5 ↓  4 ↙  5 ↙  6 ←  8 ↙ 10 ← 12 ↙ 14 ← 16 ↙ 18 ← 20 ↙ 22 │",
+    "│10 ↘  9 →  7 ↘  5 ↘  3 ↓  2 ↙  3 ←  5 ↙  7 ←  9 ↙ 11 ← 13 ↙ 15 ← 17 ↙ 19 ← 21 │",
+    "│ 9 →  8 →  6 →  4 →  2 S  0 ←  2 ←  4 ←  6 ←  8 ← 10 ← 12 ← 14 ← 16 ← 18 ← 20 │",
+    "│ 8 →  9 ↗  7 ↑  6 ████████████████████████████████████████████████████████████│",
+    "│ 7 ↗ 10 ↗  9 ↑  8 ← 10 ← 12 ← 14 ← 16 ← 18 ← 20 ← 22 ← 24 ← 26 ← 28 ← 30 ← 32 │",
+    "│ 6    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    · │",
+    "│ 5    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    · │",
+    "│ 4 ████████████████████████████████████████████████████████████   ·    ·    · │",
+    "│ 3    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    · │",
+    "│ 2    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    · │",
+    "│ 1    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    ·    · │",
+    "│      1    2    3    4    5    6    7    8    9   10   11   12   13   14   15 │",
+    "│arrow: to the state D came from  █ known wall/object  · not reached  S start  │",
+    "│passes: L53 L11 | L15 [L29] | U102 U0                                         │",
+    "│                                                                              │",
+    "└ ←→ pass  ↑↓ planning  End latest  ^P frames  ^F close ───────────────────────┘",
+];
+
+#[test]
+fn the_ford_page_at_80_by_24_is_this() {
+    let (mut rs, mut app) = thesis_maze(false);
+    app.key(ctrl('f'), &mut rs);
+    assert!(
+        app.ford_view.open && app.ford.is_some(),
+        "Ctrl-F attaches the watch"
+    );
+    rs.script_lines(["IS", "05,09"]);
+    app.run_to(&mut rs, 20 * S);
+    let runs = &app.ford.as_ref().expect("watching").runs;
+    assert_eq!(runs.len(), 1);
+    assert_eq!(runs[0].sweeps.len(), 6);
+    // The latest pass first, then ← twice: pass 4.
+    let b = frame(&app, &rs, 80, 24);
+    assert!(row(&b, 1).contains("pass 6 of 6"), "{}", screen(&b));
+    assert!(row(&b, 3).contains("equilibrium"), "{}", screen(&b));
+    app.key(key(KeyCode::Left), &mut rs);
+    app.key(key(KeyCode::Left), &mut rs);
+    let b = frame(&app, &rs, 80, 24);
+    let got: Vec<String> = (0..24).map(|y| row(&b, y)).collect();
+    assert_eq!(got, FORD_PAGE_80_BY_24, "{}", screen(&b));
+    // The decision line is the one the SVG frames print, from the planner's tallies.
+    let run = &app.ford.as_ref().expect("watching").runs[0];
+    assert!(row(&b, 3).contains(&crate::ford_frames::decision(run, 3)));
+    // The states pass 4 improved are drawn reversed, and only those.
+    let (before, now) = (&run.sweeps[2], &run.sweeps[3]);
+    let improved = (0..225).filter(|&k| now.d[k] != before.d[k]).count();
+    assert_eq!(improved, usize::from(now.changed));
+    let reversed = (0..15u16)
+        .flat_map(|gy| (0..15u16).map(move |gx| (gx, gy)))
+        .filter(|&(gx, gy)| {
+            let (x, y) = (1 + 3 + gx * 5, 4 + (14 - gy));
+            b[(x, y)]
+                .modifier
+                .contains(ratatui::style::Modifier::REVERSED)
+        })
+        .count();
+    assert_eq!(reversed, improved);
+    // Ctrl-F again: the table and the paper are back.
+    app.key(ctrl('f'), &mut rs);
+    let b = frame(&app, &rs, 80, 24);
+    assert!(row(&b, 0).starts_with("┌ table"), "{}", screen(&b));
+}
+
+#[test]
+fn the_ford_page_follows_the_planning_under_way_and_steps_through_the_passes() {
+    let (mut rs, mut app) = thesis_maze(false);
+    app.run_to(&mut rs, 2 * S);
+    // Before any planning: the page says so (and Ctrl-K's help lists the key).
+    app.key(ctrl('f'), &mut rs);
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        screen(&b).contains("No planning recorded yet (since 2.000 s)."),
+        "{}",
+        screen(&b)
+    );
+    assert!(
+        draw::HELP_KEYS
+            .iter()
+            .any(|l| l.contains("Ctrl-F      Ford's passes"))
+    );
+    // IS: run in small steps until two passes have ended and the planning is still under way.
+    rs.script_lines(["IS", "05,09"]);
+    let watch = |app: &App| {
+        app.ford
+            .as_ref()
+            .expect("watching")
+            .live()
+            .map(|(r, _)| r.sweeps.len())
+    };
+    let mut t = 2 * S;
+    while watch(&app).is_none_or(|n| n < 2) {
+        t += 100_000;
+        app.run_to(&mut rs, t);
+        assert!(
+            t < 30 * S && app.ford.as_ref().unwrap().runs.is_empty(),
+            "missed it"
+        );
+    }
+    let b = frame(&app, &rs, 80, 24);
+    let text = screen(&b);
+    assert!(row(&b, 0).contains("planning 1 of 1, under way"), "{text}");
+    assert!(
+        row(&b, 1).contains("pass 2 (under way): lower-left first"),
+        "{text}"
+    );
+    // The planner's tally of the first pair: 53 + 11 = 64, not below CRIT: keep the order
+    // (known once the third pass has begun).
+    assert!(row(&b, 3).starts_with("│tally 64"), "{text}");
+    // Run it out: six passes; ← and → step, ↑ and ↓ change planning, End follows again.
+    app.run_to(&mut rs, 30 * S);
+    assert_eq!(app.ford.as_ref().unwrap().runs.len(), 1);
+    for (code, pass) in [
+        (KeyCode::Left, "pass 5 of 6"),
+        (KeyCode::Left, "pass 4 of 6"),
+        (KeyCode::Right, "pass 5 of 6"),
+        (KeyCode::Up, "pass 6 of 6"),
+        (KeyCode::Left, "pass 5 of 6"),
+        (KeyCode::End, "pass 6 of 6"),
+    ] {
+        app.key(key(code), &mut rs);
+        let b = frame(&app, &rs, 80, 24);
+        assert!(row(&b, 1).contains(pass), "{code:?}: {}", screen(&b));
+    }
+    // The arrow keys are the page's: nothing went to the teletype.
+    assert!(
+        app.paper.text().ends_with("READY\n"),
+        "{}",
+        app.paper.text()
+    );
+    // Taller, the compact panel stays under the page.
+    let b = frame(&app, &rs, 80, 31);
+    assert!(row(&b, 26).starts_with("┌ PDP-8/I"), "{}", screen(&b));
+    assert!(
+        row(&b, 0).starts_with("┌ Ford: thesis-maze"),
+        "{}",
+        screen(&b)
+    );
+}
+
+#[test]
+fn a_wide_ford_page_shows_the_planning_beside_it() {
+    let (mut rs, mut app) = thesis_maze(true);
+    app.key(ctrl('f'), &mut rs);
+    rs.script_lines(["IS", "05,09"]);
+    app.run_to(&mut rs, 20 * S);
+    app.ford_view.update(app.ford.as_ref(), 0);
+    let beside = app.ford_view.beside.as_ref().expect("beside");
+    assert_eq!(beside.runs.len(), 1);
+    let maze = beside.runs[0].clone();
+    assert_eq!(
+        maze.sweeps.len(),
+        22,
+        "docs/firmware.md: 22 passes on maze from (5,9)"
+    );
+    // 80 columns: one grid, and a line saying why.
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        screen(&b).contains("maze beside: a wider terminal (≥ 130)"),
+        "{}",
+        screen(&b)
+    );
+    // 140 columns: both, at the same pass, each with its own tally and decision.
+    app.key(key(KeyCode::End), &mut rs);
+    for _ in 0..17 {
+        app.key(key(KeyCode::Left), &mut rs);
+    }
+    let b = frame(&app, &rs, 140, 30);
+    let top = row(&b, 0);
+    assert!(
+        top.starts_with("┌ Ford: thesis-maze from (05,09)"),
+        "{}",
+        screen(&b)
+    );
+    assert!(top.contains("┌ Ford: maze from (05,09)"), "{}", screen(&b));
+    let head = row(&b, 1);
+    assert!(
+        head.contains("pass 5 of 6") && head.contains("pass 5 of 22"),
+        "{head}"
+    );
+    let decision = row(&b, 3);
+    let runs = &app.ford.as_ref().unwrap().runs;
+    assert!(
+        decision.contains(&crate::ford_frames::decision(&runs[0], 4)),
+        "{decision}"
+    );
+    assert!(
+        decision.contains(&crate::ford_frames::decision(&maze, 4)),
+        "{decision}"
+    );
+    // The page steps through the longer of the two: past thesis-maze's sixth pass it stays
+    // settled there while maze goes on.
+    for _ in 0..3 {
+        app.key(key(KeyCode::Right), &mut rs);
+    }
+    let head = row(&frame(&app, &rs, 140, 30), 1);
+    assert!(
+        head.contains("pass 6 of 6 (settled)") && head.contains("pass 8 of 22"),
+        "{head}"
     );
 }
