@@ -154,8 +154,9 @@ impl From<ReaderArg> for pdp8::loaders::Reader {
 #[derive(Debug, Clone, Args)]
 pub struct TapeArgs {
     /// The tapes to load, in order (BIN or RIM; the format is detected). With --boot, the
-    /// tapes the BIN loader reads. May be left out with --do (the script loads or boots).
-    #[arg(value_name = "FILE", required_unless_present = "do_file")]
+    /// tapes the BIN loader reads. May be left out with --do (the script loads or boots) and
+    /// with --tui (core empty and the machine stopped, for toggling in at the front panel).
+    #[arg(value_name = "FILE", required_unless_present_any = ["do_file", "tui"])]
     pub files: Vec<PathBuf>,
     /// Load every section of a BIN tape (as DEC's BIN loader does when CONT is pressed at each
     /// halt), not only the first.

@@ -30,7 +30,10 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
     }
     system.machine.load_address(args.start);
     system.machine.set_switches(args.sr);
-    system.machine.start();
+    // `manip8 tape --tui` without a tape is an 8/I at power-on: stopped, for the front panel.
+    if !(args.tui && args.files.is_empty()) {
+        system.machine.start();
+    }
     if args.tui {
         let ended = crate::tui::tape_console::run(&mut system, &mut monitor)?;
         monitor.detach_all(&mut system)?;

@@ -484,7 +484,8 @@ impl Monitor {
                     Register::Ion => u16::from(cpu.ion),
                     Register::Ma => m.ma(),
                     Register::Mb => m.mb(),
-                    Register::Ir => m.ir(),
+                    // The 8/I's IR holds the opcode only (bits 0-2; MB has the rest).
+                    Register::Ir => m.ir() & 0o7000,
                 };
                 let _ = writeln!(out, "{}:\t{v:04o}", r.name());
             }

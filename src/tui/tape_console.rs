@@ -158,7 +158,11 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
                     let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
                     match k.code {
                         KeyCode::Char('q' | 'Q') if ctrl => {
-                            return Ok(ended(system, &paper, Outcome::Interrupted));
+                            let halted = !system.machine.is_running();
+                            return Ok(Ended {
+                                outcome: Outcome::Quit { key: 'Q', halted },
+                                mid_line: paper.column > 0,
+                            });
                         }
                         KeyCode::Char('t' | 'T') if ctrl => panel_focus = !panel_focus,
                         KeyCode::Char('r' | 'R') if ctrl => {
