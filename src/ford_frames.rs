@@ -58,7 +58,8 @@ const DIRS: [(i32, i32); 8] = [
     (-1, 1),
 ];
 
-fn symbol(name: &str) -> Result<u16> {
+/// The built-in planner's label `name` (the build script's export).
+pub(crate) fn symbol(name: &str) -> Result<u16> {
     PLANNER_SYMBOLS
         .iter()
         .find(|(n, _)| *n == name)
@@ -146,6 +147,15 @@ impl FordWatch {
             current: None,
             runs: Vec::new(),
         })
+    }
+
+    /// Whether the breakpoint at `address` is one of the watch's (the others are the
+    /// monitor's, and stop the run).
+    pub fn claims(&self, address: u16) -> bool {
+        let l = self.labels;
+        address == l.algrtm.wrapping_add(1)
+            || address == l.pass.wrapping_add(1)
+            || Some(address) == self.returns_to
     }
 
     /// Called when the machine stopped at `address` (a breakpoint): records what it shows.
@@ -297,16 +307,28 @@ pub fn plan_beside(scenario: &Scenario, run: &FordRun, sr: u16) -> Result<FordRu
     rs.script_lines(["IS".to_string(), format!("{x:02},{y:02}")]);
     let deadline = rs.now() + 120 * SECOND;
     while watch.runs.is_empty() && rs.now() < deadline {
-        match rs.run_script(deadline) {
-            SessionStop::Breakpoint(a) => watch.on_breakpoint(rs.machine_mut(), a),
+        // Where a run ended just before one of the watch's breakpoints, it counts too (see
+        // `session::breakpoint_at_slice_end`).
+        let at_end = |rs: &RigSystem<Table>, before| {
+            crate::session::breakpoint_at_slice_end(rs.machine(), before)
+        };
+        let before = rs.machine().instructions();
+        let mut stop = match rs.run_script(deadline) {
+            SessionStop::Breakpoint(a) => Some(a),
+            _ => at_end(&rs, before),
+        };
+        if stop.is_none() {
             // The lines are typed (the operator has nothing more to say): run on while the
             // planner plans.
-            _ => {
-                let t = (rs.now() + 10 * MILLISECOND).min(deadline);
-                if let StopReason::Breakpoint(a) = rs.run_until(t) {
-                    watch.on_breakpoint(rs.machine_mut(), a);
-                }
-            }
+            let t = (rs.now() + 10 * MILLISECOND).min(deadline);
+            let before = rs.machine().instructions();
+            stop = match rs.run_until(t) {
+                StopReason::Breakpoint(a) => Some(a),
+                _ => at_end(&rs, before),
+            };
+        }
+        if let Some(a) = stop {
+            watch.on_breakpoint(rs.machine_mut(), a);
         }
     }
     let mut runs = watch.runs;

@@ -30,7 +30,7 @@ use crate::atomic_file::AtomicFile;
 use crate::cli::{Pacing, RunCmdArgs, Switch};
 use crate::input::LineSource;
 use crate::report::{Report, transcript_json};
-use crate::session::{Ended, Outcome, printable};
+use crate::session::{Ended, Outcome, breakpoint_at_slice_end, printable};
 use crate::signals::{Signals, Stop};
 use crate::svg::Recorder;
 use crate::tape_cmd::{check_field_0, exit_code, load_tape, report};
@@ -241,7 +241,8 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
             &signals,
             watch.as_mut(),
         )?;
-        if ended.outcome == Outcome::Interrupted && matches!(keyboard, Keyboard::Terminal(_)) {
+        let stopped = matches!(ended.outcome, Outcome::Interrupted | Outcome::Breakpoint);
+        if stopped && matches!(keyboard, Keyboard::Terminal(_)) {
             // Ctrl-E: the monitor's prompt (docs/console.md), which needs the terminal back.
             keyboard = Keyboard::Script;
             let mut target = RigResume {
@@ -249,6 +250,7 @@ pub(crate) fn run_with(args: &RunCmdArgs, operator: Operator) -> Result<ExitCode
                 pace,
                 recorder: recorder.as_mut(),
                 signals: &signals,
+                watch: watch.as_mut(),
             };
             crate::monitor::after_interrupt(&mut target, &mut monitor, ended)?
         } else {
@@ -389,6 +391,8 @@ struct RigResume<'a> {
     pace: Pace,
     recorder: Option<&'a mut Recorder>,
     signals: &'a Signals,
+    /// With `--svg-passes`: Ford's passes go on being recorded after a resume.
+    watch: Option<&'a mut crate::ford_frames::FordWatch>,
 }
 
 impl crate::monitor::Resume for RigResume<'_> {
@@ -404,8 +408,7 @@ impl crate::monitor::Resume for RigResume<'_> {
             self.pace,
             self.recorder.as_deref_mut(),
             self.signals,
-            // Ford's frames are recorded from the start of a run only, not after a resume.
-            None,
+            self.watch.as_deref_mut(),
         )
     }
 }
@@ -463,7 +466,8 @@ fn drive(
         };
     let wall_start = Instant::now();
     let emulated_start = rs.now();
-    let mut shown = 0;
+    // After the monitor's CONT, what the operator has seen is on the screen already.
+    let mut shown = rs.seen_entries();
     let mut printer = Printer::default();
     let mut out = std::io::stdout().lock();
 
@@ -475,7 +479,9 @@ fn drive(
         if let Keyboard::Piped(source) = keyboard {
             rs.script_lines(source.ready().map_err(anyhow::Error::msg)?);
         }
-        let stopped = match keyboard {
+        let before = rs.machine().instructions();
+        let mut breakpoint = None;
+        let mut stopped = match keyboard {
             Keyboard::Script | Keyboard::Piped(_) => match rs.run_script(slice_end) {
                 SessionStop::Halted => Some(Outcome::Halted),
                 SessionStop::ScriptDone if !keyboard_ended(keyboard) => {
@@ -495,9 +501,7 @@ fn drive(
                     None
                 }
                 SessionStop::Breakpoint(a) => {
-                    if let Some(w) = watch.as_deref_mut() {
-                        w.on_breakpoint(rs.machine_mut(), a);
-                    }
+                    breakpoint = Some(a);
                     None
                 }
                 SessionStop::Deadline => None,
@@ -505,14 +509,20 @@ fn drive(
             Keyboard::Terminal(_) => match rs.run_until(slice_end) {
                 StopReason::Halted => Some(Outcome::Halted),
                 StopReason::Breakpoint(a) => {
-                    if let Some(w) = watch.as_deref_mut() {
-                        w.on_breakpoint(rs.machine_mut(), a);
-                    }
+                    breakpoint = Some(a);
                     None
                 }
                 _ => None,
             },
         };
+        // A breakpoint the run stopped at, or one where the slice ended (see
+        // `breakpoint_at_slice_end`): the watch's are recorded, the monitor's stop the run.
+        if let Some(a) = breakpoint.or_else(|| breakpoint_at_slice_end(rs.machine(), before)) {
+            match watch.as_deref_mut() {
+                Some(w) if w.claims(a) => w.on_breakpoint(rs.machine_mut(), a),
+                _ => stopped = stopped.or(Some(Outcome::Breakpoint)),
+            }
+        }
         shown = printer.show(rs, shown, rs.seen_entries(), &mut out)?;
         if let Some(r) = recorder.as_deref_mut() {
             r.sample(rs);

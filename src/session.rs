@@ -192,7 +192,11 @@ pub fn run(
             remaining = Some(remaining.map_or(TRACE_SLICE, |r| r.min(TRACE_SLICE)));
         }
         limit.max_instructions = remaining;
-        let reason = m.run(limit);
+        let before = m.instructions();
+        let mut reason = m.run(limit);
+        if let Some(a) = breakpoint_at_slice_end(m, before) {
+            reason = StopReason::Breakpoint(a);
+        }
 
         if options.trace {
             write_trace(system, trace_out)?;
@@ -358,4 +362,45 @@ fn write_trace(system: &mut System, trace_out: &mut dyn Write) -> Result<()> {
 
 fn disasm_options(m: &pdp8::machine::Machine) -> pdp8::disasm::Options {
     pdp8::disasm::Options::for_features(m.features())
+}
+
+/// The breakpoint a slice of a run stopped just before, if any. `Machine::run` stops at a
+/// breakpoint it reaches, but runs the instruction at one it *starts* on (so that CONT goes on
+/// from a breakpoint): a run cut into slices of emulated time would therefore pass a
+/// breakpoint that lay exactly where a slice ended. Every loop that runs the machine in slices
+/// asks this after each slice; `before` is the instruction count when the slice began (a slice
+/// that ran nothing, as the one that resumes from the breakpoint may, has not reached it).
+pub fn breakpoint_at_slice_end(m: &pdp8::machine::Machine, before: u64) -> Option<u16> {
+    let pc = m.cpu().pc & 0o7777;
+    (m.is_running() && m.instructions() > before && m.is_breakpoint(pc)).then_some(pc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pdp8::machine::{Machine, RunLimit, StopReason};
+    use pdp8::model::Model;
+
+    #[test]
+    fn a_breakpoint_where_a_slice_ends_is_not_passed() {
+        // TAD 210 (3 µs); JMP 200 (1.5 µs); a breakpoint on the JMP.
+        let mut m = Machine::new(Model::Pdp8I);
+        m.load_words(0o200, &[0o1210, 0o5200]);
+        m.load_address(0o200);
+        m.start();
+        m.set_breakpoint(0o201);
+        // The first slice ends at 3 µs, just before the JMP: the run itself says TimeLimit.
+        let before = m.instructions();
+        assert_eq!(m.run(RunLimit::until(3_000)), StopReason::TimeLimit);
+        assert_eq!(breakpoint_at_slice_end(&m, before), Some(0o201));
+        // The next slice, as after CONT, runs the JMP (a run starting on a breakpoint runs it)
+        // and nothing is reported for a slice that ran nothing.
+        let before = m.instructions();
+        assert_eq!(breakpoint_at_slice_end(&m, before), None);
+        assert_eq!(m.run(RunLimit::until(9_000)), StopReason::Breakpoint(0o201));
+        assert_eq!(m.instructions(), 3);
+        // A stopped machine is at no breakpoint.
+        m.stop();
+        assert_eq!(breakpoint_at_slice_end(&m, 0), None);
+    }
 }

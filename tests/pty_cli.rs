@@ -348,8 +348,15 @@ fn the_tape_console_runs_a_program_toggled_in_on_its_front_panel() {
         time.contains("3 instructions") && time.contains("0.000004500"),
         "{time:?}"
     );
-    // GO 300 brings the console back and runs it again; then Ctrl-Q leaves with the stop line.
+    // A breakpoint at 0301: GO 300 brings the console back and runs it again, which stops at
+    // the breakpoint with the prompt (one IAC run), CONT runs it to its HLT in the console;
+    // then Ctrl-Q leaves with the stop line.
+    t.type_keys("BREAK 301\r");
+    t.expect("manip8> ");
     t.type_keys("GO 300\r");
+    t.expect("Breakpoint, PC: 0301 (IAC)  AC=0001");
+    t.expect("manip8> ");
+    t.type_keys("CONT\r");
     t.expect_screen(&["PDP-8/I front panel", " AC ○○○ ○○○ ○○○ ○●○ 0002", "RUN○"]);
     t.type_keys(CTRL_Q);
     let (status, rest) = t.finish();
@@ -415,4 +422,49 @@ fn the_rig_console_shows_fords_passes_and_writes_their_frames() {
     assert!(
         first.contains("thesis-maze: Ford from (5,9)") && first.contains("maze: Ford from (5,9)")
     );
+}
+
+#[test]
+fn ctrl_e_in_manip8_run_knows_the_planners_labels_and_stops_at_its_breakpoints() {
+    let dir = scratch("run");
+    let Some(mut t) = Terminal::start(&dir, &["run", "--no-tui", "--speed", "10"], 80, 24) else {
+        return;
+    };
+    t.expect("Ctrl-E stops");
+    t.expect("READY");
+    t.type_keys(CTRL_E);
+    t.expect("manip8> ");
+    // The planner's labels, embedded at build time: in the disassembly and as an address.
+    t.type_keys("E -m ALGRTM\r");
+    t.expect(" ALGRTM,\t");
+    t.type_keys("BREAK ALGRTM+1\r");
+    t.type_keys("SHOW BREAK\r");
+    t.expect("ALGRTM+1");
+    t.type_keys("CONT\r");
+    t.expect("Ctrl-E stops");
+    // Back at the teletype (keys typed before its raw mode is on would go to the line
+    // editor's read-ahead): IS 02,02 makes the planner run Ford's algorithm, which stops it at
+    // the breakpoint, before the instruction after ALGRTM's entry word.
+    std::thread::sleep(Duration::from_millis(300));
+    t.type_keys("IS");
+    let paper = t.expect("INIT STATE=(");
+    // The paper goes on where it was: what was printed before Ctrl-E is not printed again.
+    assert!(!paper.contains("READY"), "{paper:?}");
+    t.type_keys("02,02");
+    let stop = t.expect("manip8> ");
+    assert!(stop.contains("Breakpoint, PC: "), "{stop:?}");
+    t.type_keys("E PC\r");
+    let pc = t.expect("manip8> ");
+    t.type_keys("E -m ALGRTM+1\r");
+    let at = t.expect("manip8> ");
+    let address = at
+        .lines()
+        .find_map(|l| l.split(':').next().filter(|a| a.len() == 4))
+        .expect("an address");
+    assert!(pc.contains(&format!("PC:\t{address}")), "{pc:?} vs {at:?}");
+    t.type_keys("QUIT\r");
+    let (status, rest) = t.finish();
+    assert_eq!(status, 0, "{rest}");
+    // QUIT ends the run; the stop line says how the last run ended.
+    assert!(rest.contains("stopped at a breakpoint at PC="), "{rest}");
 }

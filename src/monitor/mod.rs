@@ -936,7 +936,7 @@ pub fn after_interrupt(
             return Ok(ended);
         }
         ended = target.resume()?;
-        if ended.outcome != Outcome::Interrupted {
+        if !matches!(ended.outcome, Outcome::Interrupted | Outcome::Breakpoint) {
             return Ok(ended);
         }
     }

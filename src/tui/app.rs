@@ -10,6 +10,7 @@ use table::Table;
 
 use super::belief::Addresses;
 use super::paper::Paper;
+use crate::session::breakpoint_at_slice_end;
 
 /// How fast emulated time runs against the wall clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,6 +116,9 @@ pub struct App {
     pub ford: Option<crate::ford_frames::FordWatch>,
     /// The Ford page (Ctrl-F).
     pub ford_view: super::ford_view::FordView,
+    /// A breakpoint of the monitor's (BREAK) the machine stopped at: the console hands it to
+    /// the monitor's prompt, as Ctrl-E does.
+    pub breakpoint: Option<u16>,
 }
 
 impl App {
@@ -142,6 +146,7 @@ impl App {
             front_open: false,
             ford: None,
             ford_view: super::ford_view::FordView::default(),
+            breakpoint: None,
         }
     }
 
@@ -197,6 +202,13 @@ impl App {
         Action::Continue
     }
 
+    /// Back from the monitor's prompt: the pacing starts again from now (the time at the
+    /// prompt is not to be caught up).
+    pub fn resumed(&mut self) {
+        self.base = None;
+        self.window = None;
+    }
+
     /// Ctrl-F: the Ford page open or closed. The first time, with the built-in planner, the
     /// watch is attached: the plannings from then on are recorded.
     fn ford_key(&mut self, rs: &mut RigSystem<Table>) {
@@ -216,7 +228,7 @@ impl App {
     /// Runs the machine to emulated time `t` (scripted lines typed as the program asks for
     /// them), then brings the paper and the collision marks up to date.
     pub fn run_to(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
-        while rs.now() < t {
+        while rs.now() < t && self.breakpoint.is_none() {
             let next = t.min(rs.now() + CHUNK);
             self.run_chunk(rs, next);
         }
@@ -230,22 +242,39 @@ impl App {
         if self.ford.is_some() {
             return self.run_chunk_watched(rs, t);
         }
+        let before = rs.machine().instructions();
         if rs.pending_script() > 0 {
-            rs.run_script(t);
+            if let SessionStop::Breakpoint(a) = rs.run_script(t) {
+                self.breakpoint = Some(a);
+            }
         } else if let (Some(quiet), None) = (self.end_quiet, self.script_done) {
             // No line is left, so the pacing now only decides when the dialogue is over: the
             // same moment `manip8 run` ends a scripted run.
             rs.set_operator_pacing(OperatorPacing::Settled(quiet));
-            if rs.run_script(t) == SessionStop::ScriptDone {
-                self.script_done = Some(rs.now());
-                self.notice = Some(format!(
-                    "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
-                    rs.now() as f64 / 1e9
-                ));
+            match rs.run_script(t) {
+                SessionStop::ScriptDone => {
+                    self.script_done = Some(rs.now());
+                    self.notice = Some(format!(
+                        "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
+                        rs.now() as f64 / 1e9
+                    ));
+                }
+                SessionStop::Breakpoint(a) => self.breakpoint = Some(a),
+                _ => {}
             }
         }
-        if rs.now() < t {
-            rs.run_until(t);
+        // A breakpoint where a run ended (see `breakpoint_at_slice_end`) stops the console too.
+        self.breakpoint = self
+            .breakpoint
+            .or_else(|| breakpoint_at_slice_end(rs.machine(), before));
+        if rs.now() < t && self.breakpoint.is_none() {
+            let before = rs.machine().instructions();
+            if let pdp8::machine::StopReason::Breakpoint(a) = rs.run_until(t) {
+                self.breakpoint = Some(a);
+            }
+            self.breakpoint = self
+                .breakpoint
+                .or_else(|| breakpoint_at_slice_end(rs.machine(), before));
         }
         self.note_collisions(rs);
         self.catch_up(rs);
@@ -259,6 +288,7 @@ impl App {
         };
         while rs.now() < t {
             let at = rs.now();
+            let before = rs.machine().instructions();
             let stop = if rs.pending_script() > 0 {
                 match rs.run_script(t) {
                     SessionStop::Breakpoint(a) => Some(a),
@@ -270,8 +300,14 @@ impl App {
                     _ => None,
                 }
             };
+            let stop = stop.or_else(|| breakpoint_at_slice_end(rs.machine(), before));
             match stop {
-                Some(a) => watch.on_breakpoint(rs.machine_mut(), a),
+                Some(a) if watch.claims(a) => watch.on_breakpoint(rs.machine_mut(), a),
+                Some(a) => {
+                    // The monitor's: stop here for its prompt.
+                    self.breakpoint = Some(a);
+                    break;
+                }
                 None if rs.now() == at => break,
                 None => {}
             }
@@ -292,7 +328,7 @@ impl App {
         }
         .min(deadline);
         let mut behind = false;
-        while rs.now() < target {
+        while rs.now() < target && self.breakpoint.is_none() {
             if now.elapsed() >= FRAME_BUDGET {
                 behind = true;
                 break;

@@ -174,6 +174,24 @@ pub fn run(
         if let Some(stop) = options.signals.as_ref().and_then(|s| s.caught()) {
             break Outcome::Signal(stop);
         }
+        if let Some(at) = app.breakpoint.take() {
+            // A breakpoint of the monitor's: its prompt, as after Ctrl-E.
+            let _ = execute!(std::io::stdout(), DisableMouseCapture);
+            mouse = false;
+            ratatui::restore();
+            let stopped = Ended {
+                outcome: Outcome::Breakpoint,
+                mid_line: app.paper.column > 0,
+            };
+            debug_assert_eq!(rs.machine().cpu().pc & 0o7777, at);
+            monitor.stopped(&mut rs.system, stopped, &mut std::io::stdout())?;
+            let flow = crate::monitor::prompt(&mut rs.system, monitor)?;
+            terminal = ratatui::try_init().context("opening the terminal again")?;
+            if flow != crate::monitor::Flow::Run {
+                break Outcome::Breakpoint;
+            }
+            app.resumed();
+        }
         terminal
             .draw(|f| draw::draw(f, &app, rs))
             .context("drawing the console")?;
@@ -218,6 +236,7 @@ pub fn run(
                         quit = Some('E');
                         break;
                     }
+                    app.resumed();
                 }
                 Event::Key(k) if k.kind != KeyEventKind::Release => {
                     if let Action::Quit(key) = app.key(k, rs) {

@@ -8,7 +8,7 @@
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use pdp8::machine::RunLimit;
+use pdp8::machine::{RunLimit, StopReason};
 use pdp8::system::System;
 use pdp8::time::{MILLISECOND, Nanos, format_seconds};
 use ratatui::crossterm::event::{
@@ -93,6 +93,8 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
     let mut panel_focus = false;
     let mut speed: Option<f64> = Some(1.0);
     let mut pace: Option<(Instant, Nanos)> = None;
+    // A breakpoint of the monitor's the machine stopped at.
+    let mut breakpoint = None;
     loop {
         let frame_start = Instant::now();
         if system.machine.is_running() {
@@ -104,9 +106,15 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             while system.machine.is_running()
                 && system.machine.now() < target
                 && frame_start.elapsed() < BUDGET
+                && breakpoint.is_none()
             {
                 let until = (system.machine.now() + SLICE).min(target);
-                system.machine.run(RunLimit::until(until));
+                let before = system.machine.instructions();
+                if let StopReason::Breakpoint(a) = system.machine.run(RunLimit::until(until)) {
+                    breakpoint = Some(a);
+                }
+                breakpoint = breakpoint
+                    .or_else(|| crate::session::breakpoint_at_slice_end(&system.machine, before));
             }
             if frame_start.elapsed() >= BUDGET && speed.is_some() {
                 // The host cannot keep up: pace from the present.
@@ -121,6 +129,21 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             }
         }
         panel.sample(&system.machine);
+        if breakpoint.take().is_some() {
+            // A breakpoint of the monitor's (BREAK): its prompt, as after Ctrl-E.
+            drop(guard);
+            let stop = Ended {
+                outcome: Outcome::Breakpoint,
+                mid_line: paper.column > 0,
+            };
+            monitor.stopped(system, stop, &mut std::io::stdout())?;
+            match monitor::prompt(system, monitor)? {
+                Flow::Run => {}
+                _ => return Ok(stop),
+            }
+            (terminal, guard) = open()?;
+            pace = None;
+        }
         let speed_label = match speed {
             Some(x) => format!("{x}×"),
             None => "max".into(),

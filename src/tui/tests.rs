@@ -971,3 +971,31 @@ fn a_wide_ford_page_shows_the_planning_beside_it() {
         "{head}"
     );
 }
+
+#[test]
+fn a_breakpoint_of_the_monitors_stops_the_console_for_its_prompt() {
+    let (mut rs, mut app) = film();
+    let at = crate::ford_frames::symbol("ALGRTM").expect("ALGRTM") + 1;
+    rs.machine_mut().set_breakpoint(at);
+    rs.script_lines(["IS", "02,02"]);
+    app.run_to(&mut rs, 20 * S);
+    assert_eq!(app.breakpoint, Some(at));
+    assert_eq!(rs.machine().cpu().pc, at);
+    assert!(rs.now() < 20 * S, "the run stopped there");
+    // With the Ford page's watch on, its own breakpoints do not stop the console, the
+    // monitor's still do.
+    let (mut rs, mut app) = thesis_maze(false);
+    app.key(ctrl('f'), &mut rs);
+    let at = crate::monitor::Symbols::planner()
+        .value("GOPL")
+        .expect("GOPL");
+    rs.machine_mut().set_breakpoint(at);
+    rs.script_lines(["IS", "05,09", "FS", "06,09", "GO"]);
+    app.run_to(&mut rs, 60 * S);
+    assert_eq!(app.breakpoint, Some(at), "{}", app.paper.text());
+    assert_eq!(
+        app.ford.as_ref().unwrap().runs.len(),
+        1,
+        "IS's planning, recorded"
+    );
+}
