@@ -180,8 +180,9 @@ pub struct TapeArgs {
     #[arg(long, value_name = "FILE.pa|FILE.json")]
     pub symbols: Option<PathBuf>,
     /// The console: the teletype's paper above the full PDP-8/I front panel, worked from the
-    /// keyboard and the mouse (docs/console.md#the-front-panel).
-    #[arg(long, conflicts_with = "do_file")]
+    /// keyboard and the mouse (docs/console.md#the-front-panel). It stops at --limit-time and
+    /// --limit-instructions; the keyboard is yours (no --input, --until, --trace).
+    #[arg(long, conflicts_with_all = ["do_file", "input", "until", "trace"])]
     pub tui: bool,
     /// Run monitor commands from FILE (docs/console.md#the-monitor), SIMH's `do` file.
     #[arg(long = "do", value_name = "FILE")]

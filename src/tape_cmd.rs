@@ -35,7 +35,11 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
         system.machine.start();
     }
     if args.tui {
-        let ended = crate::tui::tape_console::run(&mut system, &mut monitor)?;
+        let limits = crate::tui::tape_console::Limits {
+            time: args.run.limit_time,
+            instructions: args.run.limit_instructions,
+        };
+        let ended = crate::tui::tape_console::run(&mut system, &mut monitor, limits)?;
         monitor.detach_all(&mut system)?;
         report(&system, ended);
         return Ok(exit_code(ended.outcome));

@@ -468,3 +468,29 @@ fn ctrl_e_in_manip8_run_knows_the_planners_labels_and_stops_at_its_breakpoints()
     // QUIT ends the run; the stop line says how the last run ended.
     assert!(rest.contains("stopped at a breakpoint at PC="), "{rest}");
 }
+
+#[test]
+fn the_tape_console_ends_at_a_limit_as_a_bare_run_does() {
+    let dir = scratch("limit");
+    let prog = tape(&dir, "loop", "*200\nLOOP,\tJMP LOOP\n$\n");
+    let prog = prog.to_str().expect("a path");
+    let args = ["tape", prog, "--tui", "--limit-time", "0.25"];
+    let Some(mut t) = Terminal::start(&dir, &args, 100, 30) else {
+        return;
+    };
+    t.expect_screen(&["PDP-8/I front panel"]);
+    let (status, rest) = t.finish();
+    assert_eq!(status, 3, "{rest}");
+    assert!(
+        rest.contains("time limit reached at PC=0200") && rest.contains(" 0.250000500 s emulated"),
+        "{rest}"
+    );
+    // The console's keyboard is the operator's: a script's options are refused plainly.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_manip8"))
+        .args(["tape", prog, "--tui", "--input", "X"])
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--input") && err.contains("--tui"), "{err}");
+}

@@ -84,9 +84,24 @@ fn open() -> Result<(ratatui::DefaultTerminal, Guard)> {
     Ok((terminal, guard))
 }
 
-/// Runs the console until Ctrl-Q (or QUIT at the monitor's prompt); the machine may be running
-/// or not. Returns how it ended.
-pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
+/// `--limit-time` and `--limit-instructions`: the console ends there, as a bare run does.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Limits {
+    /// Emulated time from the start.
+    pub time: Option<Nanos>,
+    /// Instructions from the start.
+    pub instructions: Option<u64>,
+}
+
+/// Runs the console until Ctrl-Q (or QUIT at the monitor's prompt) or a limit; the machine may
+/// be running or not. Returns how it ended.
+pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result<Ended> {
+    let time_end = limits
+        .time
+        .map_or(Nanos::MAX, |t| system.machine.now().saturating_add(t));
+    let count_end = limits
+        .instructions
+        .map(|n| system.machine.instructions().saturating_add(n));
     let (mut terminal, mut guard) = open()?;
     let mut panel = FrontPanel::new();
     let mut paper = Paper::default();
@@ -95,6 +110,7 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
     let mut pace: Option<(Instant, Nanos)> = None;
     // A breakpoint of the monitor's the machine stopped at.
     let mut breakpoint = None;
+    let mut limit_hit = None;
     loop {
         let frame_start = Instant::now();
         if system.machine.is_running() {
@@ -102,7 +118,8 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             let target = match speed {
                 Some(x) => emu0 + (wall0.elapsed().as_secs_f64() * x * 1e9) as Nanos,
                 None => Nanos::MAX,
-            };
+            }
+            .min(time_end);
             while system.machine.is_running()
                 && system.machine.now() < target
                 && frame_start.elapsed() < BUDGET
@@ -110,8 +127,19 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             {
                 let until = (system.machine.now() + SLICE).min(target);
                 let before = system.machine.instructions();
-                if let StopReason::Breakpoint(a) = system.machine.run(RunLimit::until(until)) {
-                    breakpoint = Some(a);
+                let mut limit = RunLimit::until(until);
+                if let Some(c) = count_end {
+                    limit = limit.and_instructions(c.saturating_sub(before));
+                }
+                match system.machine.run(limit) {
+                    StopReason::Breakpoint(a) => breakpoint = Some(a),
+                    StopReason::InstructionLimit
+                        if count_end.is_some_and(|c| system.machine.instructions() >= c) =>
+                    {
+                        limit_hit = Some(Outcome::InstructionLimit);
+                        break;
+                    }
+                    _ => {}
                 }
                 breakpoint = breakpoint
                     .or_else(|| crate::session::breakpoint_at_slice_end(&system.machine, before));
@@ -129,6 +157,15 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             }
         }
         panel.sample(&system.machine);
+        if system.machine.now() >= time_end {
+            limit_hit = limit_hit.or(Some(Outcome::TimeLimit));
+        }
+        if let Some(outcome) = limit_hit {
+            return Ok(Ended {
+                outcome,
+                mid_line: paper.column > 0,
+            });
+        }
         if breakpoint.take().is_some() {
             // A breakpoint of the monitor's (BREAK): its prompt, as after Ctrl-E.
             drop(guard);
