@@ -71,6 +71,8 @@ pub struct FordView {
     pub since: Option<Nanos>,
     /// The planner beside, if any.
     pub beside: Option<Beside>,
+    /// Too narrow for both: Tab shows the planning beside in the run's own one's place.
+    pub swapped: bool,
 }
 
 /// A planning as the page shows it.
@@ -121,14 +123,19 @@ impl FordView {
         }
     }
 
-    /// ←/→ a pass back and on, ↑/↓ a planning back and on, End the latest again. Returns
-    /// whether `code` was one of them.
+    /// ←/→ a pass back and on, ↑/↓ a planning back and on, End the latest again, Tab the
+    /// planning beside in the run's own one's place (where the terminal is too narrow for
+    /// both). Returns whether `code` was one of them.
     pub fn key(
         &mut self,
         code: ratatui::crossterm::event::KeyCode,
         watch: Option<&FordWatch>,
     ) -> bool {
         use ratatui::crossterm::event::KeyCode;
+        if code == KeyCode::Tab {
+            self.swapped = !self.swapped;
+            return true;
+        }
         let list = plannings(watch);
         let Some(last_planning) = list.len().checked_sub(1) else {
             return matches!(
@@ -187,7 +194,11 @@ impl FordView {
 /// Draws the page over `area`.
 pub fn draw(frame: &mut Frame<'_>, area: Rect, view: &FordView, watch: Option<&FordWatch>) {
     frame.render_widget(Clear, area);
-    let footer = " ←→ pass  ↑↓ planning  End latest  ^P frames  ^F close ";
+    let footer = if view.beside.is_some() {
+        " ←→ pass  ↑↓ planning  End latest  Tab beside  ^P frames  ^F close "
+    } else {
+        " ←→ pass  ↑↓ planning  End latest  ^P frames  ^F close "
+    };
     let message = |frame: &mut Frame<'_>, text: Vec<String>| {
         let lines: Vec<Line<'_>> = text.into_iter().map(Line::raw).collect();
         frame.render_widget(
@@ -258,23 +269,37 @@ pub fn draw(frame: &mut Frame<'_>, area: Rect, view: &FordView, watch: Option<&F
     } else {
         vec![area]
     };
-    let main = PanelData {
-        title: title(&view.label, &shown.run),
-        run: &shown.run,
-        pass,
-        next_order: shown.next_order,
-        under_way: shown.under_way,
-        footer: Some(footer),
-        note: match (&view.beside, two) {
-            (Some(b), false) => Some(match &b.error {
-                Some(e) => format!("beside: {e}"),
-                None => format!(
-                    "{} beside: a wider terminal (≥ {})",
-                    b.name,
-                    2 * PANEL_WIDTH
-                ),
-            }),
-            _ => None,
+    let note = match (&view.beside, two) {
+        (Some(b), false) => Some(match &b.error {
+            Some(e) => format!("beside: {e}"),
+            None if view.swapped => format!("Tab: {} again", view.label),
+            None => format!(
+                "Tab: {} beside, in its place (both from {} columns)",
+                b.name,
+                2 * PANEL_WIDTH
+            ),
+        }),
+        _ => None,
+    };
+    let main = match beside {
+        // Narrow and swapped: the planning beside, where the run's own would be.
+        Some((b, run)) if view.swapped && !two => PanelData {
+            title: title(&b.name, run),
+            run,
+            pass,
+            next_order: None,
+            under_way: false,
+            footer: Some(footer),
+            note,
+        },
+        _ => PanelData {
+            title: title(&view.label, &shown.run),
+            run: &shown.run,
+            pass,
+            next_order: shown.next_order,
+            under_way: shown.under_way,
+            footer: Some(footer),
+            note,
         },
     };
     draw_panel(frame.buffer_mut(), areas[0], &main);

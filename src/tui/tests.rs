@@ -928,10 +928,26 @@ fn a_wide_ford_page_shows_the_planning_beside_it() {
     // 80 columns: one grid, and a line saying why.
     let b = frame(&app, &rs, 80, 24);
     assert!(
-        screen(&b).contains("maze beside: a wider terminal (≥ 130)"),
+        screen(&b).contains("Tab: maze beside, in its place (both from 130 columns)"),
         "{}",
         screen(&b)
     );
+    // Tab: maze in thesis-maze's place, at the same pass; Tab again: back.
+    app.key(key(KeyCode::Tab), &mut rs);
+    let b = frame(&app, &rs, 80, 24);
+    assert!(
+        row(&b, 0).starts_with("┌ Ford: maze from (05,09)"),
+        "{}",
+        screen(&b)
+    );
+    assert!(row(&b, 1).contains("pass 22 of 22"), "{}", screen(&b));
+    assert!(
+        screen(&b).contains("Tab: thesis-maze again"),
+        "{}",
+        screen(&b)
+    );
+    app.key(key(KeyCode::Tab), &mut rs);
+    assert!(row(&frame(&app, &rs, 80, 24), 0).starts_with("┌ Ford: thesis-maze"));
     // 140 columns: both, at the same pass, each with its own tally and decision.
     app.key(key(KeyCode::End), &mut rs);
     for _ in 0..17 {
