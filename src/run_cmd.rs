@@ -517,7 +517,12 @@ fn drive(
         };
         // A breakpoint the run stopped at, or one where the slice ended (see
         // `breakpoint_at_slice_end`): the watch's are recorded, the monitor's stop the run.
-        if let Some(a) = breakpoint.or_else(|| breakpoint_at_slice_end(rs.machine(), before)) {
+        let slice_end_breakpoint = || {
+            (rs.now() < deadline)
+                .then(|| breakpoint_at_slice_end(rs.machine(), before))
+                .flatten()
+        };
+        if let Some(a) = breakpoint.or_else(slice_end_breakpoint) {
             match watch.as_deref_mut() {
                 Some(w) if w.claims(a) => w.on_breakpoint(rs.machine_mut(), a),
                 _ => stopped = stopped.or(Some(Outcome::Breakpoint)),

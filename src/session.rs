@@ -194,7 +194,10 @@ pub fn run(
         limit.max_instructions = remaining;
         let before = m.instructions();
         let mut reason = m.run(limit);
-        if let Some(a) = breakpoint_at_slice_end(m, before) {
+        // A slice's end (not the run's limits) just before a breakpoint is the breakpoint.
+        let at_limit = time_end.is_some_and(|t| m.now() >= t)
+            || count_end.is_some_and(|c| m.instructions() >= c);
+        if let (false, Some(a)) = (at_limit, breakpoint_at_slice_end(m, before)) {
             reason = StopReason::Breakpoint(a);
         }
 

@@ -141,8 +141,11 @@ pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result
                     }
                     _ => {}
                 }
-                breakpoint = breakpoint
-                    .or_else(|| crate::session::breakpoint_at_slice_end(&system.machine, before));
+                if system.machine.now() < time_end {
+                    breakpoint = breakpoint.or_else(|| {
+                        crate::session::breakpoint_at_slice_end(&system.machine, before)
+                    });
+                }
             }
             if frame_start.elapsed() >= BUDGET && speed.is_some() {
                 // The host cannot keep up: pace from the present.
