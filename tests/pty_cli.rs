@@ -411,6 +411,14 @@ fn the_rig_console_shows_fords_passes_and_writes_their_frames() {
     // Ctrl-P on the page: the frames, 22 of them (the longer planning's passes).
     t.type_keys("\x10");
     t.expect_screen(&["22 frames of Ford's passes written to frames"]);
+    // Ctrl-E in the console: the monitor's prompt on the main screen, with the planner's
+    // labels; CONT brings the console back, Ford page and all.
+    t.type_keys(CTRL_E);
+    t.expect("manip8> ");
+    t.type_keys("E -m ALGRTM\r");
+    t.expect(" ALGRTM,\t");
+    t.type_keys("CONT\r");
+    t.expect_screen(&["Ford: thesis-maze from (05,09)", "┌ PDP-8/I"]);
     t.type_keys(CTRL_Q);
     let (status, rest) = t.finish();
     assert_eq!(status, 0, "{rest}");
