@@ -149,18 +149,31 @@ fn start(s: &mut Session, lines: &[&str], t: Nanos) {
     }
 }
 
+/// The squeeze of the grip on the held block: pulses of the jaw count past its faces.
+fn held_squeeze(s: &Session) -> u32 {
+    let jaws = s.sys.plant().truth().jaws;
+    let faces = (jaws.actual_opening_in * table::units::PULSES_PER_INCH).round() as i32;
+    u32::try_from(faces - jaws.opening_pulses).expect("the jaws closed past the faces")
+}
+
 #[test]
 fn a_grip_gone_loose_while_carrying_is_tightened_again() {
     let mut s = one_block();
     assert!(s.converse(&["PK", "A1"], &mut |_| unreachable!(), 60 * S));
     assert_eq!(s.sys.plant().truth().grasped.as_deref(), Some("A"));
-    // Two steps into the carry the jaw drive slips five pulses.
+    // The grip the PK achieved, read from the rig: how far the jaw count closed past the
+    // block's faces. GRIP stops closing when its filtered pressure reads tight, so this is a
+    // pulse more or less as the few microseconds before the PK shift (docs/firmware.md).
+    let squeeze = held_squeeze(&s);
+    assert!(squeeze >= 2, "the PK's grip squeezes {squeeze} pulses");
+    // Two steps into the carry the jaw drive slips to the loosest grip that still holds the
+    // block (one pulse of squeeze, about half ARRIVE's loose threshold), whatever the PK got.
     start(&mut s, &["CY", "05,10"], 3 * S);
     let moved = s
         .sys
-        .with_rig(|rig, _| rig.plant_mut().slacken_grip(5))
+        .with_rig(|rig, _| rig.plant_mut().slacken_grip(squeeze - 1))
         .expect("held");
-    assert_eq!(moved, 5);
+    assert_eq!(moved, squeeze - 1);
     assert!(s.until_ready(120 * S), "{}", s.text());
     let text = s.text();
     assert!(
