@@ -70,7 +70,6 @@ pub const SOURCES: &[(&str, &str)] = &[
         "finish.pa",
         include_str!("../../../firmware/planner/finish.pa"),
     ),
-    ("util.pa", include_str!("../../../firmware/planner/util.pa")),
     (
         "pathed.pa",
         include_str!("../../../firmware/planner/pathed.pa"),
