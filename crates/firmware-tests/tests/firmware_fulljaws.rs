@@ -222,6 +222,37 @@ fn the_held_object_is_no_obstacle() {
     );
 }
 
+#[test]
+fn an_object_whose_place_is_not_known_is_no_obstacle_with_full_jaws_either() {
+    // A at (8,8) whose place became unknown (OBTABL's place 0, as after a grasp that closed on
+    // nothing), B at (3,3) in the jaws (HELD): nothing is an obstacle, so the full-jaws graph
+    // is the blank grid with its edges, as CG builds it, and SETGR writes nothing outside the
+    // 225 masks. (Before issue 11 SETGR handed GROW the point 0: BLOCK then wrote into the
+    // graph pages' spare words between DTAB and MTAB, Chapter V's run-time storage.)
+    let mut s = Session::with_scenario(&scenario_at(1, 1), &[]);
+    let mut lines = name_objects(&[(8, 8), (3, 3)]);
+    lines.push("JE".to_string());
+    say(&mut s, &lines);
+    let spare = addr::DTAB + 225..addr::MTAB;
+    for a in spare.clone() {
+        s.sys.machine_mut().write(a, 0o5252);
+    }
+    s.sys.machine_mut().write(addr::OBTABL + 1, 0);
+    s.sys.machine_mut().write(addr::HELD, 0o63);
+    say(&mut s, &["JF".to_string()]);
+    for a in spare {
+        assert_eq!(s.word(a), 0o5252, "{a:04o} written");
+    }
+    let masks = |s: &Session| -> Vec<u16> {
+        (0..225)
+            .map(|k| s.word(addr::MTAB + k) & 0o377)
+            .collect()
+    };
+    let full = masks(&s);
+    say(&mut s, &["CG".to_string()]);
+    assert_eq!(full, masks(&s));
+}
+
 /// WALTBL preloaded with `cells`, as the maze option does.
 fn walls_option(cells: &[(i32, i32)]) -> String {
     let mut text = format!("*36\n        {:04o}\n*3620\n", cells.len());
