@@ -74,7 +74,6 @@ pub const SOURCES: &[(&str, &str)] = &[
         "pathed.pa",
         include_str!("../../../firmware/planner/pathed.pa"),
     ),
-    ("msg2.pa", include_str!("../../../firmware/planner/msg2.pa")),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 
