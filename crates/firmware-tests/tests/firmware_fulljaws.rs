@@ -243,11 +243,8 @@ fn an_object_whose_place_is_not_known_is_no_obstacle_with_full_jaws_either() {
     for a in spare {
         assert_eq!(s.word(a), 0o5252, "{a:04o} written");
     }
-    let masks = |s: &Session| -> Vec<u16> {
-        (0..225)
-            .map(|k| s.word(addr::MTAB + k) & 0o377)
-            .collect()
-    };
+    let masks =
+        |s: &Session| -> Vec<u16> { (0..225).map(|k| s.word(addr::MTAB + k) & 0o377).collect() };
     let full = masks(&s);
     say(&mut s, &["CG".to_string()]);
     assert_eq!(full, masks(&s));

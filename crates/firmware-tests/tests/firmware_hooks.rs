@@ -65,7 +65,11 @@ fn the_hooks_hold_ford_and_the_error_path_by_default() {
         let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
         let pointer = page | (w & 0o177);
         if asm.image.get(0, pointer) == Some(algrtm) {
-            assert_eq!(pointer, at("SPATH"), "JMS I at {a:04o} calls ALGRTM directly");
+            assert_eq!(
+                pointer,
+                at("SPATH"),
+                "JMS I at {a:04o} calls ALGRTM directly"
+            );
         }
     }
 }
@@ -78,7 +82,11 @@ fn every_planning_goes_through_spath_and_an_unknown_command_through_xcmd() {
     assert_eq!(s.var("NPLAN"), 1, "IS");
     say(&mut s, &["PK", "A1"]);
     assert_eq!(s.var("NPLAN"), 2, "PK's PLAN");
-    assert!(s.text().contains("NAME=A1\nWIDTH=0.75 IN\nREADY\n"), "{}", s.text());
+    assert!(
+        s.text().contains("NAME=A1\nWIDTH=0.75 IN\nREADY\n"),
+        "{}",
+        s.text()
+    );
     say(&mut s, &["CY", "05,09"]);
     assert_eq!(s.var("NPLAN"), 3, "CY's PLAN");
     // The extension's command, and one neither knows: the "?" as without the extension.
