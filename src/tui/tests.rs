@@ -377,10 +377,11 @@ fn the_boot_screen_at_80_by_24_is_this() {
     app.run_to(&mut rs, 2 * S);
     let b = frame(&app, &rs, 80, 24);
     // The whole screen, cell by cell (colours are checked elsewhere). The PC is the planner's
-    // keyboard wait at two emulated seconds, the same every run; the PC and the link are the
-    // planner's own state there (the layout, not the firmware's registers, is under test).
+    // keyboard wait at two emulated seconds, the same every run; the AC, the PC and the link
+    // are the planner's own state there (the layout, not the firmware's registers, is under
+    // test: which instruction of the wait loop two seconds fall on moves with the planner's code).
     let lights = rs.machine().lights();
-    let (pc, link) = (lights.pc, u8::from(lights.link));
+    let (ac, pc, link) = (lights.ac, lights.pc, u8::from(lights.link));
     let expected = [
         "┌ table: truth (^B) ─────────────┐┌ teletype ──────────────────────────────────┐",
         "│15                              ││                                            │",
@@ -403,7 +404,7 @@ fn the_boot_screen_at_80_by_24_is_this() {
         "└ jaws (02,02) x150 y150 jaw100 ─┘└────────────────────────────────────────────┘",
         "┌ PDP-8/I ─────────────────────────────────────────────────── ^K help  ^Q quit ┐",
         &format!(
-            "│AC 0000  L {link}  MQ 0000  PC {pc:04o}  RUN HALT ION                                  │"
+            "│AC {ac:04o}  L {link}  MQ 0000  PC {pc:04o}  RUN HALT ION                                  │"
         ),
         "│SR ▽▽▽ ▽▽▽ ▽▽▽ ▽▽▽ 0000  F1–F12                                               │",
         "│speed real time  t 2.000 s  host ×—  ^S STOP/CONT ^R speed ^P picture         │",
