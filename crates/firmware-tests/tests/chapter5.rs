@@ -4,99 +4,17 @@
 
 #![allow(clippy::print_stdout)]
 
-use firmware_tests::{SOURCES, Session, addr};
-use pdp8::time::{Nanos, SECOND};
-use rig::{RigOptions, RigSystem, SessionStop};
+mod chapter5_common;
+
+use chapter5_common::{S, naming, say, session};
+use firmware_tests::{Session, addr};
+use pdp8::time::Nanos;
+use rig::SessionStop;
+use table::Scenario;
 use table::formal::{Doorway, index, take};
-use table::{Scenario, Table};
 
-const S: Nanos = SECOND;
-
-/// Chapter V's sources, assembled after the planner's and before `end.pa`.
-const CH5: &[(&str, &str)] = &[
-    (
-        "ch5dw.pa",
-        include_str!("../../../firmware/planner/ch5dw.pa"),
-    ),
-    (
-        "ch5tree.pa",
-        include_str!("../../../firmware/planner/ch5tree.pa"),
-    ),
-    (
-        "ch5stack.pa",
-        include_str!("../../../firmware/planner/ch5stack.pa"),
-    ),
-    (
-        "ch5take.pa",
-        include_str!("../../../firmware/planner/ch5take.pa"),
-    ),
-    (
-        "ch5res.pa",
-        include_str!("../../../firmware/planner/ch5res.pa"),
-    ),
-    (
-        "ch5msg.pa",
-        include_str!("../../../firmware/planner/ch5msg.pa"),
-    ),
-];
-
-/// The test image (docs/chapter5.md, "Where DW lives"): the built-in planner has no room for
-/// DW yet, so EST (page 26, the contact-sensor interpretation after a collision, not used by
-/// DW, which moves nothing) gives its page to the search's stack, EST is a dummy address, and
-/// `TN`'s command-table entry gives way to `DW`.
-fn assemble() -> pal8::Assembly {
-    let mut sources = Vec::new();
-    for (name, text) in SOURCES {
-        if *name == "est.pa" {
-            continue; // page 26 for ch5stack.pa
-        }
-        if *name == "end.pa" {
-            sources.push(pal8::Source::new("noest.pa", "EST=7777\n"));
-            for (n, t) in CH5 {
-                sources.push(pal8::Source::new(*n, *t));
-            }
-        }
-        if *name == "tables.pa" {
-            let t = text.replace("\"T-300^100+\"N-300;  TN", "\"D-300^100+\"W-300;  DW");
-            sources.push(pal8::Source::new(*name, t));
-            continue;
-        }
-        sources.push(pal8::Source::new(*name, *text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
-}
-
-fn session(scenario: &str) -> Session {
-    let asm = assemble();
-    assert!(!asm.has_errors(), "the planner with chapter V assembles");
-    let table = Table::new(&Scenario::builtin(scenario).unwrap()).unwrap();
-    let mut sys = RigSystem::new(table, RigOptions::default());
-    sys.load_image(&asm.image);
-    sys.start(addr::START);
-    Session { sys, asm }
-}
-
-/// The NM dialogue naming every wall cell of a scenario as W, then the objects.
-fn naming(scenario: &str, objects: &[(&str, (i32, i32))]) -> Vec<String> {
-    let w = table::formal::World::from_scenario(&Scenario::builtin(scenario).unwrap());
-    let mut lines = Vec::new();
-    for (k, &wall) in w.wall.iter().enumerate() {
-        if wall {
-            let (x, y) = table::formal::point(k);
-            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
-    for (name, (x, y)) in objects {
-        lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), name.to_string()]);
-    }
-    lines
-}
-
-fn say<T: AsRef<str>>(s: &mut Session, lines: &[T]) {
-    let stop = s.dialogue(lines.iter().map(|l| l.as_ref().to_string()), 3000 * S);
-    assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
-    assert!(s.until_ready(600 * S), "{}", s.text());
-}
+/// All SR switches down executes a plan; this one up (not SWMASK's bit 11) only types it.
+const PLAN_ONLY: u16 = 0o4000;
 
 /// What one DW typed, and how long its search took in emulated time.
 struct Answer {
@@ -117,7 +35,7 @@ fn dw(s: &mut Session, lines: &[&str]) -> Answer {
         s.symbol("SEARCH") + 1,
         s.symbol("DWRES") + 1,
         s.symbol("ALGRTM") + 1,
-        s.symbol("FORD") + 4,
+        s.symbol("ROUTAL"),
     ];
     for a in marks {
         s.sys.machine_mut().set_breakpoint(a);
@@ -223,6 +141,7 @@ fn figure13_host() -> Doorway {
 #[test]
 fn dw_on_figure13_is_eq9() {
     let mut s = session("figure13");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming(
         "figure13",
@@ -259,6 +178,7 @@ fn dw_on_figure13_is_eq9() {
 #[test]
 fn dw_on_doorway_is_eq9_and_worse_than_formal() {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
     say(&mut s, &lines);
@@ -286,15 +206,16 @@ fn dw_on_doorway_is_eq9_and_worse_than_formal() {
     assert!(formal.cost.unwrap() < dw_cost);
 }
 
-/// DW with B= answered by RETURN alone: no blockers, one branch, Take(A, X, L0) (Take, eq. 5's
-/// unit); its cost is the host's Take. Through the blocked door there is none.
+/// TK: Take(A, X, L0) alone (eq. 5's unit, DW with no blockers): its cost is the host's Take.
+/// Through the blocked door there is none.
 #[test]
-fn dw_without_blockers_is_one_take() {
+fn tk_is_one_take() {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
     say(&mut s, &lines);
-    let a = dw(&mut s, &["DW", "A1", "10,03", "01,01", ""]);
+    let a = dw(&mut s, &["TK", "A1", "10,03", "01,01"]);
     let d = Doorway::from_scenario(
         &Scenario::builtin("doorway").unwrap(),
         "A",
@@ -313,7 +234,7 @@ fn dw_without_blockers_is_one_take() {
         "{}",
         a.text
     );
-    let a = dw(&mut s, &["DW", "A1", "12,13", "13,12", ""]);
+    let a = dw(&mut s, &["TK", "A1", "12,13", "13,12"]);
     assert!(
         a.text
             .ends_with("NO SOLUTION\n01 PICK-PUT CALCULATIONS\nREADY\n"),
@@ -326,6 +247,7 @@ fn dw_without_blockers_is_one_take() {
 #[test]
 fn dw_refuses_bad_input() {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     // Before IS the jaws' state is not known.
     say(&mut s, &["DW"]);
     assert!(s.text().ends_with("DW\n?\nREADY\n"), "{}", s.text());
@@ -360,7 +282,7 @@ fn dw_refuses_bad_input() {
     assert_eq!(s.word(0o3601), 0o170);
     assert_eq!(s.word(0o3603), 0o104);
     // And it still answers.
-    let a = dw(&mut s, &["DW", "A1", "10,03", "01,01", ""]);
+    let a = dw(&mut s, &["TK", "A1", "10,03", "01,01"]);
     assert!(
         a.text.ends_with("01 PICK-PUT CALCULATIONS\nREADY\n"),
         "{}",

@@ -1,0 +1,345 @@
+//! What the Chapter V tests share (docs/chapter5.md): the image with Chapter V's sources, the
+//! scripted dialogues, breakpoint timing.
+
+#![allow(dead_code, clippy::print_stdout)]
+
+use firmware_tests::{SOURCES, Session, addr};
+use pdp8::time::{MILLISECOND, Nanos, SECOND};
+use rig::{RigOptions, RigSystem, SessionStop};
+use table::{Scenario, Table};
+
+/// One second of emulated time.
+pub const S: Nanos = SECOND;
+
+/// Chapter V's sources (docs/chapter5.md, "Where Chapter V lives"), assembled after the
+/// planner's and before `end.pa`, each on its own page of 5200-6777.
+pub const CH5: &[(&str, &str)] = &[
+    (
+        "ch5dw.pa",
+        include_str!("../../../../firmware/planner/ch5dw.pa"),
+    ),
+    (
+        "ch5tree.pa",
+        include_str!("../../../../firmware/planner/ch5tree.pa"),
+    ),
+    (
+        "ch5stack.pa",
+        include_str!("../../../../firmware/planner/ch5stack.pa"),
+    ),
+    (
+        "ch5take.pa",
+        include_str!("../../../../firmware/planner/ch5take.pa"),
+    ),
+    (
+        "ch5astar.pa",
+        include_str!("../../../../firmware/planner/ch5astar.pa"),
+    ),
+    (
+        "ch5res.pa",
+        include_str!("../../../../firmware/planner/ch5res.pa"),
+    ),
+    (
+        "ch5cmd.pa",
+        include_str!("../../../../firmware/planner/ch5cmd.pa"),
+    ),
+    (
+        "ch5sw.pa",
+        include_str!("../../../../firmware/planner/ch5sw.pa"),
+    ),
+];
+
+/// The execution of TK, SW and DW (PK, CY and plain paths from the units of a plan): only in
+/// an image with part 2 (PLAN, SENSE, PDONE), so not in the test image of today's planner.
+pub const CH5_EXEC: (&str, &str) = (
+    "ch5exec.pa",
+    include_str!("../../../../firmware/planner/ch5exec.pa"),
+);
+
+/// Part 2's sources that still sit in 5200-6777 on a planner from before issue 11 moved them
+/// into the thesis's map, and where the test image puts the ones Chapter V's commands use
+/// (`None`: left out, its labels defined as 7777 — only for tests that move nothing).
+const PART2_OUTSIDE: &[(&str, Option<(&str, &str)>)] = &[
+    ("sensor.pa", None),
+    ("est.pa", None),
+    ("pkcy.pa", None),
+    ("finish.pa", None),
+    ("util.pa", None),
+    ("pathed.pa", Some(("*6400", "*7400"))),
+    ("msg2.pa", Some(("*6600", "*7600"))),
+];
+
+/// What the test image keeps of `util.pa`: CMDHK, which CMD calls before every READY (the
+/// warning after TF is not needed by tests that move nothing).
+const CMDHK_ALONE: &str = "CMDHK,  0\n        DCA STOPF\n        DCA CONTF\n        JMP I CMDHK\n";
+
+/// Whether the planner's own sources still use 5200-6777 (before issue 11's map).
+pub fn part2_outside() -> bool {
+    SOURCES
+        .iter()
+        .any(|(name, text)| *name == "sensor.pa" && text.contains("\n*5200"))
+}
+
+/// The labels a source defines (`NAME,` or `NAME=` at a line's start).
+fn labels(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| {
+            let end = l.find([',', '='])?;
+            let name = &l[..end];
+            (!name.is_empty()
+                && name.starts_with(|c: char| c.is_ascii_uppercase())
+                && name.chars().all(|c| c.is_ascii_uppercase() || c.is_ascii_digit()))
+            .then(|| name.to_string())
+        })
+        .collect()
+}
+
+/// The planner with Chapter V. On today's planner (part 2 still in 5200-6777) this is the
+/// **test image** of docs/chapter5.md: part 2's collision, PK/CY planning and finishing
+/// sources left out (their labels 7777), its small routines and messages moved to
+/// 7000-7577, and the hooks SPATH and XCMD put in by text (what issue 11 adds). Once the planner
+/// is inside the map, it is the built-in image's sources as they are.
+pub fn assemble() -> pal8::Assembly {
+    assemble_with(&[])
+}
+
+/// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before Chapter V's
+/// sources.
+pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
+    let mut sources = Vec::new();
+    let outside = part2_outside();
+    let hooks = SOURCES
+        .iter()
+        .any(|(n, t)| *n == "page0.pa" && t.contains("\nSPATH,"));
+    let mut dropped = Vec::new();
+    let mut kept = Vec::new();
+    for (name, text) in SOURCES {
+        let mut text = text.to_string();
+        if outside {
+            match PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
+                Some((_, None)) => {
+                    dropped.extend(labels(&text));
+                    continue;
+                }
+                Some((_, Some((from, to)))) => {
+                    text = text.replacen(from, to, 1);
+                    if *name == "msg2.pa" {
+                        text.push_str(CMDHK_ALONE);
+                    }
+                }
+                None => {}
+            }
+        }
+        if !hooks {
+            match *name {
+                "page0.pa" => {
+                    let at = text.find("\nTIES,").expect("TIES in page 0");
+                    let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
+                    text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n");
+                }
+                "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
+                "cmdint.pa" => {
+                    text = text
+                        .replace(
+                            "JMP ERROR       / END OF THE TABLE: NOT A COMMAND",
+                            "JMP I XCMD",
+                        )
+                        .replace("JMS I (CMDHK)", "JMS I XRDY");
+                }
+                _ => {}
+            }
+        }
+        if *name == "end.pa" {
+            let mut dummies: String = dropped
+                .iter()
+                .filter(|l| !kept.contains(*l) && l.as_str() != "CMDHK")
+                .map(|l| format!("{l}=7777\n"))
+                .collect();
+            if outside {
+                // No execution without part 2: a plan is only typed.
+                dummies.push_str("EXGO=NEWGR\nEXSW=7777\n");
+            }
+            sources.push(pal8::Source::new("part2-left-out.pa", dummies));
+            for (n, t) in options {
+                sources.push(pal8::Source::new(*n, *t));
+            }
+            for (n, t) in CH5 {
+                sources.push(pal8::Source::new(*n, *t));
+            }
+            if !outside {
+                sources.push(pal8::Source::new(CH5_EXEC.0, CH5_EXEC.1));
+            }
+        } else {
+            kept.extend(labels(&text));
+        }
+        sources.push(pal8::Source::new(*name, text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// A session of the planner with Chapter V on a built-in scenario, started at 5000.
+pub fn session(scenario: &str) -> Session {
+    session_on(&Scenario::builtin(scenario).unwrap())
+}
+
+/// A session of the planner with Chapter V on `scenario`, started at 5000.
+pub fn session_on(scenario: &Scenario) -> Session {
+    session_with(scenario, &[])
+}
+
+/// [`session_on`] with assembly-time options.
+pub fn session_with(scenario: &Scenario, options: &[(&str, &str)]) -> Session {
+    let asm = assemble_with(options);
+    assert!(
+        !asm.has_errors(),
+        "the planner with chapter V assembles: {:?}",
+        asm.diagnostics
+            .iter()
+            .filter(|d| d.severity == pal8::Severity::Error)
+            .take(5)
+            .map(|d| d.render())
+            .collect::<Vec<_>>()
+    );
+    let table = Table::new(scenario).unwrap();
+    let mut sys = RigSystem::new(table, RigOptions::default());
+    sys.load_image(&asm.image);
+    sys.start(addr::START);
+    Session { sys, asm }
+}
+
+/// The empty table, the jaws at (1,1).
+pub fn empty() -> Scenario {
+    Scenario::from_toml("[jaws]\ngrid = [1, 1]\nopening = 0.0\n", "empty").unwrap()
+}
+
+/// The NM dialogue naming every wall cell of a scenario as W, then the objects.
+pub fn naming(scenario: &str, objects: &[(&str, (i32, i32))]) -> Vec<String> {
+    let w = table::formal::World::from_scenario(&Scenario::builtin(scenario).unwrap());
+    let mut lines = Vec::new();
+    for (k, &wall) in w.wall.iter().enumerate() {
+        if wall {
+            let (x, y) = table::formal::point(k);
+            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    for (name, (x, y)) in objects {
+        lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), name.to_string()]);
+    }
+    lines
+}
+
+/// Types `lines` and waits for READY.
+pub fn say<T: AsRef<str>>(s: &mut Session, lines: &[T]) {
+    let stop = s.dialogue(lines.iter().map(|l| l.as_ref().to_string()), 3000 * S);
+    assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
+    assert!(s.until_ready(600 * S), "{}", s.text());
+}
+
+/// Emulated time between pairs of breakpoints (entry, exit), summed, while `lines` are typed
+/// and the program comes back to READY.
+pub struct Timed {
+    /// The printout from the first line typed to READY.
+    pub text: String,
+    /// The time inside each (entry, exit) pair.
+    pub inside: Vec<Nanos>,
+}
+
+/// Types `lines` and times the intervals between each pair of `marks` (entry, exit).
+pub fn timed(s: &mut Session, lines: &[&str], marks: &[(u16, u16)]) -> Timed {
+    let before = s.text().len();
+    for &(a, b) in marks {
+        s.sys.machine_mut().set_breakpoint(a);
+        s.sys.machine_mut().set_breakpoint(b);
+    }
+    let mut inside = vec![0; marks.len()];
+    let mut since = vec![0; marks.len()];
+    let mut hit = |s: &mut Session, a: u16| {
+        let now = s.sys.now();
+        for (i, &(entry, exit)) in marks.iter().enumerate() {
+            if a == entry {
+                since[i] = now;
+            }
+            if a == exit {
+                inside[i] += now - since[i];
+            }
+        }
+    };
+    s.sys.script_lines(lines.iter().copied());
+    let end = s.sys.now() + 3000 * S;
+    loop {
+        match s.sys.run_script(end) {
+            SessionStop::Breakpoint(a) => hit(s, a),
+            SessionStop::ScriptDone => break,
+            other => panic!("{other:?}: {}", s.text()),
+        }
+    }
+    while s.sys.now() < end && !s.at_ready() {
+        if let pdp8::machine::StopReason::Breakpoint(a) = s.sys.run_for(10 * MILLISECOND) {
+            hit(s, a);
+        }
+    }
+    for &(a, b) in marks {
+        s.sys.machine_mut().clear_breakpoint(a);
+        s.sys.machine_mut().clear_breakpoint(b);
+    }
+    assert!(s.at_ready(), "{}", s.text());
+    Timed {
+        text: s.text()[before..].to_string(),
+        inside,
+    }
+}
+
+/// Where the tests' driver goes: the top of the loaders' page (nothing is loaded there in the
+/// emulator): `JMS I` the routine, then a jump to itself (the breakpoint).
+const DRIVER: u16 = 0o7770;
+
+/// One call of a shortest-path routine: its emulated time and the passes (states expanded
+/// for A*) it left in PASSES.
+#[derive(Debug, Clone, Copy)]
+pub struct Call {
+    /// Emulated nanoseconds from the routine's first instruction to its return.
+    pub time: Nanos,
+    /// PASSES afterwards.
+    pub passes: u16,
+}
+
+/// Calls `routine` (ALGRTM or ASTAR) from STRTK = `from` (to FINK = `to`) as PLAN would, with
+/// the program idle at READY: a driver in the loaders' page, the CPU's registers restored
+/// afterwards, so the dialogue goes on as before.
+pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)) -> Call {
+    assert!(s.at_ready(), "{}", s.text());
+    while s.sys.machine().cpu().mid_instruction() {
+        s.sys.run_for(1000);
+    }
+    let cpu = s.sys.machine().cpu();
+    let saved = (cpu.pc, cpu.ac, cpu.link);
+    let m = s.sys.machine_mut();
+    m.write(0o34, firmware_tests::index(from.0, from.1) as u16);
+    m.write(0o35, firmware_tests::index(to.0, to.1) as u16);
+    m.load_words(DRIVER, &[0o4772, 0o5371, routine]);
+    m.cpu_mut().pc = DRIVER;
+    m.cpu_mut().ac = 0;
+    m.set_breakpoint(routine + 1);
+    m.set_breakpoint(DRIVER + 1);
+    let mut start = None;
+    let end = s.sys.now() + 60 * S;
+    let time = loop {
+        match s.sys.run_until(end) {
+            pdp8::machine::StopReason::Breakpoint(a) if a == routine + 1 => {
+                start = Some(s.sys.now());
+            }
+            pdp8::machine::StopReason::Breakpoint(a) if a == DRIVER + 1 => {
+                break s.sys.now() - start.expect("the routine entered");
+            }
+            other => panic!("{other:?} while the routine ran"),
+        }
+    };
+    let m = s.sys.machine_mut();
+    m.clear_breakpoint(routine + 1);
+    m.clear_breakpoint(DRIVER + 1);
+    let cpu = m.cpu_mut();
+    (cpu.pc, cpu.ac, cpu.link) = saved;
+    Call {
+        time,
+        passes: m.read(addr::PASSES),
+    }
+}
