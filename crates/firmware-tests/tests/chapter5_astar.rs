@@ -7,7 +7,7 @@
 
 mod chapter5_common;
 
-use chapter5_common::{Call, call_path, empty, say, session_with};
+use chapter5_common::{Call, call_path, empty, say, session_with, timed};
 use firmware_tests::{DEFAULT_COSTS, DIRS, Grid, INF, MAZE, Session, addr, index, maze_cells};
 use table::Scenario;
 
@@ -93,6 +93,14 @@ impl TestGrid {
                 name: "figure13",
                 cells: scenario_cells("figure13"),
             },
+            // A ring of wall round (8,8): its inside unreachable from outside and back.
+            TestGrid {
+                name: "ring",
+                cells: (6..=10)
+                    .flat_map(|x| (6..=10).map(move |y| (x, y)))
+                    .filter(|&(x, y)| x == 6 || x == 10 || y == 6 || y == 10)
+                    .collect(),
+            },
         ]
     }
 
@@ -164,6 +172,9 @@ fn astar_is_dijkstra_on_every_grid() {
         let astar = s.symbol("ASTAR");
         let points = tg.points();
         let mut unreachable = 0;
+        if tg.name == "ring" {
+            assert!(points.contains(&(8, 8)), "the ring's inside is planned to and from");
+        }
         for &from in &points {
             let truth = g.dijkstra(from, &DEFAULT_COSTS);
             for &to in &points {
@@ -203,7 +214,8 @@ fn astar_hands_cheap_costs_to_ford() {
     for d in 0..8 {
         m.write(addr::COSTS + d, 1);
     }
-    let c = call_path(&mut s, s.symbol("ASTAR"), (3, 2), (12, 13));
+    let astar = s.symbol("ASTAR");
+    let c = call_path(&mut s, astar, (3, 2), (12, 13));
     let costs = [1; 8];
     let truth = tg.grid().dijkstra((3, 2), &costs);
     assert_eq!(s.distances(), truth);
@@ -242,8 +254,20 @@ fn astar_against_ford_in_emulated_time() {
                 }
             }
         }
+        // IS under A*: no target, every state settled (Dijkstra with the open list).
+        let (is_in, is_out) = (s.symbol("ASTAR") + 1, s.symbol("ISAL"));
+        let (mut d_time, mut d_exp) = (0u64, 0u64);
+        for &from in &points {
+            let t = timed(
+                &mut s,
+                &["IS", &format!("{:02},{:02}", from.0, from.1)],
+                &[(is_in, is_out)],
+            );
+            d_time += t.inside[0];
+            d_exp += u64::from(s.word(addr::PASSES));
+        }
         let row = format!(
-            "| {} | {} | {:.1} ms, {:.1} passes | {:.1} ms, {:.1} states expanded | {:.2} | {faster} of {n} |",
+            "| {} | {} | {:.1} ms, {:.1} passes | {:.1} ms, {:.1} states expanded | {:.1} | {faster} of {n} | {:.1} ms, {:.1} states |",
             tg.name,
             n,
             f_time as f64 / starts as f64 / 1e6,
@@ -251,6 +275,8 @@ fn astar_against_ford_in_emulated_time() {
             a_time as f64 / n as f64 / 1e6,
             a_exp as f64 / n as f64,
             (f_time as f64 / starts as f64) / (a_time as f64 / n as f64),
+            d_time as f64 / starts as f64 / 1e6,
+            d_exp as f64 / starts as f64,
         );
         println!("{row}");
         rows.push(row);

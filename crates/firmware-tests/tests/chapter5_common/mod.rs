@@ -307,7 +307,7 @@ pub struct Call {
 /// afterwards, so the dialogue goes on as before.
 pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)) -> Call {
     assert!(s.at_ready(), "{}", s.text());
-    while s.sys.machine().cpu().mid_instruction() {
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
         s.sys.run_for(1000);
     }
     let cpu = s.sys.machine().cpu();
