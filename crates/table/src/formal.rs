@@ -285,6 +285,49 @@ pub fn take(
     })
 }
 
+/// Eq. 6's Switch(A, B) priced (Chapter V): for every x in `xs` (places for A between) and y
+/// in `ys` (places for the jaws), Take(A, x, y) + Take(B, Z, y) + Take(A, U, y), Z A's old
+/// point and U B's; the cheapest (the first of equals, x before y) and the Takes priced.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Switch {
+    /// The least cost and the indices of its x and y in `xs` and `ys`; None when no branch has
+    /// all three Takes.
+    pub best: Option<(u32, usize, usize)>,
+    /// Takes priced (a Take with no path ends its branch: the rest is not priced).
+    pub calculations: u32,
+}
+
+/// Evaluates eq. 6 for objects `a` and `b` of `s`, as the firmware's `SW` does.
+pub fn switch(world: &World, s: &Situation, a: usize, b: usize, xs: &[usize], ys: &[usize]) -> Switch {
+    let (z, u) = (s.objects[a], s.objects[b]);
+    let mut best: Option<(u32, usize, usize)> = None;
+    let mut calculations = 0;
+    for (i, &x) in xs.iter().enumerate() {
+        for (j, &y) in ys.iter().enumerate() {
+            let mut now = s.clone();
+            let mut cost = 0;
+            let mut done = true;
+            for (object, to) in [(a, x), (b, z), (a, u)] {
+                calculations += 1;
+                match take(world, &now, object, to, Some(y)) {
+                    Some(t) => {
+                        cost += t.cost;
+                        now = t.after;
+                    }
+                    None => {
+                        done = false;
+                        break;
+                    }
+                }
+            }
+            if done && best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, i, j));
+            }
+        }
+    }
+    Switch { best, calculations }
+}
+
 /// The blocked doorway as the operator poses it to eq. 9: A (object 0) to X with the jaws then
 /// at L0, blockers B1… (objects 1…), places L1… for them.
 #[derive(Debug, Clone)]

@@ -1,0 +1,123 @@
+//! Chapter V on the PDP-8 (docs/chapter5.md, "SW"): `SW`, Switch(A, B) by eq. 6, against the
+//! host's eq. 6 (`table::formal::switch`, independent code).
+
+#![allow(clippy::print_stdout)]
+
+mod chapter5_common;
+
+use chapter5_common::{S, say, session_on, timed};
+use firmware_tests::addr;
+use table::Scenario;
+use table::formal::{Situation, World, index, switch};
+
+/// All SR switches down executes a plan; this one up only types it.
+const PLAN_ONLY: u16 = 0o4000;
+
+/// Two blocks on the open table and a short wall between them (so that A, carried round,
+/// cannot go straight): Switch(A1, B1) with two places for A and two for the jaws.
+const SWITCH: &str = r#"
+description = "Switch(A, B): two blocks to trade places, a wall between."
+[jaws]
+grid = [3, 2]
+opening = 0.0
+[[wall]]
+name = "the wall between"
+cells = [[8, 3], [8, 6]]
+[[block]]
+name = "A"
+grid = [4, 4]
+[[block]]
+name = "B"
+grid = [12, 4]
+"#;
+
+fn scenario() -> Scenario {
+    Scenario::from_toml(SWITCH, "switch").unwrap()
+}
+
+/// The firmware's SW types eq. 6's answer as the host computes it: the cheapest x(i) and y(j),
+/// the cost, every Take priced; the tables as they were.
+#[test]
+fn sw_is_eq6() {
+    let sc = scenario();
+    let mut s = session_on(&sc);
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
+    let w = World::from_scenario(&sc);
+    let mut lines = vec!["IS".to_string(), "03,02".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    lines.extend(["NM", "04,04", "A1", "NM", "12,04", "B1"].map(String::from));
+    say(&mut s, &lines);
+    let xs = [(8, 9), (6, 1), (10, 10)];
+    let ys = [(1, 1), (13, 12)];
+    let list = |p: &[(i32, i32)]| {
+        p.iter()
+            .map(|(x, y)| format!("{x:02},{y:02}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let (xl, yl) = (list(&xs), list(&ys));
+    let marks = [(s.symbol("SW"), s.symbol("DWC"))];
+    let t = timed(&mut s, &["SW", "A1", "B1", &xl, &yl], &marks);
+    println!("{}", t.text);
+    let host = switch(
+        &w,
+        &Situation {
+            objects: vec![index((4, 4)), index((12, 4))],
+            jaws: index((3, 2)),
+        },
+        0,
+        1,
+        &xs.map(index),
+        &ys.map(index),
+    );
+    let (cost, i, j) = host.best.expect("a switch on this table");
+    let want = format!(
+        "PUT A1 IN X{}\nPUT B1 IN Z\nPUT A1 IN U\nJAWS IN Y{}\nCOST={cost:02}\n{:02} PICK-PUT CALCULATIONS\nREADY\n",
+        i + 1,
+        j + 1,
+        host.calculations
+    );
+    let answer = t.text.split_once(&format!("{yl}\n")).map(|(_, a)| a).unwrap_or("");
+    assert_eq!(answer, want);
+    assert_eq!(host.calculations, 18, "three Takes on each of the six branches");
+    println!(
+        "SW: {} Pick-Put calculations, {:.3} s emulated, {} passes",
+        host.calculations,
+        t.inside[0] as f64 / 1e9,
+        s.word(addr::PASSES)
+    );
+    // The tables as they were.
+    assert_eq!(s.word(0o3601), 0o104);
+    assert_eq!(s.word(0o3603), 0o304);
+    let _ = S;
+}
+
+/// Bad input: `?` and READY.
+#[test]
+fn sw_refuses_bad_input() {
+    let mut s = session_on(&scenario());
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
+    say(&mut s, &["SW"]);
+    assert!(s.text().ends_with("SW\n?\nREADY\n"), "{}", s.text());
+    say(&mut s, &["IS", "03,02", "NM", "04,04", "A1", "NM", "12,04", "B1"]);
+    for bad in [
+        vec!["SW", "ZZ"],
+        vec!["SW", "A1", "A1"],
+        vec!["SW", "A1", "B1 A1"],
+        vec!["SW", "A1", "B1", "16,01"],
+        vec!["SW", "A1", "B1", "01,01 02,02 03,03 04,04 05,05"],
+        vec!["SW", "A1", "B1", "01,01", "01,02,"],
+    ] {
+        let before = s.text().len();
+        say(&mut s, &bad);
+        let typed = &s.text()[before..];
+        assert!(typed.contains('?') && typed.ends_with("READY\n"), "{bad:?}: {typed}");
+    }
+    assert_eq!(s.word(0o3601), 0o104);
+    assert_eq!(s.word(0o3603), 0o304);
+}
