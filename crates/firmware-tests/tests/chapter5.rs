@@ -31,10 +31,12 @@ struct Answer {
 /// Types the DW dialogue `lines` and times SEARCH and ALGRTM with breakpoints.
 fn dw(s: &mut Session, lines: &[&str]) -> Answer {
     let before = s.text().len();
+    // The shortest-path routine SPATH points to (Ford's ALGRTM, or ASTAR after AS).
+    let routine = s.word(s.symbol("SPATH"));
     let marks = [
         s.symbol("SEARCH") + 1,
         s.symbol("DWRES") + 1,
-        s.symbol("ALGRTM") + 1,
+        routine + 1,
         s.symbol("ROUTAL"),
     ];
     for a in marks {
@@ -137,9 +139,8 @@ fn figure13_host() -> Doorway {
 
 /// Figure 13: the firmware's DW types exactly eq. 9's answer as the host computes it: the
 /// Pick-Put units, the cost, the calculations (the thesis: 37 on its tree; ours prunes the arcs
-/// with no path).
-#[test]
-fn dw_on_figure13_is_eq9() {
+/// with no path), with Ford's algorithm and with A*; the row of docs/chapter5.md's table.
+fn dw_on_figure13(astar: bool) -> String {
     let mut s = session("figure13");
     s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
@@ -147,6 +148,9 @@ fn dw_on_figure13_is_eq9() {
         "figure13",
         &[("B1", (7, 8)), ("B2", (7, 10)), ("A1", (4, 4))],
     ));
+    if astar {
+        lines.push("AS".to_string());
+    }
     say(&mut s, &lines);
     let a = dw(
         &mut s,
@@ -160,27 +164,61 @@ fn dw_on_figure13_is_eq9() {
     assert!(answer.starts_with("PUT B"), "{answer}");
     assert!(host.calculations <= 37);
     report("figure13", &a, host.calculations);
-    assert!(
-        a.passes > 2 * host.calculations,
-        "at least the Fords of every Take"
-    );
-    // The thesis's own estimate of a Pick-Put calculation is 147 s / 37 = 4 s of PDP-8 time.
-    assert!(a.search > 0);
+    if !astar {
+        assert!(
+            a.passes > 2 * host.calculations,
+            "at least the Fords of every Take"
+        );
+    }
+    assert!(a.search > a.ford && a.ford > 0);
     // The tables are as they were: the objects where NM put them, the jaws' state known.
     assert_eq!(s.word(0o3601), 0o170);
     assert_eq!(s.word(0o3603), 0o172);
     assert_eq!(s.word(0o3605), 0o104);
     assert_eq!(s.word(addr::JAWS), 0);
+    row("figure13", astar, &a, host.calculations)
+}
+
+/// A row of docs/chapter5.md's DW table.
+fn row(what: &str, astar: bool, a: &Answer, calcs: u32) -> String {
+    format!(
+        "| {what} | {} | {calcs} | {:.1} s | {:.1} s | {} | {:.2} s |",
+        if astar { "A*" } else { "Ford" },
+        a.search as f64 / 1e9,
+        a.ford as f64 / 1e9,
+        a.passes,
+        a.search as f64 / 1e9 / f64::from(calcs.max(1)),
+    )
+}
+
+/// DW's figures in docs/chapter5.md are the ones measured here, with either algorithm.
+#[test]
+fn dw_figures_are_the_documents() {
+    let rows = [
+        dw_on_figure13(false),
+        dw_on_figure13(true),
+        dw_on_doorway(false),
+        dw_on_doorway(true),
+    ];
+    let doc = include_str!("../../../docs/chapter5.md");
+    for r in &rows {
+        println!("{r}");
+    }
+    for r in &rows {
+        assert!(doc.contains(r.as_str()), "docs/chapter5.md lacks the row\n{r}");
+    }
 }
 
 /// The `doorway` scenario: one blocker; the firmware's answer is the host's eq. 9, which
 /// costs more than the formal optimum (the restriction to L: B could go just aside).
-#[test]
-fn dw_on_doorway_is_eq9_and_worse_than_formal() {
+fn dw_on_doorway(astar: bool) -> String {
     let mut s = session("doorway");
     s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
+    if astar {
+        lines.push("AS".to_string());
+    }
     say(&mut s, &lines);
     let a = dw(&mut s, &["DW", "A1", "12,13", "13,12", "B1", "12,04 03,12"]);
     let d = Doorway::from_scenario(
@@ -204,6 +242,7 @@ fn dw_on_doorway_is_eq9_and_worse_than_formal() {
         formal.cost, formal.reached, formal.space
     );
     assert!(formal.cost.unwrap() < dw_cost);
+    row("doorway", astar, &a, host.calculations)
 }
 
 /// TK: Take(A, X, L0) alone (eq. 5's unit, DW with no blockers): its cost is the host's Take.
