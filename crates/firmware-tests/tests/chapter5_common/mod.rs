@@ -156,7 +156,7 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
                 .collect();
             if outside {
                 // No execution without part 2: a plan is only typed.
-                dummies.push_str("EXGO=NEWGR\nEXSW=7777\n");
+                dummies.push_str("EXGO=NEWGR\nEXRUN=NEWGR\n");
             }
             sources.push(pal8::Source::new("part2-left-out.pa", dummies));
             for (n, t) in options {
@@ -342,4 +342,71 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
         time,
         passes: m.read(addr::PASSES),
     }
+}
+
+/// The execution's test image on today's planner (docs/chapter5.md): the whole planner, part
+/// 2 where it is, the hooks SPATH, XCMD and XRDY by text, and `ch5exec.pa` alone on the page
+/// 7000 (Chapter V's planning pages are where part 2 still is; the words it names are defined
+/// as in `ch5dw.pa` and `ch5sw.pa`, SW's on-page ones as 7777). The tests write a plan's units
+/// into UL and start EXRUN, as DW, SW and TK do after typing the plan.
+pub fn assemble_exec() -> pal8::Assembly {
+    let mut sources = Vec::new();
+    let equates = |text: &str| -> String {
+        text.lines()
+            .take_while(|l| !l.starts_with('*'))
+            .filter(|l| {
+                l.split_once('=')
+                    .is_some_and(|(n, _)| !n.is_empty() && !n.contains([' ', '/', '"']))
+            })
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    for (name, text) in SOURCES {
+        let mut text = text.to_string();
+        match *name {
+            "page0.pa" if !text.contains("\nXRDY,") => {
+                let at = text.find("\nTIES,").expect("TIES in page 0");
+                let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
+                let hooks = if text.contains("\nSPATH,") {
+                    "XRDY,   CMDHK\n"
+                } else {
+                    "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n"
+                };
+                text.insert_str(eol + 1, hooks);
+            }
+            "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
+            "cmdint.pa" => text = text.replace("JMS I (CMDHK)", "JMS I XRDY"),
+            "end.pa" => {
+                let mut defs = equates(CH5[0].1);
+                defs.push_str(&equates(CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1));
+                defs.push_str("SA=7777\nSB=7777\n");
+                sources.push(pal8::Source::new("ch5-words.pa", defs));
+                let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
+                sources.push(pal8::Source::new(CH5_EXEC.0, exec));
+            }
+            _ => {}
+        }
+        sources.push(pal8::Source::new(*name, text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// A session of the execution's test image on `scenario`.
+pub fn exec_session(scenario: &Scenario) -> Session {
+    let asm = assemble_exec();
+    assert!(
+        !asm.has_errors(),
+        "the execution's test image assembles: {:?}",
+        asm.diagnostics
+            .iter()
+            .filter(|d| d.severity == pal8::Severity::Error)
+            .take(5)
+            .map(|d| d.render())
+            .collect::<Vec<_>>()
+    );
+    let table = Table::new(scenario).unwrap();
+    let mut sys = RigSystem::new(table, RigOptions::default());
+    sys.load_image(&asm.image);
+    sys.start(addr::START);
+    Session { sys, asm }
 }

@@ -1,0 +1,139 @@
+//! Chapter V on the PDP-8 (docs/chapter5.md, "Execution"): a plan's Pick-Put units run with
+//! the planner's own PK, CY and plain paths (`ch5exec.pa`), collisions recovered on the way,
+//! checked against the table's truth.
+
+#![allow(clippy::print_stdout)]
+
+mod chapter5_common;
+
+use chapter5_common::{S, exec_session};
+use firmware_tests::{Session, addr};
+use table::Scenario;
+
+fn xy(x: u16, y: u16) -> u16 {
+    16 * x + y
+}
+
+fn inches(x: f64, y: f64) -> (f64, f64) {
+    (x - 0.5, y - 0.5)
+}
+
+fn near(a: (f64, f64), b: (f64, f64)) -> bool {
+    (a.0 - b.0).abs() <= 0.015 && (a.1 - b.1).abs() <= 0.015
+}
+
+/// Writes `units` (the OBTABL entry of the object, its destination, the jaws' place or 0)
+/// into UL and starts EXRUN, as DW, SW and TK do once their plan is typed; answers W to every
+/// collision's NAME=; returns whether READY came back and how many collisions there were.
+fn execute(s: &mut Session, units: &[(u16, u16, u16)]) -> (bool, u32) {
+    let ul = s.symbol("UL");
+    let m = s.sys.machine_mut();
+    // All SR switches down: the plan is executed (as RT goes on at once, Appendix III item 15).
+    m.set_switches(0);
+    for (i, &(entry, dst, jaws)) in units.iter().enumerate() {
+        let at = ul + 3 * i as u16;
+        m.write(at, addr::OBTABL + 2 * entry + 1);
+        m.write(at + 1, dst);
+        m.write(at + 2, jaws);
+    }
+    // X10 at the last word kept, as DW's and SW's answers leave it for EXRUN.
+    m.write(0o10, ul + 3 * units.len() as u16 - 1);
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let exrun = s.symbol("EXRUN");
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = exrun;
+    cpu.ac = 0;
+    // Until the execution is over (EXP 0) and READY is typed; W to every collision's NAME=.
+    let exp = s.symbol("EXP");
+    let end = s.sys.now() + 1800 * S;
+    let mut collisions = 0;
+    let mut started = false;
+    while s.sys.now() < end {
+        s.sys.run_for(10 * pdp8::time::MILLISECOND);
+        started |= s.word(exp) != 0;
+        if s.text().ends_with("NAME=") && !s.sys.console().printer_busy() {
+            collisions += 1;
+            s.sys.script_lines(["W"]);
+            s.sys.run_for(2 * S);
+        }
+        if started && s.word(exp) == 0 && s.at_ready() {
+            break;
+        }
+    }
+    let done = started && s.word(exp) == 0 && s.at_ready();
+    (done, collisions)
+}
+
+/// The doorway's eq. 9 plan (PUT B1 IN L1, PUT A1 IN X, the jaws to L0) executed with the
+/// walls unknown: the wall is found by touch during the execution (the collisions recovered,
+/// each replanned to the same stage's goal), B and A end where the plan puts them, the jaws
+/// at L0, no pulse lost.
+#[test]
+fn the_doorway_plan_is_executed_with_collisions_recovered() {
+    let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
+    let script = ["CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"];
+    assert!(s.converse(&script, &mut |_| "W".to_string(), 300 * S));
+    let t0 = s.sys.now();
+    let (done, collisions) = execute(&mut s, &[(0, xy(12, 4), 0), (1, xy(12, 13), xy(13, 12))]);
+    let text = s.text();
+    assert!(done, "{text}");
+    println!("{}", &text[text.find("IS\n").unwrap_or(0)..]);
+    assert!(!text.contains("NO PATH") && !text.contains("OFF ITS POINT"), "{text}");
+    assert!(near(s.block_at("B"), inches(12.0, 4.0)), "{:?}", s.block_at("B"));
+    assert!(near(s.block_at("A"), inches(12.0, 13.0)), "{:?}", s.block_at("A"));
+    assert_eq!(s.word(addr::OBTABL + 1), xy(12, 4));
+    assert_eq!(s.word(addr::OBTABL + 3), xy(12, 13));
+    assert_eq!(s.var("LASTXY"), xy(13, 12), "the jaws at L0");
+    let t = s.sys.plant().truth();
+    assert_eq!(t.grasped, None);
+    // At most one pulse lost, at the collision with the wall while A is carried (part 2's
+    // contact physics: docs/chapter5.md); the jaws end exactly on L0 all the same.
+    let lost = (t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw);
+    println!("lost pulses {lost:?}");
+    assert!(lost.0 + lost.1 <= 1 && lost.2 == 0, "{lost:?}");
+    let (jx, jy) = (t.jaws.x_pulses, t.jaws.y_pulses);
+    assert!((jx - 1250).abs() + (jy - 1150).abs() <= 1, "the jaws on L0: {jx}, {jy}");
+    assert!(collisions >= 1, "the wall met during the execution");
+    assert_eq!(s.var("EXP"), 0, "the execution is over");
+    println!(
+        "doorway executed: {collisions} collision(s) recovered, {:.1} s emulated",
+        (s.sys.now() - t0) as f64 / 1e9
+    );
+}
+
+/// An H during the execution stops it: the stage is stopped as GO's H does, and the next
+/// READY ends the execution (no later stage starts).
+#[test]
+fn an_h_stops_the_execution() {
+    let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
+    let script = ["CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"];
+    assert!(s.converse(&script, &mut |_| "W".to_string(), 300 * S));
+    let ul = s.symbol("UL");
+    let m = s.sys.machine_mut();
+    m.set_switches(0);
+    m.write(ul, addr::OBTABL + 1);
+    m.write(ul + 1, xy(12, 4));
+    m.write(ul + 2, 0);
+    m.write(0o10, ul + 2);
+    let exrun = s.symbol("EXRUN");
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = exrun;
+    cpu.ac = 0;
+    // Into the PK's path: the jaws moving (GOING), then H.
+    let end = s.sys.now() + 30 * S;
+    while s.sys.now() < end && (s.var("GOING") == 0 || s.var("MOVING") == 0) {
+        s.sys.run_for(10 * pdp8::time::MILLISECOND);
+    }
+    assert_ne!(s.var("EXP"), 0, "executing");
+    s.sys.type_text("H");
+    s.sys.run_for(2 * S);
+    assert!(s.until_ready(60 * S), "{}", s.text());
+    assert_eq!(s.var("EXP"), 0, "stopped");
+    assert_eq!(s.word(addr::HELD), 0, "B not picked up");
+    assert!(s.text().ends_with("H\nREADY\n"), "{}", s.text());
+}
