@@ -137,3 +137,73 @@ fn an_h_stops_the_execution() {
     assert_eq!(s.word(addr::HELD), 0, "B not picked up");
     assert!(s.text().ends_with("H\nREADY\n"), "{}", s.text());
 }
+
+/// Figure 13's eq. 9 plan (PUT B2 IN L2, PUT B1 IN L3, PUT A1 IN X, the jaws to L0; the host's
+/// and the firmware's DW's answer) executed with the walls named: every object where the plan
+/// puts it, the jaws at L0, nothing touched on the way.
+#[test]
+fn the_figure13_plan_is_executed() {
+    let sc = Scenario::builtin("figure13").unwrap();
+    let mut s = exec_session(&sc);
+    let w = table::formal::World::from_scenario(&sc);
+    let mut script = vec!["CL".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    script.extend(
+        ["NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02"]
+            .map(String::from),
+    );
+    let script: Vec<&str> = script.iter().map(String::as_str).collect();
+    assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
+    let host = chapter5_host_figure13().eq9();
+    let (_, units) = host.best.expect("figure13 has a solution");
+    let places = [(12, 4), (3, 13), (10, 4)];
+    let plan: Vec<(u16, u16, u16)> = units
+        .iter()
+        .map(|u| match u.object {
+            0 => (2, xy(11, 13), xy(13, 12)),
+            b => {
+                let (x, y) = places[u.place - 1];
+                (b as u16 - 1, xy(x, y), 0)
+            }
+        })
+        .collect();
+    let t0 = s.sys.now();
+    let (done, collisions) = execute(&mut s, &plan);
+    let text = s.text();
+    assert!(done, "{text}");
+    assert_eq!(collisions, 0, "{text}");
+    for u in &units {
+        let (name, to) = match u.object {
+            0 => ("A", (11.0, 13.0)),
+            1 => ("B1", (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64)),
+            _ => ("B2", (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64)),
+        };
+        assert!(near(s.block_at(name), inches(to.0, to.1)), "{name}: {:?}", s.block_at(name));
+    }
+    assert_eq!(s.var("LASTXY"), xy(13, 12));
+    let t = s.sys.plant().truth();
+    assert_eq!((t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw), (0, 0, 0));
+    assert_eq!((t.jaws.x_pulses, t.jaws.y_pulses), (1250, 1150));
+    println!(
+        "figure13 executed: {} units, {:.1} s emulated",
+        units.len(),
+        (s.sys.now() - t0) as f64 / 1e9
+    );
+}
+
+fn chapter5_host_figure13() -> table::formal::Doorway {
+    table::formal::Doorway::from_scenario(
+        &Scenario::builtin("figure13").unwrap(),
+        "A",
+        &["B1", "B2"],
+        (11, 13),
+        (13, 12),
+        &[(12, 4), (3, 13), (10, 4)],
+    )
+    .unwrap()
+}
