@@ -205,7 +205,10 @@ fn dw_figures_are_the_documents() {
         println!("{r}");
     }
     for r in &rows {
-        assert!(doc.contains(r.as_str()), "docs/chapter5.md lacks the row\n{r}");
+        assert!(
+            doc.contains(r.as_str()),
+            "docs/chapter5.md lacks the row\n{r}"
+        );
     }
 }
 
@@ -255,6 +258,7 @@ fn tk_is_one_take() {
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
     say(&mut s, &lines);
     let a = dw(&mut s, &["TK", "A1", "10,03", "01,01"]);
+    println!("{}", a.text);
     let d = Doorway::from_scenario(
         &Scenario::builtin("doorway").unwrap(),
         "A",

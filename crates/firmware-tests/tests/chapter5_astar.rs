@@ -20,7 +20,9 @@ fn h((x, y): (i32, i32), (tx, ty): (i32, i32)) -> u32 {
 /// Whether `h` is consistent for move costs `costs` on the 15 × 15 grid: h(t, t) = 0 and
 /// h(p) <= cost(d) + h(p + d) for every point, target and move.
 fn consistent(costs: &[u32; 8]) -> bool {
-    let points: Vec<(i32, i32)> = (1..=15).flat_map(|x| (1..=15).map(move |y| (x, y))).collect();
+    let points: Vec<(i32, i32)> = (1..=15)
+        .flat_map(|x| (1..=15).map(move |y| (x, y)))
+        .collect();
     points.iter().all(|&t| {
         h(t, t) == 0
             && points.iter().all(|&p| {
@@ -69,11 +71,12 @@ impl TestGrid {
                 .map(table::formal::point)
                 .collect();
             // The blocks, held points too (the grid point whose cell holds the centre).
-            cells.extend(
-                sc.blocks
-                    .iter()
-                    .map(|b| ((b.centre[0] + 0.5).round() as i32, (b.centre[1] + 0.5).round() as i32)),
-            );
+            cells.extend(sc.blocks.iter().map(|b| {
+                (
+                    (b.centre[0] + 0.5).round() as i32,
+                    (b.centre[1] + 0.5).round() as i32,
+                )
+            }));
             cells
         };
         vec![
@@ -117,7 +120,11 @@ impl TestGrid {
             session_with(&empty(), &[("walls.pa", option.as_str())])
         };
         say(&mut s, &["AS"]);
-        assert_eq!(s.word(s.symbol("SPATH")), s.symbol("ASTAR"), "AS selects A*");
+        assert_eq!(
+            s.word(s.symbol("SPATH")),
+            s.symbol("ASTAR"),
+            "AS selects A*"
+        );
         s
     }
 
@@ -170,10 +177,17 @@ fn astar_is_dijkstra_on_every_grid() {
         let g = tg.grid();
         let mut s = tg.session();
         let astar = s.symbol("ASTAR");
+        // The open list never overflows (AOVF would hand the planning to Ford): a breakpoint
+        // there stops call_path with a panic.
+        let aovf = s.symbol("AOVF");
+        s.sys.machine_mut().set_breakpoint(aovf);
         let points = tg.points();
         let mut unreachable = 0;
         if tg.name == "ring" {
-            assert!(points.contains(&(8, 8)), "the ring's inside is planned to and from");
+            assert!(
+                points.contains(&(8, 8)),
+                "the ring's inside is planned to and from"
+            );
         }
         for &from in &points {
             let truth = g.dijkstra(from, &DEFAULT_COSTS);
@@ -196,7 +210,12 @@ fn astar_is_dijkstra_on_every_grid() {
         // IS with A*: every state settled, no target.
         let from = points[0];
         say(&mut s, &["IS", &format!("{:02},{:02}", from.0, from.1)]);
-        assert_eq!(s.distances(), g.dijkstra(from, &DEFAULT_COSTS), "{}", tg.name);
+        assert_eq!(
+            s.distances(),
+            g.dijkstra(from, &DEFAULT_COSTS),
+            "{}",
+            tg.name
+        );
         println!(
             "{}: {} pairs checked, {unreachable} unreachable",
             tg.name,
@@ -283,6 +302,9 @@ fn astar_against_ford_in_emulated_time() {
     }
     let doc = include_str!("../../../docs/chapter5.md");
     for row in &rows {
-        assert!(doc.contains(row.as_str()), "docs/chapter5.md lacks the row\n{row}");
+        assert!(
+            doc.contains(row.as_str()),
+            "docs/chapter5.md lacks the row\n{row}"
+        );
     }
 }

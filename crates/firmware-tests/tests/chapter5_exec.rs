@@ -73,16 +73,29 @@ fn execute(s: &mut Session, units: &[(u16, u16, u16)]) -> (bool, u32) {
 #[test]
 fn the_doorway_plan_is_executed_with_collisions_recovered() {
     let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
-    let script = ["CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"];
+    let script = [
+        "CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02",
+    ];
     assert!(s.converse(&script, &mut |_| "W".to_string(), 300 * S));
     let t0 = s.sys.now();
     let (done, collisions) = execute(&mut s, &[(0, xy(12, 4), 0), (1, xy(12, 13), xy(13, 12))]);
     let text = s.text();
     assert!(done, "{text}");
     println!("{}", &text[text.find("IS\n").unwrap_or(0)..]);
-    assert!(!text.contains("NO PATH") && !text.contains("OFF ITS POINT"), "{text}");
-    assert!(near(s.block_at("B"), inches(12.0, 4.0)), "{:?}", s.block_at("B"));
-    assert!(near(s.block_at("A"), inches(12.0, 13.0)), "{:?}", s.block_at("A"));
+    assert!(
+        !text.contains("NO PATH") && !text.contains("OFF ITS POINT"),
+        "{text}"
+    );
+    assert!(
+        near(s.block_at("B"), inches(12.0, 4.0)),
+        "{:?}",
+        s.block_at("B")
+    );
+    assert!(
+        near(s.block_at("A"), inches(12.0, 13.0)),
+        "{:?}",
+        s.block_at("A")
+    );
     assert_eq!(s.word(addr::OBTABL + 1), xy(12, 4));
     assert_eq!(s.word(addr::OBTABL + 3), xy(12, 13));
     assert_eq!(s.var("LASTXY"), xy(13, 12), "the jaws at L0");
@@ -94,7 +107,10 @@ fn the_doorway_plan_is_executed_with_collisions_recovered() {
     println!("lost pulses {lost:?}");
     assert!(lost.0 + lost.1 <= 1 && lost.2 == 0, "{lost:?}");
     let (jx, jy) = (t.jaws.x_pulses, t.jaws.y_pulses);
-    assert!((jx - 1250).abs() + (jy - 1150).abs() <= 1, "the jaws on L0: {jx}, {jy}");
+    assert!(
+        (jx - 1250).abs() + (jy - 1150).abs() <= 1,
+        "the jaws on L0: {jx}, {jy}"
+    );
     assert!(collisions >= 1, "the wall met during the execution");
     assert_eq!(s.var("EXP"), 0, "the execution is over");
     println!(
@@ -108,7 +124,9 @@ fn the_doorway_plan_is_executed_with_collisions_recovered() {
 #[test]
 fn an_h_stops_the_execution() {
     let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
-    let script = ["CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"];
+    let script = [
+        "CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02",
+    ];
     assert!(s.converse(&script, &mut |_| "W".to_string(), 300 * S));
     let ul = s.symbol("UL");
     let m = s.sys.machine_mut();
@@ -154,8 +172,10 @@ fn the_figure13_plan_is_executed() {
         }
     }
     script.extend(
-        ["NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02"]
-            .map(String::from),
+        [
+            "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",
+        ]
+        .map(String::from),
     );
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
@@ -180,14 +200,27 @@ fn the_figure13_plan_is_executed() {
     for u in &units {
         let (name, to) = match u.object {
             0 => ("A", (11.0, 13.0)),
-            1 => ("B1", (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64)),
-            _ => ("B2", (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64)),
+            1 => (
+                "B1",
+                (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64),
+            ),
+            _ => (
+                "B2",
+                (places[u.place - 1].0 as f64, places[u.place - 1].1 as f64),
+            ),
         };
-        assert!(near(s.block_at(name), inches(to.0, to.1)), "{name}: {:?}", s.block_at(name));
+        assert!(
+            near(s.block_at(name), inches(to.0, to.1)),
+            "{name}: {:?}",
+            s.block_at(name)
+        );
     }
     assert_eq!(s.var("LASTXY"), xy(13, 12));
     let t = s.sys.plant().truth();
-    assert_eq!((t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw), (0, 0, 0));
+    assert_eq!(
+        (t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw),
+        (0, 0, 0)
+    );
     assert_eq!((t.jaws.x_pulses, t.jaws.y_pulses), (1250, 1150));
     println!(
         "figure13 executed: {} units, {:.1} s emulated",

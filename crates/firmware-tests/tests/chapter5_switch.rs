@@ -61,7 +61,7 @@ fn sw_is_eq6() {
             .join(" ")
     };
     let (xl, yl) = (list(&xs), list(&ys));
-    let marks = [(s.symbol("SW"), s.symbol("DWC"))];
+    let marks = [(s.symbol("SWS"), s.symbol("SWRES"))];
     let t = timed(&mut s, &["SW", "A1", "B1", &xl, &yl], &marks);
     println!("{}", t.text);
     let host = switch(
@@ -82,9 +82,16 @@ fn sw_is_eq6() {
         j + 1,
         host.calculations
     );
-    let answer = t.text.split_once(&format!("{yl}\n")).map(|(_, a)| a).unwrap_or("");
+    let answer = t
+        .text
+        .split_once(&format!("{yl}\n"))
+        .map(|(_, a)| a)
+        .unwrap_or("");
     assert_eq!(answer, want);
-    assert_eq!(host.calculations, 18, "three Takes on each of the six branches");
+    assert_eq!(
+        host.calculations, 18,
+        "three Takes on each of the six branches"
+    );
     println!(
         "SW: {} Pick-Put calculations, {:.3} s emulated, {} passes",
         host.calculations,
@@ -94,6 +101,30 @@ fn sw_is_eq6() {
     // The tables as they were.
     assert_eq!(s.word(0o3601), 0o104);
     assert_eq!(s.word(0o3603), 0o304);
+    // The same with A*: the same answer, in less time.
+    say(&mut s, &["AS"]);
+    let marks = [(s.symbol("SWS"), s.symbol("SWRES"))];
+    let a = timed(&mut s, &["SW", "A1", "B1", &xl, &yl], &marks);
+    let answer = a
+        .text
+        .split_once(&format!("{yl}\n"))
+        .map(|(_, a)| a)
+        .unwrap_or("");
+    assert_eq!(answer, want);
+    println!(
+        "SW with A*: {:.3} s emulated, {} states expanded",
+        a.inside[0] as f64 / 1e9,
+        s.word(addr::PASSES)
+    );
+    assert!(a.inside[0] < t.inside[0]);
+    let row = format!(
+        "| SW, `switch` | 18 | {cost} | {:.1} s | {:.1} s |",
+        t.inside[0] as f64 / 1e9,
+        a.inside[0] as f64 / 1e9
+    );
+    println!("{row}");
+    let doc = include_str!("../../../docs/chapter5.md");
+    assert!(doc.contains(&row), "docs/chapter5.md lacks the row\n{row}");
     let _ = S;
 }
 
@@ -104,7 +135,10 @@ fn sw_refuses_bad_input() {
     s.sys.machine_mut().set_switches(PLAN_ONLY);
     say(&mut s, &["SW"]);
     assert!(s.text().ends_with("SW\n?\nREADY\n"), "{}", s.text());
-    say(&mut s, &["IS", "03,02", "NM", "04,04", "A1", "NM", "12,04", "B1"]);
+    say(
+        &mut s,
+        &["IS", "03,02", "NM", "04,04", "A1", "NM", "12,04", "B1"],
+    );
     for bad in [
         vec!["SW", "ZZ"],
         vec!["SW", "A1", "A1"],
@@ -116,7 +150,10 @@ fn sw_refuses_bad_input() {
         let before = s.text().len();
         say(&mut s, &bad);
         let typed = &s.text()[before..];
-        assert!(typed.contains('?') && typed.ends_with("READY\n"), "{bad:?}: {typed}");
+        assert!(
+            typed.contains('?') && typed.ends_with("READY\n"),
+            "{bad:?}: {typed}"
+        );
     }
     assert_eq!(s.word(0o3601), 0o104);
     assert_eq!(s.word(0o3603), 0o304);

@@ -298,7 +298,14 @@ pub struct Switch {
 }
 
 /// Evaluates eq. 6 for objects `a` and `b` of `s`, as the firmware's `SW` does.
-pub fn switch(world: &World, s: &Situation, a: usize, b: usize, xs: &[usize], ys: &[usize]) -> Switch {
+pub fn switch(
+    world: &World,
+    s: &Situation,
+    a: usize,
+    b: usize,
+    xs: &[usize],
+    ys: &[usize],
+) -> Switch {
     let (z, u) = (s.objects[a], s.objects[b]);
     let mut best: Option<(u32, usize, usize)> = None;
     let mut calculations = 0;

@@ -72,6 +72,10 @@ const PART2_OUTSIDE: &[(&str, Option<(&str, &str)>)] = &[
 /// warning after TF is not needed by tests that move nothing).
 const CMDHK_ALONE: &str = "CMDHK,  0\n        DCA STOPF\n        DCA CONTF\n        JMP I CMDHK\n";
 
+/// What the test image has of `ch5exec.pa` (no execution without part 2): the words SW's answer
+/// names, ULPUT keeping nothing.
+const EXEC_LEFT_OUT: &str = "ULPUT,  0\n        CLA\n        JMP I ULPUT\n";
+
 /// Whether the planner's own sources still use 5200-6777 (before issue 11's map).
 pub fn part2_outside() -> bool {
     SOURCES
@@ -87,7 +91,9 @@ fn labels(text: &str) -> Vec<String> {
             let name = &l[..end];
             (!name.is_empty()
                 && name.starts_with(|c: char| c.is_ascii_uppercase())
-                && name.chars().all(|c| c.is_ascii_uppercase() || c.is_ascii_digit()))
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit()))
             .then(|| name.to_string())
         })
         .collect()
@@ -124,6 +130,7 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
                     text = text.replacen(from, to, 1);
                     if *name == "msg2.pa" {
                         text.push_str(CMDHK_ALONE);
+                        text.push_str(EXEC_LEFT_OUT);
                     }
                 }
                 None => {}
@@ -156,7 +163,7 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
                 .collect();
             if outside {
                 // No execution without part 2: a plan is only typed.
-                dummies.push_str("EXGO=NEWGR\nEXRUN=NEWGR\n");
+                dummies.push_str("EXGO=NEWGR\nEXRUN=NEWGR\nUL=2741\nEDST=MPTR\nEJW=BPTR\n");
             }
             sources.push(pal8::Source::new("part2-left-out.pa", dummies));
             for (n, t) in options {
@@ -378,7 +385,9 @@ pub fn assemble_exec() -> pal8::Assembly {
             "cmdint.pa" => text = text.replace("JMS I (CMDHK)", "JMS I XRDY"),
             "end.pa" => {
                 let mut defs = equates(CH5[0].1);
-                defs.push_str(&equates(CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1));
+                defs.push_str(&equates(
+                    CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1,
+                ));
                 defs.push_str("SA=7777\nSB=7777\n");
                 sources.push(pal8::Source::new("ch5-words.pa", defs));
                 let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
