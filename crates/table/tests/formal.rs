@@ -113,3 +113,41 @@ fn no_solution_when_the_door_stays_blocked() {
     assert!(Doorway::from_scenario(&s, "A", &["B1"], (3, 9), (13, 12), &[]).is_err());
     assert!(Doorway::from_scenario(&s, "A", &["B1"], (16, 1), (13, 12), &[]).is_err());
 }
+
+/// Eq. 6 on an open table: A at (4,4) and B at (10,4) trade places. Every branch has its three
+/// Takes; the cheapest is the sum of its Takes, each priced from where the last left things,
+/// and no branch is cheaper.
+#[test]
+fn switch_is_the_cheapest_sum_of_three_takes() {
+    use table::formal::{Situation, World, switch, take};
+    let w = World::from_scenario(&Scenario::from_toml("[jaws]\ngrid = [1, 1]\n", "open").unwrap());
+    let s = Situation {
+        objects: vec![index((4, 4)), index((10, 4))],
+        jaws: index((1, 1)),
+    };
+    let xs = [index((7, 9)), index((7, 1)), index((2, 12))];
+    let ys = [index((1, 1)), index((12, 12))];
+    let sw = switch(&w, &s, 0, 1, &xs, &ys);
+    assert_eq!(sw.calculations, 18);
+    let branch = |i: usize, j: usize| {
+        let t1 = take(&w, &s, 0, xs[i], Some(ys[j])).unwrap();
+        let t2 = take(&w, &t1.after, 1, s.objects[0], Some(ys[j])).unwrap();
+        let t3 = take(&w, &t2.after, 0, s.objects[1], Some(ys[j])).unwrap();
+        assert_eq!(
+            t3.after.objects,
+            vec![s.objects[1], s.objects[0]],
+            "A and B traded"
+        );
+        t1.cost + t2.cost + t3.cost
+    };
+    let (cost, i, j) = sw.best.unwrap();
+    assert_eq!(cost, branch(i, j));
+    for a in 0..xs.len() {
+        for b in 0..ys.len() {
+            assert!(branch(a, b) >= cost);
+        }
+    }
+    // An x on B's own point: that branch has no first Take (the place is held).
+    let sw = switch(&w, &s, 0, 1, &[s.objects[1]], &ys);
+    assert_eq!((sw.best, sw.calculations), (None, 2));
+}
