@@ -240,3 +240,135 @@ fn chapter5_host_figure13() -> table::formal::Doorway {
     )
     .unwrap()
 }
+
+/// DW typed on `figure13` (every wall named, all SR switches down): the plan typed as the
+/// planning tests check it, then executed: every block where the plan puts it, the jaws on L0.
+#[test]
+fn dw_typed_is_planned_and_executed() {
+    let sc = Scenario::builtin("figure13").unwrap();
+    let mut s = chapter5_common::typed_exec_session(&sc);
+    let w = table::formal::World::from_scenario(&sc);
+    let mut script = vec!["CL".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    script.extend(
+        [
+            "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",
+        ]
+        .map(String::from),
+    );
+    let script: Vec<&str> = script.iter().map(String::as_str).collect();
+    assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
+    s.sys.machine_mut().set_switches(0);
+    // DW entered as CMDINT enters a command (the line typed, a new line, AC clear).
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let dw = s.symbol("DW");
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = dw;
+    cpu.ac = 0;
+    let t0 = s.sys.now();
+    let before = s.text().len();
+    let lines = ["A1", "11,13", "13,12", "B1 B2", "12,04 03,13 10,04"];
+    assert!(s.converse(&lines, &mut |_| "NX".to_string(), 1800 * S));
+    // (READY comes back once, when the execution is over: converse waits for it.)
+    let exp = s.symbol("EXP");
+    let text = s.text()[before..].to_string();
+    println!("{text}");
+    assert!(
+        text.contains(
+            "PUT B2 IN L2\nPUT B1 IN L3\nPUT A1 IN X\nCOST=113\n22 PICK-PUT CALCULATIONS\n"
+        ),
+        "{text}"
+    );
+    assert!(
+        !text.contains("NO PATH") && !text.contains("COLLISION"),
+        "{text}"
+    );
+    assert!(s.at_ready() && s.word(exp) == 0, "{text}");
+    for (name, (x, y)) in [
+        ("B2", (3.0, 13.0)),
+        ("B1", (10.0, 4.0)),
+        ("A", (11.0, 13.0)),
+    ] {
+        assert!(
+            near(s.block_at(name), inches(x, y)),
+            "{name}: {:?}",
+            s.block_at(name)
+        );
+    }
+    let t = s.sys.plant().truth();
+    assert_eq!(
+        (t.jaws.x_pulses, t.jaws.y_pulses),
+        (1250, 1150),
+        "the jaws on L0"
+    );
+    assert_eq!(
+        (t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw),
+        (0, 0, 0)
+    );
+    println!(
+        "figure13 DW typed, planned and executed: {:.1} s emulated from the command to READY",
+        (s.sys.now() - t0) as f64 / 1e9
+    );
+}
+
+/// TK typed on `doorway` (its walls named, all SR switches down): Take(A1, (10,3), (1,1)) typed,
+/// then executed: A at (10,3), the jaws on (1,1).
+#[test]
+fn tk_typed_is_planned_and_executed() {
+    let sc = Scenario::builtin("doorway").unwrap();
+    let mut s = chapter5_common::typed_exec_session(&sc);
+    let w = table::formal::World::from_scenario(&sc);
+    let mut script = vec!["CL".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    script.extend(["NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"].map(String::from));
+    let script: Vec<&str> = script.iter().map(String::as_str).collect();
+    assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
+    s.sys.machine_mut().set_switches(0);
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let tk = s.symbol("TK");
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = tk;
+    cpu.ac = 0;
+    let before = s.text().len();
+    assert!(s.converse(
+        &["A1", "10,03", "01,01"],
+        &mut |_| "NX".to_string(),
+        900 * S
+    ));
+    let text = s.text()[before..].to_string();
+    println!("{text}");
+    assert!(
+        text.contains("PUT A1 IN X\nCOST=42\n01 PICK-PUT CALCULATIONS\n"),
+        "{text}"
+    );
+    assert_eq!(s.var("EXP"), 0);
+    assert!(
+        near(s.block_at("A"), inches(10.0, 3.0)),
+        "{:?}",
+        s.block_at("A")
+    );
+    let t = s.sys.plant().truth();
+    assert_eq!(
+        (t.jaws.x_pulses, t.jaws.y_pulses),
+        (50, 50),
+        "the jaws on (1,1)"
+    );
+    assert_eq!(
+        (t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw),
+        (0, 0, 0)
+    );
+}

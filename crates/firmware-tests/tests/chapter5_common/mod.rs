@@ -419,3 +419,96 @@ pub fn exec_session(scenario: &Scenario) -> Session {
     sys.start(addr::START);
     Session { sys, asm }
 }
+
+/// The typed commands' execution test image on today's planner: the whole planner but SENSE
+/// and EST (pages 25 and 26: a collision is not recovered in it, so its tests meet none — every
+/// wall named), and the pages of TK and DW with the execution, moved by text to the pages left
+/// free (25, 26, 34–37); A*, SW and Chapter V's command table left out (their labels 7777: the
+/// tests enter TK or DW as CMDINT would, AC clear, the next line read by the command).
+pub fn assemble_typed_exec() -> pal8::Assembly {
+    let moved: &[(&str, &str, &str)] = &[
+        ("ch5dw.pa", "\n*5200", "\n*5200"),
+        ("ch5tree.pa", "\n*5400", "\n*5400"),
+        ("ch5stack.pa", "\n*5600", "\n*7000"),
+        ("ch5take.pa", "\n*6000", "\n*7200"),
+        ("ch5res.pa", "\n*6400", "\n*7400"),
+        ("ch5exec.pa", "\n*7400", "\n*7600"),
+    ];
+    let left_out: Vec<String> = SOURCES
+        .iter()
+        .filter(|(n, _)| *n == "sensor.pa" || *n == "est.pa")
+        .chain(
+            CH5.iter()
+                .filter(|(n, _)| *n == "ch5astar.pa" || *n == "ch5cmd.pa" || *n == "ch5sw.pa"),
+        )
+        .flat_map(|(_, t)| labels(t))
+        .collect();
+    let mut kept = Vec::new();
+    let mut sources = Vec::new();
+    for (name, text) in SOURCES {
+        if *name == "sensor.pa" || *name == "est.pa" {
+            continue;
+        }
+        let mut text = text.to_string();
+        match *name {
+            "page0.pa" if !text.contains("\nXRDY,") => {
+                let at = text.find("\nTIES,").expect("TIES in page 0");
+                let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
+                let hooks = if text.contains("\nSPATH,") {
+                    "XRDY,   CMDHK\n"
+                } else {
+                    "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n"
+                };
+                text.insert_str(eol + 1, hooks);
+            }
+            "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
+            "cmdint.pa" => text = text.replace("JMS I (CMDHK)", "JMS I XRDY"),
+            _ => {}
+        }
+        if *name == "end.pa" {
+            let mut ours = Vec::new();
+            for (file, from, to) in moved {
+                let t = CH5
+                    .iter()
+                    .chain(std::iter::once(&CH5_EXEC))
+                    .find(|(n, _)| n == file)
+                    .expect("a Chapter V source")
+                    .1
+                    .replacen(from, to, 1);
+                kept.extend(labels(&t));
+                ours.push(pal8::Source::new(*file, t));
+            }
+            let dummies: String = left_out
+                .iter()
+                .filter(|l| !kept.contains(*l))
+                .map(|l| format!("{l}=7777\n"))
+                .collect();
+            sources.push(pal8::Source::new("left-out.pa", dummies));
+            sources.extend(ours);
+        } else {
+            kept.extend(labels(&text));
+        }
+        sources.push(pal8::Source::new(*name, text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// A session of [`assemble_typed_exec`] on `scenario`.
+pub fn typed_exec_session(scenario: &Scenario) -> Session {
+    let asm = assemble_typed_exec();
+    assert!(
+        !asm.has_errors(),
+        "the typed execution's test image assembles: {:?}",
+        asm.diagnostics
+            .iter()
+            .filter(|d| d.severity == pal8::Severity::Error)
+            .take(5)
+            .map(|d| d.render())
+            .collect::<Vec<_>>()
+    );
+    let table = Table::new(scenario).unwrap();
+    let mut sys = RigSystem::new(table, RigOptions::default());
+    sys.load_image(&asm.image);
+    sys.start(addr::START);
+    Session { sys, asm }
+}
