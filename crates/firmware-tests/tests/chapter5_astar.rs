@@ -308,3 +308,22 @@ fn astar_against_ford_in_emulated_time() {
         );
     }
 }
+
+/// AS and FO switch the planner's shortest-path routine; a command neither CMDINT's table nor
+/// Chapter V's knows is still `?`.
+#[test]
+fn as_and_fo_select_the_routine_and_unknown_commands_are_refused() {
+    let mut s = session_with(&empty(), &[]);
+    let (spath, astar, ford) = (s.symbol("SPATH"), s.symbol("ASTAR"), s.symbol("ALGRTM"));
+    assert_eq!(s.word(spath), ford, "Ford by default");
+    say(&mut s, &["AS"]);
+    assert_eq!(s.word(spath), astar);
+    // (PC is part 2's, not in this test image: PASSES read from memory.)
+    say(&mut s, &["IS", "01,01"]);
+    assert_eq!(s.word(addr::PASSES), 225, "A*: every state expanded");
+    say(&mut s, &["FO", "IS", "01,01"]);
+    assert_eq!(s.word(spath), ford);
+    assert_eq!(s.word(addr::PASSES), 2, "Ford: two passes");
+    say(&mut s, &["QQ"]);
+    assert!(s.text().ends_with("QQ?\nREADY\n"), "{}", s.text());
+}
