@@ -386,3 +386,48 @@ fn ford_time_per_point_pair_is_the_thesis_order() {
         }
     }
 }
+
+/// The words each Chapter V page holds, as docs/chapter5.md's table says (the planning test
+/// image has pages 25-35 as the built-in image will; the execution's page from its own image,
+/// where it sits alone on page 34).
+#[test]
+fn chapter5_pages_are_the_documents() {
+    let per_page = |asm: &pal8::Assembly, page: u16| {
+        asm.image
+            .iter()
+            .filter(|(l, _)| l.field == 0 && l.address >> 7 == page)
+            .map(|(l, _)| l.address)
+            .collect::<std::collections::BTreeSet<u16>>()
+            .len()
+    };
+    let plan = chapter5_common::assemble();
+    assert!(!plan.has_errors());
+    let exec = chapter5_common::assemble_exec();
+    assert!(!exec.has_errors());
+    let pages: [(&str, String); 9] = [
+        ("ch5dw.pa", per_page(&plan, 0o25).to_string()),
+        ("ch5tree.pa", per_page(&plan, 0o26).to_string()),
+        ("ch5stack.pa", per_page(&plan, 0o27).to_string()),
+        ("ch5take.pa", per_page(&plan, 0o30).to_string()),
+        ("ch5astar.pa", per_page(&plan, 0o31).to_string()),
+        ("ch5res.pa", per_page(&plan, 0o32).to_string()),
+        ("ch5cmd.pa", per_page(&plan, 0o33).to_string()),
+        (
+            "ch5sw.pa",
+            format!("{} + {}", per_page(&plan, 0o34), per_page(&plan, 0o35)),
+        ),
+        ("ch5exec.pa", per_page(&exec, 0o34).to_string()),
+    ];
+    let doc = include_str!("../../../docs/chapter5.md");
+    for (file, words) in &pages {
+        println!("{file}: {words}");
+        let line = doc
+            .lines()
+            .find(|l| l.starts_with("| ") && l.contains(&format!("`{file}`")))
+            .unwrap_or_else(|| panic!("docs/chapter5.md has no row for {file}"));
+        assert!(
+            line.ends_with(&format!("| {words} |")),
+            "docs/chapter5.md's row for {file} is not {words}:\n{line}"
+        );
+    }
+}
