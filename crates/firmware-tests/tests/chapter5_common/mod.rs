@@ -128,8 +128,11 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
                 }
                 Some((_, Some((from, to)))) => {
                     text = text.replacen(from, to, 1);
-                    if *name == "msg2.pa" {
-                        text.push_str(CMDHK_ALONE);
+                    if *name == "pathed.pa" {
+                        // Part 2's CMDHK is util.pa's on a planner before issue 11 moved it in.
+                        if SOURCES.iter().any(|(n, _)| *n == "util.pa") {
+                            text.push_str(CMDHK_ALONE);
+                        }
                         text.push_str(EXEC_LEFT_OUT);
                     }
                 }
@@ -371,18 +374,21 @@ pub fn assemble_exec() -> pal8::Assembly {
     for (name, text) in SOURCES {
         let mut text = text.to_string();
         match *name {
-            "page0.pa" if !text.contains("\nXRDY,") => {
+            "page0.pa" if !text.contains("\nSPATH,") => {
                 let at = text.find("\nTIES,").expect("TIES in page 0");
                 let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-                let hooks = if text.contains("\nSPATH,") {
-                    "XRDY,   CMDHK\n"
-                } else {
-                    "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n"
-                };
-                text.insert_str(eol + 1, hooks);
+                text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
             }
             "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-            "cmdint.pa" => text = text.replace("JMS I (CMDHK)", "JMS I XRDY"),
+            // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
+            // and 1 have no word left for issue 11 to add XRDY).
+            "cmdint.pa"
+                if !SOURCES
+                    .iter()
+                    .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
+            {
+                text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
+            }
             "end.pa" => {
                 let mut defs = equates(CH5[0].1);
                 defs.push_str(&equates(
@@ -390,7 +396,7 @@ pub fn assemble_exec() -> pal8::Assembly {
                 ));
                 defs.push_str("SA=7777\nSB=7777\n");
                 sources.push(pal8::Source::new("ch5-words.pa", defs));
-                let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
+                let exec = without_xrdy(&CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1));
                 sources.push(pal8::Source::new(CH5_EXEC.0, exec));
             }
             _ => {}
@@ -398,6 +404,18 @@ pub fn assemble_exec() -> pal8::Assembly {
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// `ch5exec.pa`'s assembly-time XRDY := EXHK left out while the planner has no XRDY (CMD's
+/// literal points to EXHK instead).
+fn without_xrdy(text: &str) -> String {
+    if SOURCES
+        .iter()
+        .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,"))
+    {
+        return text.to_string();
+    }
+    text.replace("*XRDY\n        EXHK\n", "")
 }
 
 /// A session of the execution's test image on `scenario`.
@@ -420,23 +438,25 @@ pub fn exec_session(scenario: &Scenario) -> Session {
     Session { sys, asm }
 }
 
-/// The typed commands' execution test image on today's planner: the whole planner but SENSE
-/// and EST (pages 25 and 26: a collision is not recovered in it, so its tests meet none — every
-/// wall named), and the pages of TK and DW with the execution, moved by text to the pages left
-/// free (25, 26, 34–37); A*, SW and Chapter V's command table left out (their labels 7777: the
-/// tests enter TK or DW as CMDINT would, AC clear, the next line read by the command).
+/// The typed commands' execution test image on today's planner: the whole planner but EST
+/// (page 26: a collision is not estimated in it, so its tests meet none — every wall named),
+/// and the pages of TK and DW with the execution, moved by text to the pages left free (26,
+/// 31, 33–36); A*, SW and Chapter V's command table left out (their labels 7777: the tests
+/// enter TK or DW as CMDINT would, AC clear, the next line read by the command).
 pub fn assemble_typed_exec() -> pal8::Assembly {
+    // Pages 31 and 33 are free since issue 11 (part 2 keeps 25, 26, 27, 30, 32); EST's page
+    // 26 is given up (a collision is not estimated in this image).
     let moved: &[(&str, &str, &str)] = &[
-        ("ch5dw.pa", "\n*5200", "\n*5200"),
+        ("ch5dw.pa", "\n*5200", "\n*6200"),
         ("ch5tree.pa", "\n*5400", "\n*5400"),
-        ("ch5stack.pa", "\n*5600", "\n*7000"),
-        ("ch5take.pa", "\n*6000", "\n*7200"),
-        ("ch5res.pa", "\n*6400", "\n*7400"),
-        ("ch5exec.pa", "\n*7400", "\n*7600"),
+        ("ch5stack.pa", "\n*5600", "\n*6600"),
+        ("ch5take.pa", "\n*6000", "\n*7000"),
+        ("ch5res.pa", "\n*6400", "\n*7200"),
+        ("ch5exec.pa", "\n*7400", "\n*7400"),
     ];
     let left_out: Vec<String> = SOURCES
         .iter()
-        .filter(|(n, _)| *n == "sensor.pa" || *n == "est.pa")
+        .filter(|(n, _)| *n == "est.pa")
         .chain(
             CH5.iter()
                 .filter(|(n, _)| *n == "ch5astar.pa" || *n == "ch5cmd.pa" || *n == "ch5sw.pa"),
@@ -446,35 +466,39 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
     let mut kept = Vec::new();
     let mut sources = Vec::new();
     for (name, text) in SOURCES {
-        if *name == "sensor.pa" || *name == "est.pa" {
+        if *name == "est.pa" {
             continue;
         }
         let mut text = text.to_string();
         match *name {
-            "page0.pa" if !text.contains("\nXRDY,") => {
+            "page0.pa" if !text.contains("\nSPATH,") => {
                 let at = text.find("\nTIES,").expect("TIES in page 0");
                 let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-                let hooks = if text.contains("\nSPATH,") {
-                    "XRDY,   CMDHK\n"
-                } else {
-                    "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n"
-                };
-                text.insert_str(eol + 1, hooks);
+                text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
             }
             "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-            "cmdint.pa" => text = text.replace("JMS I (CMDHK)", "JMS I XRDY"),
+            // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
+            // and 1 have no word left for issue 11 to add XRDY).
+            "cmdint.pa"
+                if !SOURCES
+                    .iter()
+                    .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
+            {
+                text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
+            }
             _ => {}
         }
         if *name == "end.pa" {
             let mut ours = Vec::new();
             for (file, from, to) in moved {
-                let t = CH5
-                    .iter()
-                    .chain(std::iter::once(&CH5_EXEC))
-                    .find(|(n, _)| n == file)
-                    .expect("a Chapter V source")
-                    .1
-                    .replacen(from, to, 1);
+                let t = without_xrdy(
+                    &CH5.iter()
+                        .chain(std::iter::once(&CH5_EXEC))
+                        .find(|(n, _)| n == file)
+                        .expect("a Chapter V source")
+                        .1
+                        .replacen(from, to, 1),
+                );
                 kept.extend(labels(&t));
                 ours.push(pal8::Source::new(*file, t));
             }
