@@ -344,7 +344,11 @@ fn tk_typed_is_planned_and_executed() {
     cpu.pc = tk;
     cpu.ac = 0;
     let before = s.text().len();
-    let ok = s.converse(&["A1", "10,03", "01,01"], &mut |_| "NX".to_string(), 900 * S);
+    let ok = s.converse(
+        &["A1", "10,03", "01,01"],
+        &mut |_| "NX".to_string(),
+        900 * S,
+    );
     assert!(ok, "{}", &s.text()[before..]);
     let text = s.text()[before..].to_string();
     println!("{text}");
