@@ -4,99 +4,17 @@
 
 #![allow(clippy::print_stdout)]
 
-use firmware_tests::{SOURCES, Session, addr};
-use pdp8::time::{Nanos, SECOND};
-use rig::{RigOptions, RigSystem, SessionStop};
+mod chapter5_common;
+
+use chapter5_common::{S, naming, say, session};
+use firmware_tests::{Session, addr};
+use pdp8::time::Nanos;
+use rig::SessionStop;
+use table::Scenario;
 use table::formal::{Doorway, index, take};
-use table::{Scenario, Table};
 
-const S: Nanos = SECOND;
-
-/// Chapter V's sources, assembled after the planner's and before `end.pa`.
-const CH5: &[(&str, &str)] = &[
-    (
-        "ch5dw.pa",
-        include_str!("../../../firmware/planner/ch5dw.pa"),
-    ),
-    (
-        "ch5tree.pa",
-        include_str!("../../../firmware/planner/ch5tree.pa"),
-    ),
-    (
-        "ch5stack.pa",
-        include_str!("../../../firmware/planner/ch5stack.pa"),
-    ),
-    (
-        "ch5take.pa",
-        include_str!("../../../firmware/planner/ch5take.pa"),
-    ),
-    (
-        "ch5res.pa",
-        include_str!("../../../firmware/planner/ch5res.pa"),
-    ),
-    (
-        "ch5msg.pa",
-        include_str!("../../../firmware/planner/ch5msg.pa"),
-    ),
-];
-
-/// The test image (docs/chapter5.md, "Where DW lives"): the built-in planner has no room for
-/// DW yet, so EST (page 26, the contact-sensor interpretation after a collision, not used by
-/// DW, which moves nothing) gives its page to the search's stack, EST is a dummy address, and
-/// `TN`'s command-table entry gives way to `DW`.
-fn assemble() -> pal8::Assembly {
-    let mut sources = Vec::new();
-    for (name, text) in SOURCES {
-        if *name == "est.pa" {
-            continue; // page 26 for ch5stack.pa
-        }
-        if *name == "end.pa" {
-            sources.push(pal8::Source::new("noest.pa", "EST=7777\n"));
-            for (n, t) in CH5 {
-                sources.push(pal8::Source::new(*n, *t));
-            }
-        }
-        if *name == "tables.pa" {
-            let t = text.replace("\"T-300^100+\"N-300;  TN", "\"D-300^100+\"W-300;  DW");
-            sources.push(pal8::Source::new(*name, t));
-            continue;
-        }
-        sources.push(pal8::Source::new(*name, *text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
-}
-
-fn session(scenario: &str) -> Session {
-    let asm = assemble();
-    assert!(!asm.has_errors(), "the planner with chapter V assembles");
-    let table = Table::new(&Scenario::builtin(scenario).unwrap()).unwrap();
-    let mut sys = RigSystem::new(table, RigOptions::default());
-    sys.load_image(&asm.image);
-    sys.start(addr::START);
-    Session { sys, asm }
-}
-
-/// The NM dialogue naming every wall cell of a scenario as W, then the objects.
-fn naming(scenario: &str, objects: &[(&str, (i32, i32))]) -> Vec<String> {
-    let w = table::formal::World::from_scenario(&Scenario::builtin(scenario).unwrap());
-    let mut lines = Vec::new();
-    for (k, &wall) in w.wall.iter().enumerate() {
-        if wall {
-            let (x, y) = table::formal::point(k);
-            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
-    for (name, (x, y)) in objects {
-        lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), name.to_string()]);
-    }
-    lines
-}
-
-fn say<T: AsRef<str>>(s: &mut Session, lines: &[T]) {
-    let stop = s.dialogue(lines.iter().map(|l| l.as_ref().to_string()), 3000 * S);
-    assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
-    assert!(s.until_ready(600 * S), "{}", s.text());
-}
+/// All SR switches down executes a plan; this one up (not SWMASK's bit 11) only types it.
+const PLAN_ONLY: u16 = 0o4000;
 
 /// What one DW typed, and how long its search took in emulated time.
 struct Answer {
@@ -113,11 +31,13 @@ struct Answer {
 /// Types the DW dialogue `lines` and times SEARCH and ALGRTM with breakpoints.
 fn dw(s: &mut Session, lines: &[&str]) -> Answer {
     let before = s.text().len();
+    // The shortest-path routine SPATH points to (Ford's ALGRTM, or ASTAR after AS).
+    let routine = s.word(s.symbol("SPATH"));
     let marks = [
         s.symbol("SEARCH") + 1,
         s.symbol("DWRES") + 1,
-        s.symbol("ALGRTM") + 1,
-        s.symbol("FORD") + 4,
+        routine + 1,
+        s.symbol("ROUTAL"),
     ];
     for a in marks {
         s.sys.machine_mut().set_breakpoint(a);
@@ -219,15 +139,18 @@ fn figure13_host() -> Doorway {
 
 /// Figure 13: the firmware's DW types exactly eq. 9's answer as the host computes it: the
 /// Pick-Put units, the cost, the calculations (the thesis: 37 on its tree; ours prunes the arcs
-/// with no path).
-#[test]
-fn dw_on_figure13_is_eq9() {
+/// with no path), with Ford's algorithm and with A*; the row of docs/chapter5.md's table.
+fn dw_on_figure13(astar: bool) -> String {
     let mut s = session("figure13");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming(
         "figure13",
         &[("B1", (7, 8)), ("B2", (7, 10)), ("A1", (4, 4))],
     ));
+    if astar {
+        lines.push("AS".to_string());
+    }
     say(&mut s, &lines);
     let a = dw(
         &mut s,
@@ -241,26 +164,64 @@ fn dw_on_figure13_is_eq9() {
     assert!(answer.starts_with("PUT B"), "{answer}");
     assert!(host.calculations <= 37);
     report("figure13", &a, host.calculations);
-    assert!(
-        a.passes > 2 * host.calculations,
-        "at least the Fords of every Take"
-    );
-    // The thesis's own estimate of a Pick-Put calculation is 147 s / 37 = 4 s of PDP-8 time.
-    assert!(a.search > 0);
+    if !astar {
+        assert!(
+            a.passes > 2 * host.calculations,
+            "at least the Fords of every Take"
+        );
+    }
+    assert!(a.search > a.ford && a.ford > 0);
     // The tables are as they were: the objects where NM put them, the jaws' state known.
     assert_eq!(s.word(0o3601), 0o170);
     assert_eq!(s.word(0o3603), 0o172);
     assert_eq!(s.word(0o3605), 0o104);
     assert_eq!(s.word(addr::JAWS), 0);
+    row("figure13", astar, &a, host.calculations)
+}
+
+/// A row of docs/chapter5.md's DW table.
+fn row(what: &str, astar: bool, a: &Answer, calcs: u32) -> String {
+    format!(
+        "| {what} | {} | {calcs} | {:.1} s | {:.1} s | {} | {:.2} s |",
+        if astar { "A*" } else { "Ford" },
+        a.search as f64 / 1e9,
+        a.ford as f64 / 1e9,
+        a.passes,
+        a.search as f64 / 1e9 / f64::from(calcs.max(1)),
+    )
+}
+
+/// DW's figures in docs/chapter5.md are the ones measured here, with either algorithm.
+#[test]
+fn dw_figures_are_the_documents() {
+    let rows = [
+        dw_on_figure13(false),
+        dw_on_figure13(true),
+        dw_on_doorway(false),
+        dw_on_doorway(true),
+    ];
+    let doc = include_str!("../../../docs/chapter5.md");
+    for r in &rows {
+        println!("{r}");
+    }
+    for r in &rows {
+        assert!(
+            doc.contains(r.as_str()),
+            "docs/chapter5.md lacks the row\n{r}"
+        );
+    }
 }
 
 /// The `doorway` scenario: one blocker; the firmware's answer is the host's eq. 9, which
 /// costs more than the formal optimum (the restriction to L: B could go just aside).
-#[test]
-fn dw_on_doorway_is_eq9_and_worse_than_formal() {
+fn dw_on_doorway(astar: bool) -> String {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
+    if astar {
+        lines.push("AS".to_string());
+    }
     say(&mut s, &lines);
     let a = dw(&mut s, &["DW", "A1", "12,13", "13,12", "B1", "12,04 03,12"]);
     let d = Doorway::from_scenario(
@@ -284,17 +245,20 @@ fn dw_on_doorway_is_eq9_and_worse_than_formal() {
         formal.cost, formal.reached, formal.space
     );
     assert!(formal.cost.unwrap() < dw_cost);
+    row("doorway", astar, &a, host.calculations)
 }
 
-/// DW with B= answered by RETURN alone: no blockers, one branch, Take(A, X, L0) (Take, eq. 5's
-/// unit); its cost is the host's Take. Through the blocked door there is none.
+/// TK: Take(A, X, L0) alone (eq. 5's unit, DW with no blockers): its cost is the host's Take.
+/// Through the blocked door there is none.
 #[test]
-fn dw_without_blockers_is_one_take() {
+fn tk_is_one_take() {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     lines.extend(naming("doorway", &[("B1", (7, 8)), ("A1", (4, 4))]));
     say(&mut s, &lines);
-    let a = dw(&mut s, &["DW", "A1", "10,03", "01,01", ""]);
+    let a = dw(&mut s, &["TK", "A1", "10,03", "01,01"]);
+    println!("{}", a.text);
     let d = Doorway::from_scenario(
         &Scenario::builtin("doorway").unwrap(),
         "A",
@@ -313,7 +277,7 @@ fn dw_without_blockers_is_one_take() {
         "{}",
         a.text
     );
-    let a = dw(&mut s, &["DW", "A1", "12,13", "13,12", ""]);
+    let a = dw(&mut s, &["TK", "A1", "12,13", "13,12"]);
     assert!(
         a.text
             .ends_with("NO SOLUTION\n01 PICK-PUT CALCULATIONS\nREADY\n"),
@@ -326,6 +290,7 @@ fn dw_without_blockers_is_one_take() {
 #[test]
 fn dw_refuses_bad_input() {
     let mut s = session("doorway");
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
     // Before IS the jaws' state is not known.
     say(&mut s, &["DW"]);
     assert!(s.text().ends_with("DW\n?\nREADY\n"), "{}", s.text());
@@ -360,7 +325,7 @@ fn dw_refuses_bad_input() {
     assert_eq!(s.word(0o3601), 0o170);
     assert_eq!(s.word(0o3603), 0o104);
     // And it still answers.
-    let a = dw(&mut s, &["DW", "A1", "10,03", "01,01", ""]);
+    let a = dw(&mut s, &["TK", "A1", "10,03", "01,01"]);
     assert!(
         a.text.ends_with("01 PICK-PUT CALCULATIONS\nREADY\n"),
         "{}",
@@ -419,5 +384,50 @@ fn ford_time_per_point_pair_is_the_thesis_order() {
         if scenario.is_none() {
             assert_eq!(edges, 840 + 784);
         }
+    }
+}
+
+/// The words each Chapter V page holds, as docs/chapter5.md's table says (the planning test
+/// image has pages 25-35 as the built-in image will; the execution's page from its own image,
+/// where it sits alone on page 34).
+#[test]
+fn chapter5_pages_are_the_documents() {
+    let per_page = |asm: &pal8::Assembly, page: u16| {
+        asm.image
+            .iter()
+            .filter(|(l, _)| l.field == 0 && l.address >> 7 == page)
+            .map(|(l, _)| l.address)
+            .collect::<std::collections::BTreeSet<u16>>()
+            .len()
+    };
+    let plan = chapter5_common::assemble();
+    assert!(!plan.has_errors());
+    let exec = chapter5_common::assemble_exec();
+    assert!(!exec.has_errors());
+    let pages: [(&str, String); 9] = [
+        ("ch5dw.pa", per_page(&plan, 0o25).to_string()),
+        ("ch5tree.pa", per_page(&plan, 0o26).to_string()),
+        ("ch5stack.pa", per_page(&plan, 0o27).to_string()),
+        ("ch5take.pa", per_page(&plan, 0o30).to_string()),
+        ("ch5astar.pa", per_page(&plan, 0o31).to_string()),
+        ("ch5res.pa", per_page(&plan, 0o32).to_string()),
+        ("ch5cmd.pa", per_page(&plan, 0o33).to_string()),
+        (
+            "ch5sw.pa",
+            format!("{} + {}", per_page(&plan, 0o34), per_page(&plan, 0o35)),
+        ),
+        ("ch5exec.pa", per_page(&exec, 0o34).to_string()),
+    ];
+    let doc = include_str!("../../../docs/chapter5.md");
+    for (file, words) in &pages {
+        println!("{file}: {words}");
+        let line = doc
+            .lines()
+            .find(|l| l.starts_with("| ") && l.contains(&format!("`{file}`")))
+            .unwrap_or_else(|| panic!("docs/chapter5.md has no row for {file}"));
+        assert!(
+            line.ends_with(&format!("| {words} |")),
+            "docs/chapter5.md's row for {file} is not {words}:\n{line}"
+        );
     }
 }
