@@ -292,7 +292,7 @@ impl FrontPanel {
         let mut row1 = register("MA", l.ma);
         row1.push(Span::raw("   "));
         let states = [
-            ("FETCH", l.state == MajorState::Fetch && l.run),
+            ("FETCH", l.state == MajorState::Fetch),
             ("DEFER", l.state == MajorState::Defer),
             (
                 "EXECUTE",

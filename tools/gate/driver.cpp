@@ -15,6 +15,8 @@
 //   M <addr>                      also time from the first fetch at addr to the HLT's ("mark":
 //                                 ticks, cycles, slow_iots over that span, or null)
 //   T                             trace this case (cycle and pulse edges on stderr)
+//   S <ticks>                     press STOP this many model clock ticks (decimal) after START
+//                                 (the case then ends at the stop, as at a HLT)
 //   G                             run the case; one JSON line on stdout
 // Core is cleared and the model is power-cleared before every case, so cases are independent.
 //
@@ -60,6 +62,8 @@ struct Case {
     bool trace = false;
     unsigned conts = 0;
     int mark = -1;
+    // Ticks after START at which the STOP key is pressed; 0: never.
+    uint64_t stop_at = 0;
     std::vector<uint16_t> image = std::vector<uint16_t>(kFieldWords, 0);
 };
 
@@ -138,6 +142,8 @@ class Driver {
                 top_->start = 0;
                 top_->cont = 0;
             }
+            // The STOP key, held for as long as a finger would (far longer than any cycle).
+            if (c.stop_at != 0) top_->stop = (now_ >= key + c.stop_at && now_ < key + c.stop_at + 1000) ? 1 : 0;
             prev = e;
             if (!started) {
                 if (now_ > key_limit) break;
@@ -160,6 +166,7 @@ class Driver {
         }
         top_->start = 0;
         top_->cont = 0;
+        top_->stop = 0;
         ticks(50);
         mark_ = marked ? Mark{last - mark_start, cycles - mark_cycles0, slow_iots - mark_slow0}
                        : Mark{};
@@ -236,6 +243,8 @@ class Driver {
           << ",\"pc\":" << oct(top_->pc) << ",\"l\":" << ((top_->lac >> 12) & 1)
           << ",\"ac\":" << oct(top_->lac & 07777) << ",\"mq\":" << oct(top_->mq)
           << ",\"sc\":" << oct(top_->sc) << ",\"ion\":" << (top_->ion ? 1 : 0)
+          << ",\"ma\":" << oct(top_->ma) << ",\"mb\":" << oct(top_->mb)
+          << ",\"lamps\":\"" << instruction_lamp() << state_lamps() << "\""
           << ",\"ticks\":" << span << ",\"cycles\":" << cycles << ",\"tp4\":" << tp4s << ",\"slow_iots\":" << slow_iots
           << ",\"key_to_fetch\":" << key_to_fetch
           << ",\"changed\":[";
@@ -260,6 +269,31 @@ class Driver {
             o << (i ? "," : "") << "[" << output_[i].first << "," << output_[i].second << "]";
         o << "]}";
         std::cout << o.str() << std::endl;
+    }
+
+    // The instruction register's lamp that is lit (AND … OPR), or '-' when none is.
+    std::string instruction_lamp() const {
+        if (top_->inst_and) return "AND";
+        if (top_->inst_tad) return "TAD";
+        if (top_->inst_isz) return "ISZ";
+        if (top_->inst_dca) return "DCA";
+        if (top_->inst_jms) return "JMS";
+        if (top_->inst_jmp) return "JMP";
+        if (top_->inst_iot) return "IOT";
+        if (top_->inst_opr) return "OPR";
+        return "-";
+    }
+    // The major-state lamps lit: F(etch), D(efer), E(xecute), W(ord count), C(urrent address),
+    // B(reak), after a space.
+    std::string state_lamps() const {
+        std::string s = " ";
+        if (top_->state_fetch) s += 'F';
+        if (top_->state_defer) s += 'D';
+        if (top_->state_execute) s += 'E';
+        if (top_->state_word_count) s += 'W';
+        if (top_->state_cur_addr) s += 'C';
+        if (top_->state_break) s += 'B';
+        return s;
     }
 
     void release_keys() {
@@ -361,6 +395,13 @@ int main(int argc, char** argv) {
                 return 2;
             }
             c.mark = static_cast<int>(parse_octal(a, line) & 07777);
+        } else if (cmd == "S" && open) {
+            unsigned long long at = 0;
+            if (!(in >> at) || at == 0) {
+                std::fprintf(stderr, "gate-driver: line %d: S needs a tick count above 0\n", line);
+                return 2;
+            }
+            c.stop_at = at;
         } else if (cmd == "T" && open) {
             c.trace = true;
         } else if (cmd == "G" && open) {

@@ -105,8 +105,12 @@ pub(crate) enum Flow {
     /// An IOT with this instruction word: the machine must dispatch it. Its time has already
     /// been counted.
     Iot(u16),
-    /// The instruction was a HLT (the RUN flip-flop is cleared at its end).
-    Halt,
+    /// The instruction was a HLT (the RUN flip-flop is cleared at its end). `skipped`: its
+    /// group-2 skip held, so PC is two past it (the panel's MA needs the HLT's address).
+    Halt {
+        /// Whether the HLT's skip condition held.
+        skipped: bool,
+    },
     /// Only from [`Regs`]: a group-3 (MQ/EAE) instruction with this word, which needs the
     /// whole register set; its time has not been counted. [`Cpu::finish`] runs it.
     Group3(u16),
@@ -149,6 +153,10 @@ pub struct CycleState {
     pub ma: u16,
     /// The memory buffer register as of the last cycle.
     pub mb: u16,
+    /// The major-state lamp: the state of the cycle MA and MB show. After a whole instruction
+    /// this is its last cycle's (the 8/I stops at TP3 of that cycle, before the major-state
+    /// flip-flops change at TP4); after SING STEP it is the next cycle's, as before.
+    pub lamp: MajorState,
 }
 
 impl Default for CycleState {
@@ -158,6 +166,7 @@ impl Default for CycleState {
             ir: 0,
             ma: 0,
             mb: 0,
+            lamp: MajorState::Fetch,
         }
     }
 }
@@ -246,9 +255,9 @@ impl Cpu {
                 self.group3(ir, mem, t, f, now);
                 Flow::Next
             }
-            Flow::Halt => {
+            Flow::Halt { skipped } => {
                 self.run = false;
-                Flow::Halt
+                Flow::Halt { skipped }
             }
             Flow::JumpBack => Flow::Next,
             other => other,
@@ -704,7 +713,7 @@ impl Regs {
             self.ac |= sr & WORD_MASK;
         }
         if ir & 0o002 != 0 {
-            Flow::Halt
+            Flow::Halt { skipped: skip }
         } else {
             Flow::Next
         }

@@ -500,6 +500,7 @@ impl Machine {
         // The delay after ION ends with the fetch of the next instruction.
         self.cpu.ion_delay = false;
         let start = self.now;
+        let ea = crate::cpu::effective_address(ir, pc, &self.memory);
         let flow = self.cpu.execute(
             self.memory.words_mut(),
             &self.timing,
@@ -511,8 +512,8 @@ impl Machine {
             self.io
                 .iot(&mut self.cpu, ir, start + self.timing.fetch, self.features);
         }
-        self.cycle.ma = self.cpu.pc;
-        self.cycle.mb = self.memory.read(self.cpu.pc);
+        (self.cycle.ma, self.cycle.mb, self.cycle.lamp) =
+            crate::panel::lamps_after(ir, pc, ea, &self.memory);
         self.cycle.ir = ir;
         flow
     }
@@ -526,6 +527,7 @@ impl Machine {
             if self.interrupt_takeable() {
                 self.take_interrupt();
                 self.cycle.next = MajorState::Fetch;
+                self.cycle.lamp = MajorState::Fetch;
                 return Flow::Next;
             }
             self.cpu.ion_delay = false;
@@ -543,6 +545,8 @@ impl Machine {
             self.io
                 .iot(&mut self.cpu, ir, start + self.timing.fetch, self.features);
         }
+        // SING STEP's lamps are not checked against the gate model: they keep the next cycle.
+        self.cycle.lamp = self.cycle.next;
         flow
     }
 
@@ -633,7 +637,7 @@ impl Machine {
                 if let Some(id) = self.io.take_stop() {
                     return StopReason::DeviceRequest(id);
                 }
-                if flow == Flow::Halt {
+                if matches!(flow, Flow::Halt { .. }) {
                     return StopReason::Halted;
                 }
                 continue;
@@ -700,6 +704,7 @@ impl Machine {
         // Nothing is tracked per instruction: one more value live in the loop cost 10-20 %
         // on the throughput bench.
         let mut ended_by = None;
+        let mut halt_skipped = false;
         loop {
             if now >= stop_at {
                 break;
@@ -769,9 +774,11 @@ impl Machine {
                     let flow = cpu.finish(other, mem, timing, f, &mut clock);
                     now = clock;
                     regs = Regs::of(cpu);
-                    if flow == Flow::Halt {
-                        // PC is past the HLT (group 2's skip aside, see `group2`): the OPR.
+                    if let Flow::Halt { skipped: skip } = flow {
+                        // PC is past the HLT (two past when its skip held, see `group2`):
+                        // the OPR.
                         ended_by = Some(0o7000);
+                        halt_skipped = skip;
                         break;
                     }
                 }
@@ -788,6 +795,12 @@ impl Machine {
         self.cycle.ma = regs.pc;
         self.cycle.mb = mem[usize::from(regs.pc & WORD_MASK)];
         self.cycle.ir = ended_by.unwrap_or(self.cycle.mb);
+        self.cycle.lamp = MajorState::Fetch;
+        if ended_by == Some(0o7000) {
+            // A HLT: the 8/I stops at TP3 of its fetch, MA and MB on the HLT itself.
+            let at = regs.pc.wrapping_sub(1 + u16::from(halt_skipped)) & WORD_MASK;
+            (self.cycle.ma, self.cycle.mb) = (at, mem[usize::from(at)]);
+        }
     }
 
     /// The I/O bus initialize pulse (START key, 8/E CAF): drops every interrupt request,

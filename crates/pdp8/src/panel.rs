@@ -7,7 +7,7 @@
 //! the interrupt system, initializes the I/O bus and runs; CONT runs with nothing cleared.
 //! The keys are methods on [`Machine`]; a host that "holds down" CONT calls [`Machine::run`].
 
-use crate::cpu::WORD_MASK;
+use crate::cpu::{Memory, WORD_MASK, direct_address};
 use crate::machine::Machine;
 use crate::model::MajorState;
 
@@ -28,7 +28,8 @@ pub struct Lights {
     pub mq: u16,
     /// Instruction register: the opcode (top 3 bits) of the last instruction.
     pub ir: u16,
-    /// The major state of the next memory cycle.
+    /// The major-state lamp (FETCH, DEFER, EXECUTE): after a whole instruction, its last
+    /// cycle's state, as the 8/I shows when it stops; after SING STEP, the next cycle's.
     pub state: MajorState,
     /// Interrupt enable.
     pub ion: bool,
@@ -73,6 +74,7 @@ impl Machine {
         self.cpu.ion = false;
         self.cpu.ion_delay = false;
         self.cycle.next = MajorState::Fetch;
+        self.cycle.lamp = MajorState::Fetch;
         self.initialize_io();
         self.cpu.run = true;
     }
@@ -124,9 +126,33 @@ impl Machine {
             link: self.cpu.link,
             mq: self.cpu.mq,
             ir: self.cycle.ir & 0o7000,
-            state: self.cycle.next,
+            state: self.cycle.lamp,
             ion: self.cpu.ion,
             run: self.cpu.run,
         }
+    }
+}
+
+/// MA, MB and the major-state lamp once the instruction `ir`, fetched from `pc`, has run to its
+/// end (STOP, SING INST, a monitor `STEP`): the last memory cycle's, as the gate-level 8/I shows
+/// them when it stops at TP3 of that cycle (docs/machine.md, "The lamps after a stop"). `ea` is
+/// the effective address computed before the instruction ran (auto-index included).
+pub(crate) fn lamps_after(
+    ir: u16,
+    pc: u16,
+    ea: Option<u16>,
+    memory: &Memory,
+) -> (u16, u16, MajorState) {
+    match (ir >> 9, ea) {
+        // AND, TAD, ISZ, DCA, JMS end in EXECUTE: the operand's address and the word there as
+        // the cycle left it (ISZ's incremented word, DCA's AC, JMS's return address).
+        (0..=4, Some(ea)) => (ea, memory.read(ea), MajorState::Execute),
+        // JMP I ends in DEFER: the pointer's address and the pointer (after auto-indexing).
+        (5, Some(_)) if ir & 0o400 != 0 => {
+            let pointer = direct_address(ir, pc);
+            (pointer, memory.read(pointer), MajorState::Defer)
+        }
+        // A direct JMP, an IOT and an operate instruction are one fetch cycle.
+        _ => (pc & WORD_MASK, ir, MajorState::Fetch),
     }
 }
