@@ -6,7 +6,7 @@
 
 mod chapter5_common;
 
-use chapter5_common::{S, naming, say, session};
+use chapter5_common::{S, naming, refuses_each, say, session};
 use firmware_tests::{Session, addr};
 use pdp8::time::Nanos;
 use rig::SessionStop;
@@ -125,18 +125,6 @@ fn report(what: &str, a: &Answer, calcs: u32) {
     );
 }
 
-fn figure13_host() -> Doorway {
-    Doorway::from_scenario(
-        &Scenario::builtin("figure13").unwrap(),
-        "A",
-        &["B1", "B2"],
-        (11, 13),
-        (13, 12),
-        &[(12, 4), (3, 13), (10, 4)],
-    )
-    .unwrap()
-}
-
 /// Figure 13: the firmware's DW types exactly eq. 9's answer as the host computes it: the
 /// Pick-Put units, the cost, the calculations (the thesis: 37 on its tree; ours prunes the arcs
 /// with no path), with Ford's algorithm and with A*; the row of docs/chapter5.md's table.
@@ -156,7 +144,7 @@ fn dw_on_figure13(astar: bool) -> String {
         &mut s,
         &["DW", "A1", "11,13", "13,12", "B1 B2", "12,04 03,13 10,04"],
     );
-    let host = figure13_host().eq9();
+    let host = chapter5_common::figure13_host().eq9();
     println!("{}", a.text);
     let answer = a.text.split_once("10,04\n").map(|(_, t)| t).unwrap_or("");
     assert_eq!(answer, expected(&host, &["A1", "B1", "B2"]));
@@ -298,30 +286,25 @@ fn dw_refuses_bad_input() {
         &mut s,
         &["IS", "03,02", "NM", "07,08", "B1", "NM", "04,04", "A1"],
     );
-    for bad in [
-        vec!["DW", "ZZ"],                                  // no such object
-        vec!["DW", "A1", "16,13"],                         // off the grid
-        vec!["DW", "A1", "12,13 X"],                       // not a line's end
-        vec!["DW", "A1", "12,13", "13,12", "B1 ZZ"],       // no such blocker
-        vec!["DW", "A1", "12,13", "13,12", "B1 B1 B1 B1"], // more than 3
-        vec![
-            "DW",
-            "A1",
-            "12,13",
-            "13,12",
-            "B1",
-            "01,01 02,02 03,03 04,04 05,05",
-        ], // more than 4
-        vec!["DW", "A1", "12,13", "13,12", "B1", "01,01,"], // not a separator
-    ] {
-        let before = s.text().len();
-        say(&mut s, &bad);
-        let typed = &s.text()[before..];
-        assert!(
-            typed.contains('?') && typed.ends_with("READY\n"),
-            "{bad:?}: {typed}"
-        );
-    }
+    refuses_each(
+        &mut s,
+        &[
+            vec!["DW", "ZZ"],                                  // no such object
+            vec!["DW", "A1", "16,13"],                         // off the grid
+            vec!["DW", "A1", "12,13 X"],                       // not a line's end
+            vec!["DW", "A1", "12,13", "13,12", "B1 ZZ"],       // no such blocker
+            vec!["DW", "A1", "12,13", "13,12", "B1 B1 B1 B1"], // more than 3
+            vec![
+                "DW",
+                "A1",
+                "12,13",
+                "13,12",
+                "B1",
+                "01,01 02,02 03,03 04,04 05,05",
+            ], // more than 4
+            vec!["DW", "A1", "12,13", "13,12", "B1", "01,01,"], // not a separator
+        ],
+    );
     assert_eq!(s.word(0o3601), 0o170);
     assert_eq!(s.word(0o3603), 0o104);
     // And it still answers.

@@ -163,23 +163,10 @@ fn an_h_stops_the_execution() {
 fn the_figure13_plan_is_executed() {
     let sc = Scenario::builtin("figure13").unwrap();
     let mut s = exec_session(&sc);
-    let w = table::formal::World::from_scenario(&sc);
-    let mut script = vec!["CL".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
-    script.extend(
-        [
-            "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",
-        ]
-        .map(String::from),
-    );
+    let script = chapter5_common::figure13_naming(&sc);
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
-    let host = chapter5_host_figure13().eq9();
+    let host = chapter5_common::figure13_host().eq9();
     let (_, units) = host.best.expect("figure13 has a solution");
     let places = [(12, 4), (3, 13), (10, 4)];
     let plan: Vec<(u16, u16, u16)> = units
@@ -229,38 +216,13 @@ fn the_figure13_plan_is_executed() {
     );
 }
 
-fn chapter5_host_figure13() -> table::formal::Doorway {
-    table::formal::Doorway::from_scenario(
-        &Scenario::builtin("figure13").unwrap(),
-        "A",
-        &["B1", "B2"],
-        (11, 13),
-        (13, 12),
-        &[(12, 4), (3, 13), (10, 4)],
-    )
-    .unwrap()
-}
-
 /// DW typed on `figure13` (every wall named, all SR switches down): the plan typed as the
 /// planning tests check it, then executed: every block where the plan puts it, the jaws on L0.
 #[test]
 fn dw_typed_is_planned_and_executed() {
     let sc = Scenario::builtin("figure13").unwrap();
     let mut s = chapter5_common::typed_exec_session(&sc);
-    let w = table::formal::World::from_scenario(&sc);
-    let mut script = vec!["CL".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
-    script.extend(
-        [
-            "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",
-        ]
-        .map(String::from),
-    );
+    let script = chapter5_common::figure13_naming(&sc);
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
     s.sys.machine_mut().set_switches(0);

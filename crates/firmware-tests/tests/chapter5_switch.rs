@@ -5,7 +5,7 @@
 
 mod chapter5_common;
 
-use chapter5_common::{S, say, session_on, timed};
+use chapter5_common::{S, refuses_each, say, session_on, timed};
 use firmware_tests::addr;
 use table::Scenario;
 use table::formal::{Situation, World, index, switch};
@@ -139,22 +139,17 @@ fn sw_refuses_bad_input() {
         &mut s,
         &["IS", "03,02", "NM", "04,04", "A1", "NM", "12,04", "B1"],
     );
-    for bad in [
-        vec!["SW", "ZZ"],
-        vec!["SW", "A1", "A1"],
-        vec!["SW", "A1", "B1 A1"],
-        vec!["SW", "A1", "B1", "16,01"],
-        vec!["SW", "A1", "B1", "01,01 02,02 03,03 04,04 05,05"],
-        vec!["SW", "A1", "B1", "01,01", "01,02,"],
-    ] {
-        let before = s.text().len();
-        say(&mut s, &bad);
-        let typed = &s.text()[before..];
-        assert!(
-            typed.contains('?') && typed.ends_with("READY\n"),
-            "{bad:?}: {typed}"
-        );
-    }
+    refuses_each(
+        &mut s,
+        &[
+            vec!["SW", "ZZ"],
+            vec!["SW", "A1", "A1"],
+            vec!["SW", "A1", "B1 A1"],
+            vec!["SW", "A1", "B1", "16,01"],
+            vec!["SW", "A1", "B1", "01,01 02,02 03,03 04,04 05,05"],
+            vec!["SW", "A1", "B1", "01,01", "01,02,"],
+        ],
+    );
     assert_eq!(s.word(0o3601), 0o104);
     assert_eq!(s.word(0o3603), 0o304);
 }

@@ -191,17 +191,12 @@ pub fn session(scenario: &str) -> Session {
     session_on(&Scenario::builtin(scenario).unwrap())
 }
 
-/// A session of the planner with Chapter V on `scenario`, started at 5000.
-pub fn session_on(scenario: &Scenario) -> Session {
-    session_with(scenario, &[])
-}
-
-/// [`session_on`] with assembly-time options.
-pub fn session_with(scenario: &Scenario, options: &[(&str, &str)]) -> Session {
-    let asm = assemble_with(options);
+/// A session of the image `asm` (which must have assembled without errors: `what` names it in
+/// the failure) on `scenario`, started at 5000.
+fn started(what: &str, asm: pal8::Assembly, scenario: &Scenario) -> Session {
     assert!(
         !asm.has_errors(),
-        "the planner with chapter V assembles: {:?}",
+        "{what} assembles: {:?}",
         asm.diagnostics
             .iter()
             .filter(|d| d.severity == pal8::Severity::Error)
@@ -214,6 +209,20 @@ pub fn session_with(scenario: &Scenario, options: &[(&str, &str)]) -> Session {
     sys.load_image(&asm.image);
     sys.start(addr::START);
     Session { sys, asm }
+}
+
+/// A session of the planner with Chapter V on `scenario`, started at 5000.
+pub fn session_on(scenario: &Scenario) -> Session {
+    session_with(scenario, &[])
+}
+
+/// [`session_on`] with assembly-time options.
+pub fn session_with(scenario: &Scenario, options: &[(&str, &str)]) -> Session {
+    started(
+        "the planner with chapter V",
+        assemble_with(options),
+        scenario,
+    )
 }
 
 /// The empty table, the jaws at (1,1).
@@ -372,38 +381,46 @@ pub fn assemble_exec() -> pal8::Assembly {
             .collect()
     };
     for (name, text) in SOURCES {
-        let mut text = text.to_string();
-        match *name {
-            "page0.pa" if !text.contains("\nSPATH,") => {
-                let at = text.find("\nTIES,").expect("TIES in page 0");
-                let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-                text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
-            }
-            "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-            // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
-            // and 1 have no word left for issue 11 to add XRDY).
-            "cmdint.pa"
-                if !SOURCES
-                    .iter()
-                    .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
-            {
-                text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
-            }
-            "end.pa" => {
-                let mut defs = equates(CH5[0].1);
-                defs.push_str(&equates(
-                    CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1,
-                ));
-                defs.push_str("SA=7777\nSB=7777\n");
-                sources.push(pal8::Source::new("ch5-words.pa", defs));
-                let exec = without_xrdy(&CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1));
-                sources.push(pal8::Source::new(CH5_EXEC.0, exec));
-            }
-            _ => {}
+        let text = with_exec_hooks(name, text);
+        if *name == "end.pa" {
+            let mut defs = equates(CH5[0].1);
+            defs.push_str(&equates(
+                CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1,
+            ));
+            defs.push_str("SA=7777\nSB=7777\n");
+            sources.push(pal8::Source::new("ch5-words.pa", defs));
+            let exec = without_xrdy(&CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1));
+            sources.push(pal8::Source::new(CH5_EXEC.0, exec));
         }
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// A planner source as the execution's images need it: the hooks SPATH and XCMD in page 0 if
+/// the planner has none, planning through SPATH, and CMD's hook before READY at EXHK in the
+/// place of CMDHK (the same literal: pages 0 and 1 have no word left to add XRDY).
+fn with_exec_hooks(name: &str, text: &str) -> String {
+    let mut text = text.to_string();
+    match name {
+        "page0.pa" if !text.contains("\nSPATH,") => {
+            let at = text.find("\nTIES,").expect("TIES in page 0");
+            let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
+            text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
+        }
+        "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
+        // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
+        // and 1 have no word left for issue 11 to add XRDY).
+        "cmdint.pa"
+            if !SOURCES
+                .iter()
+                .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
+        {
+            text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
+        }
+        _ => {}
+    }
+    text
 }
 
 /// `ch5exec.pa`'s assembly-time XRDY := EXHK left out while the planner has no XRDY (CMD's
@@ -420,22 +437,7 @@ fn without_xrdy(text: &str) -> String {
 
 /// A session of the execution's test image on `scenario`.
 pub fn exec_session(scenario: &Scenario) -> Session {
-    let asm = assemble_exec();
-    assert!(
-        !asm.has_errors(),
-        "the execution's test image assembles: {:?}",
-        asm.diagnostics
-            .iter()
-            .filter(|d| d.severity == pal8::Severity::Error)
-            .take(5)
-            .map(|d| d.render())
-            .collect::<Vec<_>>()
-    );
-    let table = Table::new(scenario).unwrap();
-    let mut sys = RigSystem::new(table, RigOptions::default());
-    sys.load_image(&asm.image);
-    sys.start(addr::START);
-    Session { sys, asm }
+    started("the execution's test image", assemble_exec(), scenario)
 }
 
 /// The typed commands' execution test image on today's planner: the whole planner but EST
@@ -469,25 +471,7 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
         if *name == "est.pa" {
             continue;
         }
-        let mut text = text.to_string();
-        match *name {
-            "page0.pa" if !text.contains("\nSPATH,") => {
-                let at = text.find("\nTIES,").expect("TIES in page 0");
-                let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-                text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
-            }
-            "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-            // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
-            // and 1 have no word left for issue 11 to add XRDY).
-            "cmdint.pa"
-                if !SOURCES
-                    .iter()
-                    .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
-            {
-                text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
-            }
-            _ => {}
-        }
+        let text = with_exec_hooks(name, text);
         if *name == "end.pa" {
             let mut ours = Vec::new();
             for (file, from, to) in moved {
@@ -519,20 +503,60 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
 
 /// A session of [`assemble_typed_exec`] on `scenario`.
 pub fn typed_exec_session(scenario: &Scenario) -> Session {
-    let asm = assemble_typed_exec();
-    assert!(
-        !asm.has_errors(),
-        "the typed execution's test image assembles: {:?}",
-        asm.diagnostics
-            .iter()
-            .filter(|d| d.severity == pal8::Severity::Error)
-            .take(5)
-            .map(|d| d.render())
-            .collect::<Vec<_>>()
+    started(
+        "the typed execution's test image",
+        assemble_typed_exec(),
+        scenario,
+    )
+}
+
+/// The thesis's Figure 13 as the host's eq. 9 sees it (`figure13` scenario): A to (11,13), the
+/// jaws ending on (13,12), blockers B1 and B2, the places L1–L3.
+#[allow(dead_code)] // Each test binary uses its own part of this module.
+pub fn figure13_host() -> table::formal::Doorway {
+    table::formal::Doorway::from_scenario(
+        &Scenario::builtin("figure13").unwrap(),
+        "A",
+        &["B1", "B2"],
+        (11, 13),
+        (13, 12),
+        &[(12, 4), (3, 13), (10, 4)],
+    )
+    .unwrap()
+}
+
+/// The lines that tell the planner where `sc`'s walls and Figure 13's blocks are (CL, then NM
+/// for every wall point, B1, B2 and A1, then IS at (3,2)), as an operator would type them.
+#[allow(dead_code)] // Each test binary uses its own part of this module.
+pub fn figure13_naming(sc: &Scenario) -> Vec<String> {
+    let w = table::formal::World::from_scenario(sc);
+    let mut script = vec!["CL".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    script.extend(
+        [
+            "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",
+        ]
+        .map(String::from),
     );
-    let table = Table::new(scenario).unwrap();
-    let mut sys = RigSystem::new(table, RigOptions::default());
-    sys.load_image(&asm.image);
-    sys.start(addr::START);
-    Session { sys, asm }
+    script
+}
+
+/// Types each of `bad` (a command's lines) and checks that the planner refused it: a `?` and
+/// READY at the end.
+#[allow(dead_code)] // Each test binary uses its own part of this module.
+pub fn refuses_each(s: &mut Session, bad: &[Vec<&str>]) {
+    for lines in bad {
+        let before = s.text().len();
+        say(s, lines);
+        let typed = &s.text()[before..];
+        assert!(
+            typed.contains('?') && typed.ends_with("READY\n"),
+            "{lines:?}: {typed}"
+        );
+    }
 }
