@@ -157,7 +157,7 @@ fn stopping_and_continuing_gives_the_same_cycles_as_not_stopping() {
         "Breakpoint, PC: 0210 (TSF)  AC=0310 L=0 MQ=0000\n\
          Breakpoint, PC: 0210 (TSF)  AC=0310 L=0 MQ=0000\n\
          PC: 0211 (JMP LOOP)  AC=0310 L=0 MQ=0000\n\
-         0204\n\
+         0204 (START+4)\n\
          H\n\
          Breakpoint, PC: 0204 (JMS TYPE)  AC=0311 L=0 MQ=0000\n\
          I\n\

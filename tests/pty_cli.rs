@@ -417,6 +417,7 @@ fn the_rig_console_shows_fords_passes_and_writes_their_frames() {
     t.expect("manip8> ");
     t.type_keys("E -m ALGRTM\r");
     t.expect(" ALGRTM,\t");
+    t.expect("manip8> ");
     t.type_keys("CONT\r");
     t.expect_screen(&["Ford: thesis-maze from (05,09)", "┌ PDP-8/I"]);
     t.type_keys(CTRL_Q);
@@ -445,9 +446,15 @@ fn ctrl_e_in_manip8_run_knows_the_planners_labels_and_stops_at_its_breakpoints()
     // The planner's labels, embedded at build time: in the disassembly and as an address.
     t.type_keys("E -m ALGRTM\r");
     t.expect(" ALGRTM,\t");
+    t.expect("manip8> ");
+    // Each command once the prompt is back, as a person types them: the line editor drops
+    // keys typed ahead of its prompt while it puts the terminal in raw mode.
     t.type_keys("BREAK ALGRTM+1\r");
+    t.expect("manip8> ");
     t.type_keys("SHOW BREAK\r");
-    t.expect("ALGRTM+1");
+    t.expect("SHOW BREAK");
+    let shown = t.expect("manip8> ");
+    assert!(shown.contains("(ALGRTM+1)"), "{shown:?}");
     t.type_keys("CONT\r");
     t.expect("Ctrl-E stops");
     // Back at the teletype (keys typed before its raw mode is on would go to the line

@@ -624,7 +624,7 @@ impl Monitor {
             "BREAK" | "BREAKS" => {
                 let list: Vec<String> = (0..=0o7777u16)
                     .filter(|a| m.is_breakpoint(*a))
-                    .map(|a| match self.symbols.label(a) {
+                    .map(|a| match self.symbols.name_of(a) {
                         Some(l) => format!("{a:04o} ({l})"),
                         None => format!("{a:04o}"),
                     })

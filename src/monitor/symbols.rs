@@ -48,6 +48,20 @@ impl Symbols {
         self.labels.get(&(address & 0o7777)).map(String::as_str)
     }
 
+    /// `address` by the nearest label at or below it on the same page: `ALGRTM`, `ALGRTM+1`
+    /// (the offset in octal, as PAL-8 writes it), or `None` when no label of its page is below
+    /// it.
+    pub fn name_of(&self, address: u16) -> Option<String> {
+        let address = address & 0o7777;
+        let page = address & 0o7600;
+        let (&at, name) = self.labels.range(page..=address).next_back()?;
+        Some(if at == address {
+            name.clone()
+        } else {
+            format!("{name}+{:o}", address - at)
+        })
+    }
+
     /// How many symbols are known.
     pub fn len(&self) -> usize {
         self.by_name.len()
@@ -166,6 +180,21 @@ impl Symbols {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_address_is_named_by_its_pages_nearest_label_below() {
+        let mut s = Symbols::new();
+        s.add("ALGRTM", 0o400, true);
+        s.add("PASS", 0o412, true);
+        s.add("K7", 0o402, false);
+        assert_eq!(s.name_of(0o400).as_deref(), Some("ALGRTM"));
+        assert_eq!(s.name_of(0o401).as_deref(), Some("ALGRTM+1"));
+        assert_eq!(s.name_of(0o411).as_deref(), Some("ALGRTM+11"));
+        assert_eq!(s.name_of(0o577).as_deref(), Some("PASS+165"));
+        // Not across a page boundary, and not from an equate.
+        assert_eq!(s.name_of(0o377), None);
+        assert_eq!(s.name_of(0o600), None);
+    }
 
     #[test]
     fn labels_name_addresses_and_equates_do_not() {
