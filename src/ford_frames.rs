@@ -349,6 +349,22 @@ pub struct Panel<'a> {
     pub run: &'a FordRun,
 }
 
+/// Makes sure `dir` is a directory the frames can go into (creating it and its parents).
+fn frames_directory(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!(
+            "--svg-passes {}: this is a file, not a directory",
+            dir.display()
+        );
+    }
+    std::fs::create_dir_all(dir).with_context(|| {
+        format!(
+            "--svg-passes {}: cannot create the directory",
+            dir.display()
+        )
+    })
+}
+
 /// Writes the frames of every run into `dir` (created if need be): `ford-RR-pass-PP.svg`,
 /// each run's panel with its `beside` panel (if any) to its right, a frame for every pass of
 /// the longer of the two (the shorter one stays on its last pass). Returns the files written.
@@ -358,7 +374,7 @@ pub fn write_frames(
     runs: &[FordRun],
     beside: Option<(&str, &[FordRun])>,
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    frames_directory(dir)?;
     let mut written = Vec::new();
     for (r, run) in runs.iter().enumerate() {
         let mut panels = vec![Panel { label, run }];
@@ -563,6 +579,10 @@ pub fn prepare(
     let planner = firmware_label == "built-in planner";
     if (args.walls_known || args.svg_passes.is_some()) && !planner {
         bail!("--walls-known and --svg-passes work with the built-in planner only");
+    }
+    if let Some(dir) = &args.svg_passes {
+        // Refused now rather than after a whole run: the frames are written at its end.
+        frames_directory(dir)?;
     }
     if args.walls_known {
         tell_walls(machine, scenario)?;

@@ -26,6 +26,8 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
     let mut monitor = Monitor::new(Symbols::new());
     prepare(&mut system, &mut monitor, args)?;
     if let Some(script) = &args.do_file {
+        // The switches as `--sr` sets them; the script says where to start (GO addr).
+        system.machine.set_switches(args.sr);
         return monitor::run_script_file(&mut system, &mut monitor, args, script);
     }
     system.machine.load_address(args.start);

@@ -100,7 +100,7 @@ fn examine_and_deposit_memory_registers_and_instructions_with_symbols() {
          0302:\t6031\tKSF\n\
          PC:\t0200\n\
          AC:\t1234\n\
-         L:\t0001\n\
+         L:\t1\n\
          MQ:\t0000\n\
          SR:\t7777\n"
     );
@@ -112,7 +112,12 @@ fn bad_commands_are_errors_naming_the_script_line() {
     for (script, needle) in [
         ("E 200\nFROB\n", "script.do:2: FROB"),
         ("D 200 TAD (5)\n", "needs more than one word"),
-        ("D 200 9999\n", "does not assemble"),
+        ("D 200 9999\n", "not an octal number"),
+        ("D PC 12345\n", "more than 12 bits"),
+        ("D 200 77777\n", "more than 12 bits"),
+        ("D L 2\n", "one bit, 0 or 1"),
+        ("SET HISTORY 99999999999\n", "up to 1048576"),
+        ("E -x 200\n", "the only option is -m"),
         ("E NOSUCH\n", "neither an octal address nor a known symbol"),
         ("D MB 1\n", "cannot be deposited"),
         ("STEP 0\n", "a count of instructions"),
@@ -127,6 +132,21 @@ fn bad_commands_are_errors_naming_the_script_line() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{script}: {err}");
         assert!(err.contains(needle), "{script}: {err}");
+    }
+}
+
+#[test]
+fn go_leaves_the_switch_register_alone() {
+    // LAS, HLT: the program reads its switches, which GO must not have set to 0200.
+    let (_, bin) = program("las", "las", "*200\n        LAS\n        HLT\n$\n");
+    let out = ok(&monitor(
+        "las",
+        &[bin.to_str().unwrap(), "--sr", "1234"],
+        "GO 200\nE AC SR L\nD SR 4321\nGO 200\nE AC\n",
+    ));
+    assert!(out.contains("HALT instruction, PC: 0202"), "{out}");
+    for line in ["AC:\t1234", "SR:\t1234", "L:\t0", "AC:\t4321"] {
+        assert!(out.lines().any(|l| l == line), "{line:?} in {out}");
     }
 }
 

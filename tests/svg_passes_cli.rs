@@ -95,4 +95,22 @@ fn bad_input_to_the_frames_is_refused_plainly() {
     // --svg-passes-beside alone.
     let out = manip8_run(&["--svg-passes-beside", "maze"]);
     assert_eq!(out.status.code(), Some(2), "clap's usage error");
+    // A file where the directory should be, and a directory that cannot be made: refused
+    // before the run (with --limit-time 60 a run would take its minute of emulated time and
+    // print the planner's READY first).
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").expect("a file");
+    for (target, needle) in [
+        (file.clone(), "this is a file, not a directory"),
+        (file.join("below"), "cannot create the directory"),
+    ] {
+        let out = manip8_run(&["--svg-passes", target.to_str().unwrap()]);
+        assert_ne!(out.status.code(), Some(0));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{target:?}: {err}");
+        assert!(
+            !String::from_utf8_lossy(&out.stdout).contains("READY"),
+            "refused before the run"
+        );
+    }
 }

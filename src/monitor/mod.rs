@@ -253,6 +253,12 @@ impl Monitor {
         let pc = system.machine.cpu().pc;
         match verb {
             "E" | "EX" | "EXAMINE" => {
+                if let Some(flag) = args
+                    .iter()
+                    .find(|a| a.starts_with('-') && !a.eq_ignore_ascii_case("-m"))
+                {
+                    bail!("EXAMINE {flag}: the only option is -m (symbolic)");
+                }
                 let symbolic = args.iter().any(|a| a.eq_ignore_ascii_case("-m"));
                 let items: Vec<&String> = args.iter().filter(|a| !a.starts_with('-')).collect();
                 if items.is_empty() {
@@ -323,7 +329,11 @@ impl Monitor {
                     [a] => parse::address(a, &self.symbols, pc)?,
                     _ => bail!("GO [address]"),
                 };
+                // LOAD ADD through the switches, as at the panel, then the switches as they
+                // were: SIMH's GO leaves SR alone, and a program may read its options there.
+                let sr = system.machine.cpu().sr;
                 system.machine.load_address(start);
+                system.machine.set_switches(sr);
                 system.machine.start();
                 return Ok(Flow::Run);
             }
@@ -337,9 +347,13 @@ impl Monitor {
             "SH" | "SHOW" => self.show(system, args, out)?,
             "SET" => match args {
                 [what, n] if what.eq_ignore_ascii_case("HISTORY") => {
-                    let n: usize = n
-                        .parse()
-                        .with_context(|| format!("SET HISTORY {n}: a count (decimal)"))?;
+                    let n: usize =
+                        n.parse()
+                            .ok()
+                            .filter(|n| *n <= MAX_HISTORY)
+                            .with_context(|| {
+                                format!("SET HISTORY {n}: a count (decimal) up to {MAX_HISTORY}")
+                            })?;
                     if n == 0 {
                         system.machine.disable_history();
                     } else {
@@ -441,8 +455,9 @@ impl Monitor {
     /// A value to deposit: octal, or an instruction assembled by pal8 at `address` with the
     /// program's symbols.
     fn value(&self, system: &System, text: &str, address: u16) -> Result<u16> {
-        if let Ok(v) = parse::octal(text) {
-            return Ok(v);
+        // A number is a number (its range checked), not an expression for pal8 to truncate.
+        if text.bytes().all(|b| b.is_ascii_digit()) {
+            return parse::octal(text);
         }
         let options = disasm_options(&system.machine);
         let mut source = String::new();
@@ -487,7 +502,11 @@ impl Monitor {
                     // The 8/I's IR holds the opcode only (bits 0-2; MB has the rest).
                     Register::Ir => m.ir() & 0o7000,
                 };
-                let _ = writeln!(out, "{}:\t{v:04o}", r.name());
+                if matches!(r, Register::L | Register::Ion) {
+                    let _ = writeln!(out, "{}:\t{v}", r.name());
+                } else {
+                    let _ = writeln!(out, "{}:\t{v:04o}", r.name());
+                }
             }
             Target::Memory(a, b) => {
                 for addr in a..=b {
@@ -557,6 +576,7 @@ impl Monitor {
             out.push('\n');
         }
         let why = match reason {
+            StopReason::Halted if !stopped_by_a_hlt(&system.machine) => "Machine stopped, ",
             StopReason::Halted => "HALT instruction, ",
             StopReason::Breakpoint(_) => "Breakpoint, ",
             _ => "",
@@ -660,6 +680,7 @@ impl Monitor {
     ) -> Result<()> {
         self.flush_punches(system)?;
         let why = match ended.outcome {
+            Outcome::Halted if !stopped_by_a_hlt(&system.machine) => "Machine stopped",
             Outcome::Halted => "HALT instruction",
             Outcome::Breakpoint => "Breakpoint",
             Outcome::Interrupted => "Simulation stopped",
@@ -677,6 +698,16 @@ impl Monitor {
     }
 }
 
+/// The most instructions `SET HISTORY` keeps (about 24 MB of history).
+const MAX_HISTORY: usize = 1 << 20;
+
+/// Whether the machine's last instruction was a HLT (the lamps show the HLT: IR OPR, MB a
+/// group-2 word with the HLT bit), not a machine that was never started or was stopped by STOP.
+fn stopped_by_a_hlt(m: &pdp8::machine::Machine) -> bool {
+    let l = m.lights();
+    l.ir == 0o7000 && l.mb & 0o7403 == 0o7402
+}
+
 /// Takes what the teleprinter has printed, as text.
 fn take_printed(system: &mut System) -> String {
     let codes = system.machine.device_mut(system.console).take_output();
@@ -692,6 +723,9 @@ fn deposit_register(system: &mut System, r: Register, v: u16) -> Result<()> {
     match r {
         Register::Pc => cpu.pc = v,
         Register::Ac => cpu.ac = v,
+        Register::L | Register::Ion if v > 1 => {
+            bail!("DEPOSIT {}: one bit, 0 or 1", r.name())
+        }
         Register::L => cpu.link = v & 1 != 0,
         Register::Mq => cpu.mq = v,
         Register::Sr => cpu.sr = v,
