@@ -465,7 +465,14 @@ impl Regs {
         let pc = self.pc & WORD_MASK;
         let ir = mem[usize::from(pc)];
         self.pc = (pc + 1) & WORD_MASK;
-        match ir >> 7 {
+        // Masked although every word is within 12 bits, and IOT and OPR split by their own
+        // bits as the memory-reference instructions are: so the compiler sees 32 cases with
+        // almost as many different arms and makes one jump table with nothing in front of it.
+        // (With IOT and OPR as two ranges it tested the range first and laid out IOT and OPR
+        // as the straight-line path, a taken branch before every memory-reference
+        // instruction, and each OPR then tested bit 3 for its group in one shared branch, the
+        // mispredicted kind described above.)
+        match (ir >> 7) & 0o37 {
             0o00 => self.memory_reference::<0, false, false>(ir, pc, mem, t, now),
             0o01 => self.memory_reference::<0, false, true>(ir, pc, mem, t, now),
             0o02 => self.memory_reference::<0, true, false>(ir, pc, mem, t, now),
@@ -490,11 +497,36 @@ impl Regs {
             0o25 => self.memory_reference::<5, false, true>(ir, pc, mem, t, now),
             0o26 => self.memory_reference::<5, true, false>(ir, pc, mem, t, now),
             0o27 => self.memory_reference::<5, true, true>(ir, pc, mem, t, now),
-            0o30..=0o33 => {
+            // 6000-6177: devices 00-17, so possibly the processor's own IOTs (device 00).
+            0o30 => {
                 *now += t.iot_time(ir);
                 Flow::Iot(ir)
             }
-            _ => self.operate(ir, pc, t, model, sr, now),
+            // 6200-7777: devices 20-77.
+            0o31..=0o33 => {
+                *now += t.iot;
+                Flow::Iot(ir)
+            }
+            // Group 1 without and with CLA.
+            0o34 => {
+                *now += t.fetch;
+                self.group1_cla::<false>(ir, pc, model);
+                Flow::Next
+            }
+            0o35 => {
+                *now += t.fetch;
+                self.group1_cla::<true>(ir, pc, model);
+                Flow::Next
+            }
+            // Group 2 and group 3.
+            _ => {
+                if ir & 1 == 0 {
+                    *now += t.fetch;
+                    self.group2(ir, sr)
+                } else {
+                    Flow::Group3(ir)
+                }
+            }
         }
     }
 
@@ -620,6 +652,17 @@ impl Regs {
     #[inline(always)]
     pub(crate) fn group1(&mut self, ir: u16, pc: u16, model: Model) {
         if ir & 0o200 != 0 {
+            self.group1_cla::<true>(ir, pc, model);
+        } else {
+            self.group1_cla::<false>(ir, pc, model);
+        }
+    }
+
+    /// [`Regs::group1`] with its CLA bit (`ir & 0o200`) known to be `CLA`.
+    #[inline(always)]
+    fn group1_cla<const CLA: bool>(&mut self, ir: u16, pc: u16, model: Model) {
+        debug_assert_eq!(ir & 0o200 != 0, CLA);
+        if CLA {
             self.ac = 0;
         }
         if ir & 0o100 != 0 {

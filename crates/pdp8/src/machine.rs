@@ -15,6 +15,7 @@
 
 mod idle;
 mod io;
+mod slot;
 
 use std::any::Any;
 use std::marker::PhantomData;
@@ -253,16 +254,18 @@ impl Machine {
             if let Some(other) = self.io.device_for_code(code) {
                 return Err(MachineError::DeviceCodeClash {
                     code,
-                    existing: self.io.devices[other.0].name(),
+                    existing: self.io.devices[other.0].device().name(),
                     new: name,
                 });
             }
         }
         let id = DeviceId(self.io.devices.len());
-        for &code in device.device_codes() {
-            self.io.claim(code, id);
+        let codes = device.device_codes().to_vec();
+        let slot = slot::Slot::new(device);
+        for code in codes {
+            self.io.claim(code, id, slot.flag_kind(code));
         }
-        self.io.devices.push(Box::new(device));
+        self.io.devices.push(slot);
         Ok(DeviceHandle {
             id,
             _type: PhantomData,
@@ -271,14 +274,14 @@ impl Machine {
 
     /// The device behind `handle`.
     pub fn device<D: Device>(&self, handle: DeviceHandle<D>) -> &D {
-        let any: &dyn Any = self.io.devices[handle.id.0].as_ref();
+        let any: &dyn Any = self.io.devices[handle.id.0].as_any();
         any.downcast_ref::<D>()
             .expect("a DeviceHandle always names a device of its own type")
     }
 
     /// The device behind `handle`, writable.
     pub fn device_mut<D: Device>(&mut self, handle: DeviceHandle<D>) -> &mut D {
-        let any: &mut dyn Any = self.io.devices[handle.id.0].as_mut();
+        let any: &mut dyn Any = self.io.devices[handle.id.0].as_any_mut();
         any.downcast_mut::<D>()
             .expect("a DeviceHandle always names a device of its own type")
     }
@@ -308,7 +311,7 @@ impl Machine {
 
     /// The name of device `id`, if there is one.
     pub fn device_name(&self, id: DeviceId) -> Option<&'static str> {
-        self.io.devices.get(id.0).map(|d| d.name())
+        self.io.devices.get(id.0).map(|d| d.device().name())
     }
 
     /// The device answering 6-bit `code`, if any.
@@ -640,10 +643,10 @@ impl Machine {
             }
             let stop_at = next_stop(self.io.scheduler.next_due(), until);
             match (count_limit, self.idle_skip) {
-                (Some(c), true) => self.fast::<true, true>(stop_at, until, c),
-                (Some(c), false) => self.fast::<true, false>(stop_at, until, c),
-                (None, true) => self.fast::<false, true>(stop_at, until, u64::MAX),
-                (None, false) => self.fast::<false, false>(stop_at, until, u64::MAX),
+                (Some(c), true) => self.fast_for_model::<true, true>(stop_at, until, c),
+                (Some(c), false) => self.fast_for_model::<true, false>(stop_at, until, c),
+                (None, true) => self.fast_for_model::<false, true>(stop_at, until, u64::MAX),
+                (None, false) => self.fast_for_model::<false, false>(stop_at, until, u64::MAX),
             }
             if let Some(id) = self.io.take_stop() {
                 return StopReason::DeviceRequest(id);
@@ -651,6 +654,24 @@ impl Machine {
             if !self.cpu.run {
                 return StopReason::Halted;
             }
+        }
+    }
+
+    /// [`Machine::fast`] compiled for this machine's model (`E8`: the 8/E), so that its timing
+    /// table is a constant: the times become immediates in the instruction arms rather than
+    /// values the loop keeps in registers (it has more live values than the host has
+    /// registers, and each one freed is one fewer spilled), and the model's rotate variants
+    /// are decided at compile time.
+    #[inline(always)]
+    fn fast_for_model<const COUNTED: bool, const IDLE: bool>(
+        &mut self,
+        stop_at: Nanos,
+        until: Option<Nanos>,
+        count_limit: u64,
+    ) {
+        match self.features.model {
+            Model::Pdp8I => self.fast::<COUNTED, IDLE, false>(stop_at, until, count_limit),
+            Model::Pdp8E => self.fast::<COUNTED, IDLE, true>(stop_at, until, count_limit),
         }
     }
 
@@ -674,13 +695,19 @@ impl Machine {
     /// limit); and the ordinary loop then carries on from the iteration boundary reached, so it
     /// makes the final approach to the stop itself.
     #[inline(never)]
-    fn fast<const COUNTED: bool, const IDLE: bool>(
+    fn fast<const COUNTED: bool, const IDLE: bool, const E8: bool>(
         &mut self,
         mut stop_at: Nanos,
         until: Option<Nanos>,
         count_limit: u64,
     ) {
-        let t = self.timing;
+        // The model's constants (see `fast_for_model`); `self.timing` is always the model's.
+        let (t, model) = if E8 {
+            (Timing::PDP8E, Model::Pdp8E)
+        } else {
+            (Timing::PDP8I, Model::Pdp8I)
+        };
+        debug_assert!(self.timing == t && self.features.model == model);
         let f = self.features;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
@@ -688,7 +715,6 @@ impl Machine {
         let mem = self.memory.words_mut();
         let cpu = &mut self.cpu;
         let io = &mut self.io;
-        let timing = &self.timing;
         // The switches do not change during a run (only the host sets them).
         let sr = cpu.sr;
         // No probe before `probe_at` (an instruction count): see `idle`.
@@ -708,7 +734,7 @@ impl Machine {
                 break;
             }
             let start = now;
-            let flow = regs.step(mem, &t, f.model, sr, &mut now);
+            let flow = regs.step(mem, &t, model, sr, &mut now);
             count += 1;
             match flow {
                 Flow::Next => {}
@@ -744,8 +770,19 @@ impl Machine {
                 Flow::Iot(ir) => {
                     let at = start + t.fetch;
                     if ir & 0o770 != 0 {
-                        // A device: AC in, AC and skip out, by value (see `Io::device_iot`).
-                        let result = io.device_iot(ir, regs.ac, at);
+                        // A flag test (TSF, RSF, ...) is answered inline and changes nothing
+                        // the checks below look at. The device table is read through an
+                        // opaque reference here, so that the compiler does not hoist its
+                        // address and length into registers for the whole loop: that cost
+                        // every other instruction a reload at the top of the loop.
+                        if let Some(skip) = std::hint::black_box(&*io).flag_test(ir) {
+                            if skip {
+                                regs.pc = (regs.pc + 1) & WORD_MASK;
+                            }
+                            continue;
+                        }
+                        // A device: AC in, AC and skip out, by value (see `Io::loop_iot`).
+                        let result = io.loop_iot(ir, regs.ac, at);
                         regs.ac = result.ac;
                         if result.skip {
                             regs.pc = (regs.pc + 1) & WORD_MASK;
@@ -766,7 +803,7 @@ impl Machine {
                     // Group 3 or HLT. The clock goes through a copy: see above.
                     regs.store(cpu);
                     let mut clock = now;
-                    let flow = cpu.finish(other, mem, timing, f, &mut clock);
+                    let flow = cpu.finish(other, mem, &t, f, &mut clock);
                     now = clock;
                     regs = Regs::of(cpu);
                     if flow == Flow::Halt {

@@ -128,6 +128,7 @@ impl LineClock {
         self.missed
     }
 
+    #[inline(never)]
     fn enable_clock(&mut self, bus: &mut Bus<'_>) {
         if self.clock_enable {
             return;
@@ -146,6 +147,7 @@ impl LineClock {
         bus.schedule_at(self.tick_time(n), TOKEN_TICK);
     }
 
+    #[inline(never)]
     fn disable_clock(&mut self, bus: &mut Bus<'_>) {
         self.clock_enable = false;
         bus.cancel(TOKEN_TICK);
@@ -161,6 +163,7 @@ impl Device for LineClock {
         &[CLOCK_CODE]
     }
 
+    #[inline(always)]
     fn iot(&mut self, _code: u8, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
         let mut result = IotResult::unchanged(ac);
         match pulses.0 {

@@ -111,6 +111,7 @@ impl HighSpeedReader {
         Nanos::try_from((p + 1) * second / rate - p * second / rate).unwrap_or(Nanos::MAX)
     }
 
+    #[inline(never)]
     fn start_fetch(&mut self, bus: &mut Bus<'_>) {
         if self.fetching {
             return;
@@ -133,6 +134,7 @@ impl Device for HighSpeedReader {
         &[READER_CODE]
     }
 
+    #[inline(always)]
     fn iot(&mut self, _code: u8, pulses: Pulses, mut ac: u16, bus: &mut Bus<'_>) -> IotResult {
         let skip = pulses.iop1() && self.flag;
         if pulses.iop2() {
@@ -222,6 +224,18 @@ impl HighSpeedPunch {
     pub fn interrupt_condition(&self) -> bool {
         self.flag
     }
+
+    /// IOP4 (PPC, PLS): load the buffer and start punching. Out of line (it schedules), so the
+    /// IOT's flag test inlines into the run loop.
+    #[inline(never)]
+    fn load(&mut self, ac: u16, bus: &mut Bus<'_>) {
+        if self.punching {
+            self.overruns += 1;
+        }
+        self.buffer = low_byte(ac);
+        self.punching = true;
+        bus.schedule_in(PUNCH_FRAME_TIME, TOKEN_PUNCHED);
+    }
 }
 
 impl Device for HighSpeedPunch {
@@ -233,18 +247,14 @@ impl Device for HighSpeedPunch {
         &[PUNCH_CODE]
     }
 
+    #[inline(always)]
     fn iot(&mut self, _code: u8, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
         let skip = pulses.iop1() && self.flag;
         if pulses.iop2() {
             self.flag = false;
         }
         if pulses.iop4() {
-            if self.punching {
-                self.overruns += 1;
-            }
-            self.buffer = low_byte(ac);
-            self.punching = true;
-            bus.schedule_in(PUNCH_FRAME_TIME, TOKEN_PUNCHED);
+            self.load(ac, bus);
         }
         bus.set_interrupt_request(self.flag);
         IotResult { ac, skip }

@@ -1,6 +1,7 @@
 //! The I/O side of the machine: the device table, the event queue, the interrupt requests and
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
+use super::slot::{FlagKind, Slot};
 use crate::cpu::{Cpu, Features};
 use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses};
 use crate::model::Model;
@@ -13,9 +14,12 @@ const NO_DEVICE: u8 = u8::MAX;
 /// Devices, their codes, events and requests, kept apart from the CPU and memory so the hot
 /// loop can borrow both at once.
 pub(crate) struct Io {
-    pub(crate) devices: Vec<Box<dyn Device>>,
+    /// The devices, the standard ones by value (see [`Slot`]).
+    pub(crate) devices: Vec<Slot>,
     /// Device index for each 6-bit device code, or [`NO_DEVICE`].
     codes: [u8; 64],
+    /// Which flag, if any, IOP1 alone tests on each code (decided when the device is added).
+    flag_kinds: [FlagKind; 64],
     pub(crate) scheduler: Scheduler,
     pub(crate) requests: InterruptRequests,
     /// Set by a device through [`Bus::request_stop`].
@@ -29,6 +33,7 @@ impl Io {
         Self {
             devices: Vec::new(),
             codes: [NO_DEVICE; 64],
+            flag_kinds: [FlagKind::Absent; 64],
             scheduler: Scheduler::new(),
             requests: InterruptRequests::default(),
             stop_requested: false,
@@ -45,8 +50,9 @@ impl Io {
     }
 
     /// Claims `code` for device `id` (the caller has checked it is free and in range).
-    pub(crate) fn claim(&mut self, code: u8, id: DeviceId) {
+    pub(crate) fn claim(&mut self, code: u8, id: DeviceId, kind: FlagKind) {
         self.codes[usize::from(code)] = id.0 as u8;
+        self.flag_kinds[usize::from(code)] = kind;
     }
 
     /// Runs `f` on device `id` with a bus at time `now`, noting a stop request.
@@ -56,7 +62,7 @@ impl Io {
         now: Nanos,
         f: impl FnOnce(&mut dyn Device, &mut Bus<'_>) -> R,
     ) -> R {
-        let device = &mut self.devices[id.0];
+        let device = self.devices[id.0].device_mut();
         let mut bus = Bus::new(
             now,
             id,
@@ -64,17 +70,35 @@ impl Io {
             &mut self.requests,
             &mut self.stop_requested,
         );
-        let r = f(device.as_mut(), &mut bus);
-        if self.stop_requested && self.stop_device.is_none() {
-            self.stop_device = Some(id);
-        }
+        let r = f(device, &mut bus);
+        self.note_stop(id);
         r
     }
 
-    /// Delivers every event due at or before `now`, each at its own scheduled time.
+    /// Notes `id` as the device that asked to stop, if a stop was just requested and none was
+    /// noted yet.
+    #[inline(always)]
+    fn note_stop(&mut self, id: DeviceId) {
+        if self.stop_requested && self.stop_device.is_none() {
+            self.stop_device = Some(id);
+        }
+    }
+
+    /// Delivers every event due at or before `now`, each at its own scheduled time. Out of
+    /// line: the hot loop calls it, rarely next to its instructions.
+    #[inline(never)]
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
         while let Some(event) = self.scheduler.pop_due(now) {
-            self.with_bus(event.device, event.at, |d, bus| d.event(event.token, bus));
+            let id = event.device;
+            let mut bus = Bus::new(
+                event.at,
+                id,
+                &mut self.scheduler,
+                &mut self.requests,
+                &mut self.stop_requested,
+            );
+            self.devices[id.0].event(event.token, &mut bus);
+            self.note_stop(id);
         }
     }
 
@@ -85,7 +109,15 @@ impl Io {
         for i in 0..self.devices.len() {
             let id = DeviceId(i);
             self.scheduler.cancel_all(id);
-            self.with_bus(id, now, |d, bus| d.initialize(bus));
+            let mut bus = Bus::new(
+                now,
+                id,
+                &mut self.scheduler,
+                &mut self.requests,
+                &mut self.stop_requested,
+            );
+            self.devices[i].initialize(&mut bus);
+            self.note_stop(id);
         }
     }
 
@@ -116,8 +148,9 @@ impl Io {
     /// pulses starting at `at`: the new AC (masked to 12 bits) and whether to skip. An IOT to
     /// an absent device is answered by no one: AC kept, no skip.
     ///
-    /// Values in and out, and inlined, so the hot loop can keep AC and PC in host registers
-    /// through a device IOT (only the device itself is called out of line).
+    /// Values in and out, and inlined with the standard devices' own decoding (see [`Slot`]),
+    /// so the hot loop keeps AC and PC in host registers through a device IOT; only an
+    /// extension device is called out of line.
     #[inline(always)]
     pub(crate) fn device_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
         let code = ((ir >> 3) & 0o77) as u8;
@@ -125,11 +158,75 @@ impl Io {
         let Some(id) = self.device_for_code(code) else {
             return IotResult::unchanged(ac);
         };
-        let result = self.with_bus(id, at, |d, bus| d.iot(code, pulses, ac, bus));
+        let mut bus = Bus::new(
+            at,
+            id,
+            &mut self.scheduler,
+            &mut self.requests,
+            &mut self.stop_requested,
+        );
+        let result = self.devices[id.0].iot(code, pulses, ac, &mut bus);
+        self.note_stop(id);
         IotResult {
             ac: result.ac & crate::cpu::WORD_MASK,
             skip: result.skip,
         }
+    }
+
+    /// If device IOT `ir` (code 01–77) only tests a flag of a standard device (TSF, RSF, PSF,
+    /// KSF with the flag up: see [`Slot::flag_test`]), or goes to no device at all, whether it
+    /// skips: it changes nothing, so the hot loop answers it inline, calls no device and
+    /// re-checks no request, stop or event. `None`: run it by [`Io::loop_iot`].
+    #[inline(always)]
+    pub(crate) fn flag_test(&self, ir: u16) -> Option<bool> {
+        let code = usize::from((ir >> 3) & 0o77);
+        match self.flag_kinds[code] {
+            FlagKind::None => None,
+            FlagKind::Absent => Some(false),
+            kind if ir & 7 == 1 => self
+                .devices
+                .get(usize::from(self.codes[code]))?
+                .flag_test(kind),
+            _ => None,
+        }
+    }
+
+    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it, as
+    /// one out-of-line call: an extension device is called through its vtable from here, a
+    /// standard device by [`Io::standard_iot`] (out of line again, so that this function
+    /// stays small for the extension's sake).
+    #[inline(never)]
+    pub(crate) fn loop_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
+        let code = ((ir >> 3) & 0o77) as u8;
+        let index = self.codes[usize::from(code)];
+        match self.devices.get_mut(usize::from(index)) {
+            None => IotResult::unchanged(ac),
+            Some(Slot::Extension(device)) => {
+                let id = DeviceId(usize::from(index));
+                let mut bus = Bus::new(
+                    at,
+                    id,
+                    &mut self.scheduler,
+                    &mut self.requests,
+                    &mut self.stop_requested,
+                );
+                let result = device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus);
+                self.note_stop(id);
+                IotResult {
+                    ac: result.ac & crate::cpu::WORD_MASK,
+                    skip: result.skip,
+                }
+            }
+            Some(_) => self.standard_iot(ir, ac, at),
+        }
+    }
+
+    /// [`Io::device_iot`] for a standard device, its decoding inlined here. Out of line on
+    /// purpose: inlined into the hot loop, the standard devices' decoding crowded its
+    /// registers (measured: a TSF loop gained 15 % and every other loop lost 10-20 %).
+    #[inline(never)]
+    fn standard_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
+        self.device_iot(ir, ac, at)
     }
 
     /// Whether device IOT `ir` (code 01–77) with AC = `ac` is a pure poll (see

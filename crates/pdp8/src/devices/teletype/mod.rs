@@ -521,13 +521,51 @@ impl Teletype {
         }
     }
 
+    /// Asks once to stop when the program wants input that is not coming (see
+    /// [`Teletype::set_wake_on_input`]). The test of the option is inlined into the IOT; the
+    /// rest is out of line.
+    #[inline(always)]
     fn signal_input_wanted(&mut self, bus: &mut Bus<'_>) {
-        if self.wake_on_input && !self.input_wait_signalled && self.input_wanted() {
+        if self.wake_on_input {
+            self.signal_input_wanted_slow(bus);
+        }
+    }
+
+    #[inline(never)]
+    fn signal_input_wanted_slow(&mut self, bus: &mut Bus<'_>) {
+        if !self.input_wait_signalled && self.input_wanted() {
             self.input_wait_signalled = true;
             bus.request_stop();
         }
     }
 
+    /// IOP2 on code 03 (KCC, KRB): clear AC and the flag, advance the reader. Out of line: it
+    /// may start a frame.
+    #[inline(never)]
+    fn keyboard_clear(&mut self, bus: &mut Bus<'_>) {
+        self.keyboard_flag = false;
+        self.key_unread = false;
+        self.program_waiting = true;
+        self.reader_run = true;
+        self.pump(bus);
+        self.signal_input_wanted(bus);
+    }
+
+    /// IOP4 on code 04 (TPC, TLS): load the buffer and start printing. Out of line: it
+    /// schedules the character's end.
+    #[inline(never)]
+    fn printer_load(&mut self, ac: u16, bus: &mut Bus<'_>) {
+        if self.printing {
+            self.printer_overruns += 1;
+        }
+        self.printer_buffer = low_byte(ac);
+        self.printing = true;
+        bus.schedule_in(CHARACTER_TIME, TOKEN_PRINT);
+    }
+
+    /// Code 03 by pulses. Inlined (the machine calls the teletype statically), with the parts
+    /// that start or schedule anything out of line, so a KSF is a flag test in the run loop.
+    #[inline(always)]
     fn keyboard_iot(&mut self, pulses: Pulses, mut ac: u16, bus: &mut Bus<'_>) -> IotResult {
         let mut skip = false;
         if pulses.iop1() {
@@ -539,12 +577,7 @@ impl Teletype {
         }
         if pulses.iop2() {
             ac = 0;
-            self.keyboard_flag = false;
-            self.key_unread = false;
-            self.program_waiting = true;
-            self.reader_run = true;
-            self.pump(bus);
-            self.signal_input_wanted(bus);
+            self.keyboard_clear(bus);
         }
         if pulses.iop4() {
             ac |= u16::from(self.keyboard_buffer);
@@ -552,23 +585,21 @@ impl Teletype {
         IotResult { ac, skip }
     }
 
+    /// Code 04 by pulses; inlined like [`Teletype::keyboard_iot`].
+    #[inline(always)]
     fn printer_iot(&mut self, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
         let skip = pulses.iop1() && self.printer_flag;
         if pulses.iop2() {
             self.printer_flag = false;
         }
         if pulses.iop4() {
-            if self.printing {
-                self.printer_overruns += 1;
-            }
-            self.printer_buffer = low_byte(ac);
-            self.printing = true;
-            bus.schedule_in(CHARACTER_TIME, TOKEN_PRINT);
+            self.printer_load(ac, bus);
         }
         IotResult { ac, skip }
     }
 
     /// The KL8-E's whole-code IOTs; `None` when the code is decoded by pulses instead.
+    #[inline(never)]
     fn kl8e_iot(&mut self, code: u8, pulses: Pulses, ac: u16) -> Option<IotResult> {
         if self.variant != Kl8Variant::Kl8E {
             return None;
@@ -601,8 +632,14 @@ impl Device for Teletype {
         &[KEYBOARD_CODE, PRINTER_CODE]
     }
 
+    #[inline(always)]
     fn iot(&mut self, code: u8, pulses: Pulses, ac: u16, bus: &mut Bus<'_>) -> IotResult {
-        let result = if let Some(r) = self.kl8e_iot(code, pulses, ac) {
+        let kl8e = if self.variant == Kl8Variant::Kl8E {
+            self.kl8e_iot(code, pulses, ac)
+        } else {
+            None
+        };
+        let result = if let Some(r) = kl8e {
             if code == KEYBOARD_CODE && pulses.0 == 0 {
                 // KCF read the character: a polite typist may send the next one.
                 self.pump(bus);

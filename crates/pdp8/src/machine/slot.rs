@@ -1,0 +1,328 @@
+//! One entry of the machine's device table: the standard devices by their own type, any other
+//! device behind the [`Device`] trait object.
+//!
+//! Why: an IOT is the commonest instruction of a waiting program (`KSF; JMP .-1`), and through a
+//! `Box<dyn Device>` every one of them was an indirect call the compiler could not see into, so
+//! the hot loop saved its registers around it and the device's own decoding ran out of line:
+//! half the time of an `IOT; JMP .-1` loop. The devices `System` fits (KL8/I, PR8/I, PP8/I,
+//! KW8/I) are known to this crate, so the table holds them by value and [`Slot::iot`] calls
+//! them statically; their skip tests then compile into the run loop as a few loads and a
+//! compare. A device from outside the crate (the rig's, a test's) is recognised by nothing
+//! and keeps the trait object: the same [`Device`] contract, one virtual call.
+//!
+//! Which kind a device is gets decided once, when it is added ([`Slot::new`], by its type), so
+//! nothing changes for a caller of [`crate::machine::Machine::add_device`] or
+//! [`crate::machine::Machine::device`].
+
+use std::any::Any;
+
+use crate::device::{Bus, Device, IotResult, Pulses};
+use crate::devices::{HighSpeedPunch, HighSpeedReader, LineClock, Teletype};
+
+/// What IOP1 alone (the skip IOT) does on one device code, for the hot loop's inline answer
+/// ([`Slot::flag_test`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum FlagKind {
+    /// No device on the code: the IOT does nothing.
+    Absent,
+    /// Not known here: run the device's `iot`.
+    None,
+    /// The teletype's printer flag (TSF).
+    Printer,
+    /// The teletype's keyboard flag (KSF).
+    Keyboard,
+    /// The reader's flag (RSF).
+    Reader,
+    /// The punch's flag (PSF).
+    Punch,
+}
+
+/// A device in the machine's table.
+pub(crate) enum Slot {
+    /// The KL8/I (or KL8-E) console teletype.
+    Teletype(Teletype),
+    /// The PR8/I high-speed reader.
+    Reader(HighSpeedReader),
+    /// The PP8/I high-speed punch.
+    Punch(HighSpeedPunch),
+    /// The KW8/I line clock.
+    Clock(LineClock),
+    /// Any other device, called through its vtable.
+    Extension(Box<dyn Device>),
+}
+
+/// Runs `$body` with `$d` bound to the slot's device by its own type (a static call for the
+/// standard devices, a virtual one for an extension).
+macro_rules! on_device {
+    ($slot:expr, $d:ident => $body:expr) => {
+        match $slot {
+            Slot::Teletype($d) => $body,
+            Slot::Reader($d) => $body,
+            Slot::Punch($d) => $body,
+            Slot::Clock($d) => $body,
+            Slot::Extension($d) => $body,
+        }
+    };
+}
+
+/// Moves `device` out of `holder` if it is a `T` (the standard devices are recognised by
+/// their type, without `unsafe`: through `Any` on an `Option` that can be emptied).
+fn take_as<T: Device, D: Device>(holder: &mut Option<D>) -> Option<T> {
+    let any: &mut dyn Any = holder;
+    any.downcast_mut::<Option<T>>().and_then(Option::take)
+}
+
+impl Slot {
+    /// The slot for `device`: by value if it is one of the standard devices, boxed otherwise.
+    pub(crate) fn new<D: Device>(device: D) -> Slot {
+        let mut holder = Some(device);
+        if let Some(d) = take_as::<Teletype, D>(&mut holder) {
+            return Slot::Teletype(d);
+        }
+        if let Some(d) = take_as::<HighSpeedReader, D>(&mut holder) {
+            return Slot::Reader(d);
+        }
+        if let Some(d) = take_as::<HighSpeedPunch, D>(&mut holder) {
+            return Slot::Punch(d);
+        }
+        if let Some(d) = take_as::<LineClock, D>(&mut holder) {
+            return Slot::Clock(d);
+        }
+        match holder {
+            Some(d) => Slot::Extension(Box::new(d)),
+            // Every branch above that emptied the holder returned.
+            None => unreachable!("a device is moved out of its holder only to be returned"),
+        }
+    }
+
+    /// The device as a trait object (for the host's rare calls).
+    pub(crate) fn device(&self) -> &dyn Device {
+        on_device!(self, d => d.as_ref_dyn())
+    }
+
+    /// The device as a writable trait object.
+    pub(crate) fn device_mut(&mut self) -> &mut dyn Device {
+        on_device!(self, d => d.as_mut_dyn())
+    }
+
+    /// The device as `Any`, for getting it back by its concrete type.
+    pub(crate) fn as_any(&self) -> &dyn Any {
+        on_device!(self, d => d.as_any_ref())
+    }
+
+    /// The device as writable `Any`.
+    pub(crate) fn as_any_mut(&mut self) -> &mut dyn Any {
+        on_device!(self, d => d.as_any_mut())
+    }
+
+    /// [`Device::iot`], called statically for the standard devices. Inlined into the run loop,
+    /// so that a standard device's flag test needs no call at all.
+    #[inline(always)]
+    pub(crate) fn iot(
+        &mut self,
+        code: u8,
+        pulses: Pulses,
+        ac: u16,
+        bus: &mut Bus<'_>,
+    ) -> IotResult {
+        on_device!(self, d => d.iot(code, pulses, ac, bus))
+    }
+
+    /// Which flag IOP1 alone tests on `code` of this device, as far as the hot loop may
+    /// answer it without the device (see [`FlagKind`]); decided once, when the device is added.
+    pub(crate) fn flag_kind(&self, code: u8) -> FlagKind {
+        match self {
+            Slot::Teletype(_) if code == crate::devices::teletype::PRINTER_CODE => {
+                FlagKind::Printer
+            }
+            Slot::Teletype(_) if code == crate::devices::teletype::KEYBOARD_CODE => {
+                FlagKind::Keyboard
+            }
+            Slot::Reader(_) => FlagKind::Reader,
+            Slot::Punch(_) => FlagKind::Punch,
+            // The clock's skips (CSCF, CSF) clear the flag they test; an extension's IOTs are
+            // its own business.
+            _ => FlagKind::None,
+        }
+    }
+
+    /// IOP1 alone (the skip IOT: TSF, KSF, RSF, PSF) on the code whose [`FlagKind`] is `kind`:
+    /// if, for this device in its present state, it is nothing but a test of a flag (it
+    /// changes nothing, not even the interrupt request, and leaves AC as it is), whether it
+    /// skips; `None` when it must be run by [`Slot::iot`].
+    ///
+    /// These are the IOTs with which every program waits for a device. The hot loop answers
+    /// them from here, inline, instead of calling the device: no call, no bus, nothing to
+    /// re-check after it. Each answer is the one the device's `iot` gives, from the same flag
+    /// (a KSF that finds the keyboard flag down notes that the program waits for a key, so it
+    /// is run); the unit tests below compare the two.
+    #[inline(always)]
+    pub(crate) fn flag_test(&self, kind: FlagKind) -> Option<bool> {
+        match (kind, self) {
+            (FlagKind::Printer, Slot::Teletype(d)) => Some(d.printer_flag()),
+            (FlagKind::Keyboard, Slot::Teletype(d)) => d.keyboard_flag().then_some(true),
+            (FlagKind::Reader, Slot::Reader(d)) => Some(d.flag()),
+            (FlagKind::Punch, Slot::Punch(d)) => Some(d.flag()),
+            _ => None,
+        }
+    }
+
+    /// [`Device::is_pure_poll`].
+    #[inline]
+    pub(crate) fn is_pure_poll(&self, code: u8, pulses: Pulses, ac: u16) -> bool {
+        on_device!(self, d => d.is_pure_poll(code, pulses, ac))
+    }
+
+    /// [`Device::event`].
+    #[inline]
+    pub(crate) fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
+        on_device!(self, d => d.event(token, bus))
+    }
+
+    /// [`Device::initialize`].
+    pub(crate) fn initialize(&mut self, bus: &mut Bus<'_>) {
+        on_device!(self, d => d.initialize(bus))
+    }
+}
+
+/// Views of a device by reference, the same for a device held by value and a boxed one (so
+/// [`on_device!`] can bind either).
+trait Views {
+    fn as_ref_dyn(&self) -> &dyn Device;
+    fn as_mut_dyn(&mut self) -> &mut dyn Device;
+    fn as_any_ref(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<D: Device> Views for D {
+    fn as_ref_dyn(&self) -> &dyn Device {
+        self
+    }
+    fn as_mut_dyn(&mut self) -> &mut dyn Device {
+        self
+    }
+    fn as_any_ref(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Views for Box<dyn Device> {
+    fn as_ref_dyn(&self) -> &dyn Device {
+        self.as_ref()
+    }
+    fn as_mut_dyn(&mut self) -> &mut dyn Device {
+        self.as_mut()
+    }
+    fn as_any_ref(&self) -> &dyn Any {
+        let d: &dyn Device = self.as_ref();
+        d
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        let d: &mut dyn Device = self.as_mut();
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::device::IotResult;
+
+    struct Other;
+    impl Device for Other {
+        fn name(&self) -> &'static str {
+            "OTHER"
+        }
+        fn device_codes(&self) -> &[u8] {
+            &[0o50]
+        }
+        fn iot(&mut self, _: u8, _: Pulses, ac: u16, _: &mut Bus<'_>) -> IotResult {
+            IotResult::unchanged(ac)
+        }
+    }
+
+    /// Issues IOP1 alone on `code` of the bench's device and checks it against the inline
+    /// answer: the same skip, AC kept, and nothing else changed (device state, interrupt
+    /// request, events, stop) whenever the inline answer is given at all.
+    fn check_flag_test<D: Device + Clone + std::fmt::Debug>(
+        bench: &mut crate::devices::Bench<D>,
+        code: u8,
+        expect_answer: bool,
+    ) {
+        let slot = Slot::new(bench.device().clone());
+        let answer = slot.flag_test(slot.flag_kind(code));
+        assert_eq!(
+            answer.is_some(),
+            expect_answer,
+            "{code:02o}: {bench:?}",
+            bench = bench.device()
+        );
+        let before = format!("{:?}", bench.device());
+        let (requests, next) = (bench.requests(), bench.next_event_time());
+        let result = bench.iot(code, 1, 0o1234);
+        if let Some(skip) = answer {
+            assert_eq!(result, IotResult { ac: 0o1234, skip }, "{code:02o}");
+            assert_eq!(format!("{:?}", bench.device()), before, "{code:02o}");
+            assert_eq!(bench.requests(), requests);
+            assert_eq!(bench.next_event_time(), next);
+            assert!(!bench.take_stop());
+        }
+    }
+
+    #[test]
+    fn the_inline_flag_tests_answer_as_the_devices_do() {
+        use crate::devices::Bench;
+        use crate::devices::teletype::{KEYBOARD_CODE, PRINTER_CODE};
+        let second = crate::time::SECOND;
+        for variant in [
+            crate::devices::Kl8Variant::Kl8I,
+            crate::devices::Kl8Variant::Kl8E,
+        ] {
+            let mut tty = Bench::new(Teletype::with_variant(variant));
+            check_flag_test(&mut tty, PRINTER_CODE, true);
+            // A KSF with the flag down notes the wait: the device runs it.
+            check_flag_test(&mut tty, KEYBOARD_CODE, false);
+            tty.iot(PRINTER_CODE, 6, 0o301);
+            tty.with_bus(|d, bus| d.type_text("A", bus));
+            tty.spend(second);
+            assert!(tty.device().printer_flag() && tty.device().keyboard_flag());
+            check_flag_test(&mut tty, PRINTER_CODE, true);
+            check_flag_test(&mut tty, KEYBOARD_CODE, true);
+        }
+        let mut reader = Bench::new(HighSpeedReader::new());
+        check_flag_test(&mut reader, 0o01, true);
+        reader.with_bus(|d, bus| d.load_tape(vec![1, 2, 3], bus));
+        reader.iot(0o01, 4, 0);
+        reader.spend(second);
+        assert!(reader.device().flag());
+        check_flag_test(&mut reader, 0o01, true);
+        let mut punch = Bench::new(HighSpeedPunch::new());
+        check_flag_test(&mut punch, 0o02, true);
+        punch.iot(0o02, 6, 0o55);
+        punch.spend(second);
+        assert!(punch.device().flag());
+        check_flag_test(&mut punch, 0o02, true);
+        let clock = Slot::new(LineClock::new());
+        assert_eq!(clock.flag_test(clock.flag_kind(0o13)), None);
+        let other = Slot::new(Other);
+        assert_eq!(other.flag_test(other.flag_kind(0o50)), None);
+    }
+
+    #[test]
+    fn the_standard_devices_are_held_by_value_and_others_boxed() {
+        assert!(matches!(Slot::new(Teletype::new()), Slot::Teletype(_)));
+        assert!(matches!(Slot::new(HighSpeedReader::new()), Slot::Reader(_)));
+        assert!(matches!(Slot::new(HighSpeedPunch::new()), Slot::Punch(_)));
+        assert!(matches!(Slot::new(LineClock::new()), Slot::Clock(_)));
+        let other = Slot::new(Other);
+        assert!(matches!(other, Slot::Extension(_)));
+        assert_eq!(other.device().name(), "OTHER");
+        assert!(other.as_any().downcast_ref::<Other>().is_some());
+        let tty = Slot::new(Teletype::new());
+        assert!(tty.as_any().downcast_ref::<Teletype>().is_some());
+        assert_eq!(tty.device().name(), "KL8/I");
+    }
+}
