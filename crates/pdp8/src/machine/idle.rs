@@ -126,7 +126,10 @@ fn probe_loop(
         if let Flow::Iot(ir) = flow {
             // A device IOT, exactly as the hot loop issues it.
             let ac = run.regs.ac;
-            let result = io.device_iot(ir, ac, start + t.fetch);
+            let result = match io.flag_test(ir) {
+                Some(skip) => crate::device::IotResult { ac, skip },
+                None => io.loop_iot(ir, ac, start + t.fetch),
+            };
             run.regs.ac = result.ac;
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;

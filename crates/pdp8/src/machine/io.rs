@@ -191,11 +191,11 @@ impl Io {
         }
     }
 
-    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it, as
-    /// one out-of-line call: an extension device is called through its vtable from here, a
-    /// standard device by [`Io::standard_iot`] (out of line again, so that this function
-    /// stays small for the extension's sake).
-    #[inline(never)]
+    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it. An
+    /// extension device is called through its vtable from here, inlined into the loop (one
+    /// virtual call, as every device was called before the standard ones were known by type);
+    /// a standard device by [`Io::standard_iot`], out of line.
+    #[inline(always)]
     pub(crate) fn loop_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
         let code = ((ir >> 3) & 0o77) as u8;
         let index = self.codes[usize::from(code)];
