@@ -769,35 +769,43 @@ impl Machine {
                 }
                 Flow::Iot(ir) => {
                     let at = start + t.fetch;
-                    if ir & 0o770 != 0 {
-                        // A flag test (TSF, RSF, ...) is answered inline and changes nothing
-                        // the checks below look at. The device table is read through an
-                        // opaque reference here, so that the compiler does not hoist its
-                        // address and length into registers for the whole loop: that cost
-                        // every other instruction a reload at the top of the loop.
+                    // Whether the IOT may have changed what the checks below look at.
+                    let changed = if ir & 0o770 != 0 {
+                        // A flag test (TSF, RSF, ...) is answered inline and changes nothing.
+                        // The device table is read through an opaque reference here, so that
+                        // the compiler does not hoist its address and length into registers
+                        // for the whole loop: that cost every other instruction a reload at
+                        // the top of the loop.
                         if let Some(skip) = std::hint::black_box(&*io).flag_test(ir) {
                             if skip {
                                 regs.pc = (regs.pc + 1) & WORD_MASK;
                             }
-                            continue;
-                        }
-                        // A device: AC in, AC and skip out, by value (see `Io::loop_iot`).
-                        let result = io.loop_iot(ir, regs.ac, at);
-                        regs.ac = result.ac;
-                        if result.skip {
-                            regs.pc = (regs.pc + 1) & WORD_MASK;
+                            false
+                        } else {
+                            // A device: AC in, AC and skip out, by value (see `Io::loop_iot`).
+                            let result = io.loop_iot(ir, regs.ac, at);
+                            regs.ac = result.ac;
+                            if result.skip {
+                                regs.pc = (regs.pc + 1) & WORD_MASK;
+                            }
+                            true
                         }
                     } else {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
                         io.iot(cpu, ir, at, f);
                         regs = Regs::of(cpu);
+                        true
+                    };
+                    // (No `continue` for the flag test: a second way back to the top of the
+                    // loop made the compiler shuffle registers at every instruction.)
+                    if changed {
+                        if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
+                            ended_by = Some(ir);
+                            break;
+                        }
+                        stop_at = next_stop(io.scheduler.next_due(), until);
                     }
-                    if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
-                        ended_by = Some(ir);
-                        break;
-                    }
-                    stop_at = next_stop(io.scheduler.next_due(), until);
                 }
                 other => {
                     // Group 3 or HLT. The clock goes through a copy: see above.
