@@ -466,12 +466,13 @@ impl Regs {
         let ir = mem[usize::from(pc)];
         self.pc = (pc + 1) & WORD_MASK;
         // Masked although every word is within 12 bits, and IOT and OPR split by their own
-        // bits as the memory-reference instructions are: so the compiler sees 32 cases with
-        // almost as many different arms and makes one jump table with nothing in front of it.
-        // (With IOT and OPR as two ranges it tested the range first and laid out IOT and OPR
-        // as the straight-line path, a taken branch before every memory-reference
-        // instruction, and each OPR then tested bit 3 for its group in one shared branch, the
-        // mispredicted kind described above.)
+        // bits as the memory-reference instructions are (IOT by whether device 00 is among
+        // its codes, OPR by group and CLA): so the compiler sees 32 cases with almost as many
+        // different arms and makes one jump table, entered straight. With IOT and OPR as two
+        // ranges it tested the range first and laid out IOT and OPR as the straight-line
+        // path, a taken branch before every memory-reference instruction; and each OPR then
+        // tested bit 3 for its group in one shared branch, the mispredicted kind described
+        // above.
         match (ir >> 7) & 0o37 {
             0o00 => self.memory_reference::<0, false, false>(ir, pc, mem, t, now),
             0o01 => self.memory_reference::<0, false, true>(ir, pc, mem, t, now),
@@ -518,15 +519,9 @@ impl Regs {
                 self.group1_cla::<true>(ir, pc, model);
                 Flow::Next
             }
-            // Group 2 and group 3.
-            _ => {
-                if ir & 1 == 0 {
-                    *now += t.fetch;
-                    self.group2(ir, sr)
-                } else {
-                    Flow::Group3(ir)
-                }
-            }
+            // Group 2 (and group 3, bit 11) without and with CLA.
+            0o36 => self.group2_or_3::<false>(ir, t, sr, now),
+            _ => self.group2_or_3::<true>(ir, t, sr, now),
         }
     }
 
@@ -727,10 +722,39 @@ impl Regs {
         self.ac = lac & WORD_MASK;
     }
 
+    /// An OPR with bit 3 set, its CLA bit known to be `CLA`: group 2 (one fetch cycle,
+    /// counted here), or group 3 handed back.
+    #[inline(always)]
+    fn group2_or_3<const CLA: bool>(
+        &mut self,
+        ir: u16,
+        t: &Timing,
+        sr: u16,
+        now: &mut Nanos,
+    ) -> Flow {
+        debug_assert_eq!(ir & 0o200 != 0, CLA);
+        if ir & 1 == 0 {
+            *now += t.fetch;
+            self.group2_cla::<CLA>(ir, sr)
+        } else {
+            Flow::Group3(ir)
+        }
+    }
+
     /// Group 2: the skip test on AC and L as they were, then CLA, then OSR (`sr` is the
     /// switch register), then HLT (returned as [`Flow::Halt`]; the caller clears RUN).
     #[inline(always)]
     pub(crate) fn group2(&mut self, ir: u16, sr: u16) -> Flow {
+        if ir & 0o200 != 0 {
+            self.group2_cla::<true>(ir, sr)
+        } else {
+            self.group2_cla::<false>(ir, sr)
+        }
+    }
+
+    /// [`Regs::group2`] with its CLA bit (`ir & 0o200`) known to be `CLA`.
+    #[inline(always)]
+    fn group2_cla<const CLA: bool>(&mut self, ir: u16, sr: u16) -> Flow {
         let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
             || (ir & 0o040 != 0 && self.ac == 0)
             || (ir & 0o020 != 0 && self.link);
@@ -740,7 +764,7 @@ impl Regs {
         if skip {
             self.pc = (self.pc + 1) & WORD_MASK;
         }
-        if ir & 0o200 != 0 {
+        if CLA {
             self.ac = 0;
         }
         if ir & 0o004 != 0 {

@@ -109,11 +109,16 @@ proptest! {
         prop_assert!(c.ac <= 0o7777 && c.pc <= 0o7777 && c.mq <= 0o7777);
         prop_assert!(m.memory().words().iter().all(|&w| w <= 0o7777));
         // Every instruction is at least one fetch and at most FETCH + DEFER + EXECUTE (or an
-        // IOT), plus one interrupt cycle per instruction at most.
+        // IOT, or with the KE8/I its longest instruction: a shift of 31 places, the fetch,
+        // the shift count's cycle and 31 steps, 11.44 µs on the 8/I), plus one interrupt cycle
+        // per instruction at most. (Without the EAE term, random images full of long shifts
+        // broke the bound.)
         let t = m.timing();
         let n = m.instructions();
+        let eae_longest = if s.eae { 11_440 } else { 0 };
+        let longest = t.mri(true, true).max(t.iot).max(eae_longest);
         prop_assert!(m.now() >= n * t.fetch);
-        prop_assert!(m.now() <= n * (t.mri(true, true).max(t.iot) + t.interrupt));
+        prop_assert!(m.now() <= n * (longest + t.interrupt));
     }
 
     #[test]
