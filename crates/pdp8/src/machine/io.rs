@@ -148,9 +148,9 @@ impl Io {
     /// pulses starting at `at`: the new AC (masked to 12 bits) and whether to skip. An IOT to
     /// an absent device is answered by no one: AC kept, no skip.
     ///
-    /// Values in and out, and inlined with the standard devices' own decoding (see [`Slot`]),
-    /// so the hot loop keeps AC and PC in host registers through a device IOT; only an
-    /// extension device is called out of line.
+    /// Values in and out, and inlined with the standard devices' own decoding (see [`Slot`]):
+    /// the slow paths call it directly, the hot loop by [`Io::flag_test`] and
+    /// [`Io::loop_iot`].
     #[inline(always)]
     pub(crate) fn device_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
         let code = ((ir >> 3) & 0o77) as u8;
