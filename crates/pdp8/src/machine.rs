@@ -772,11 +772,7 @@ impl Machine {
                     // Whether the IOT may have changed what the checks below look at.
                     let changed = if ir & 0o770 != 0 {
                         // A flag test (TSF, RSF, ...) is answered inline and changes nothing.
-                        // The device table is read through an opaque reference here, so that
-                        // the compiler does not hoist its address and length into registers
-                        // for the whole loop: that cost every other instruction a reload at
-                        // the top of the loop.
-                        if let Some(skip) = std::hint::black_box(&*io).flag_test(ir) {
+                        if let Some(skip) = io.flag_test(ir) {
                             if skip {
                                 regs.pc = (regs.pc + 1) & WORD_MASK;
                             }

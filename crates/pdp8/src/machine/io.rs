@@ -84,9 +84,7 @@ impl Io {
         }
     }
 
-    /// Delivers every event due at or before `now`, each at its own scheduled time. Out of
-    /// line: the hot loop calls it, rarely next to its instructions.
-    #[inline(never)]
+    /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
         while let Some(event) = self.scheduler.pop_due(now) {
             let id = event.device;
@@ -183,8 +181,11 @@ impl Io {
         match self.flag_kinds[code] {
             FlagKind::None => None,
             FlagKind::Absent => Some(false),
-            kind if ir & 7 == 1 => self
-                .devices
+            // The device table is reached through an opaque reference, so that the compiler
+            // does not hoist its address and length into registers for the whole hot loop
+            // (that cost every other instruction a reload at the top of the loop); only this
+            // path pays for it, not an extension device's IOT.
+            kind if ir & 7 == 1 => std::hint::black_box(&self.devices)
                 .get(usize::from(self.codes[code]))?
                 .flag_test(kind),
             _ => None,
