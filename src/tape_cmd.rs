@@ -30,9 +30,16 @@ pub fn run(args: &TapeArgs) -> Result<ExitCode> {
     }
     system.machine.load_address(args.start);
     system.machine.set_switches(args.sr);
-    system.machine.start();
+    // `manip8 tape --tui` without a tape is an 8/I at power-on: stopped, for the front panel.
+    if !(args.tui && args.files.is_empty()) {
+        system.machine.start();
+    }
     if args.tui {
-        let ended = crate::tui::tape_console::run(&mut system, &mut monitor)?;
+        let limits = crate::tui::tape_console::Limits {
+            time: args.run.limit_time,
+            instructions: args.run.limit_instructions,
+        };
+        let ended = crate::tui::tape_console::run(&mut system, &mut monitor, limits)?;
         monitor.detach_all(&mut system)?;
         report(&system, ended);
         return Ok(exit_code(ended.outcome));

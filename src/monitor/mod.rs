@@ -484,7 +484,8 @@ impl Monitor {
                     Register::Ion => u16::from(cpu.ion),
                     Register::Ma => m.ma(),
                     Register::Mb => m.mb(),
-                    Register::Ir => m.ir(),
+                    // The 8/I's IR holds the opcode only (bits 0-2; MB has the rest).
+                    Register::Ir => m.ir() & 0o7000,
                 };
                 let _ = writeln!(out, "{}:\t{v:04o}", r.name());
             }
@@ -527,6 +528,14 @@ impl Monitor {
 
     fn step(&self, system: &mut System, n: u64, out: &mut String) -> Result<()> {
         let m = &mut system.machine;
+        // The machine's slow path (the one history recording takes) keeps the IR up to date,
+        // the fast loop does not: with a one-entry history for the STEP, `E IR` and the front
+        // panel's IR lamps show the last instruction stepped. The same instructions run in the
+        // same time either way.
+        let borrowed_history = m.history().is_none();
+        if borrowed_history {
+            m.enable_history(1);
+        }
         m.cont();
         let mut left = n;
         let reason = loop {
@@ -539,6 +548,9 @@ impl Monitor {
             }
         };
         m.stop();
+        if borrowed_history {
+            m.disable_history();
+        }
         let printed = take_printed(system);
         out.push_str(&printed);
         if !printed.is_empty() && !printed.ends_with('\n') {
@@ -924,7 +936,7 @@ pub fn after_interrupt(
             return Ok(ended);
         }
         ended = target.resume()?;
-        if ended.outcome != Outcome::Interrupted {
+        if !matches!(ended.outcome, Outcome::Interrupted | Outcome::Breakpoint) {
             return Ok(ended);
         }
     }
@@ -954,6 +966,10 @@ mod tests {
         assert_eq!(s.machine.now(), 7_500);
         assert_eq!(s.machine.cpu().ac, 3);
         assert!(!s.machine.is_running());
+        // The IR (E IR, the panel's lamps) holds the last instruction stepped, the IAC, not
+        // the JMP about to be fetched; the history borrowed for it is given back.
+        assert_eq!(s.machine.ir(), 0o7001);
+        assert!(s.machine.history().is_none());
         assert_eq!(
             String::from_utf8(out).unwrap(),
             "PC: 0201 (JMP 0200)  AC=0003 L=0 MQ=0000\n"

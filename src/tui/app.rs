@@ -10,6 +10,7 @@ use table::Table;
 
 use super::belief::Addresses;
 use super::paper::Paper;
+use crate::session::breakpoint_at_slice_end;
 
 /// How fast emulated time runs against the wall clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,8 +111,14 @@ pub struct App {
     pub front: super::front_panel::FrontPanel,
     /// Ctrl-T has opened the full front panel (it has the keyboard and the mouse).
     pub front_open: bool,
-    /// With `--svg-passes`: Ford's passes recorded as the planner runs (Ctrl-F writes them).
+    /// Ford's passes recorded as the planner runs: from the start with `--svg-passes`, else
+    /// from the first Ctrl-F (the watch's breakpoints keep the machine on its slower path).
     pub ford: Option<crate::ford_frames::FordWatch>,
+    /// The Ford page (Ctrl-F).
+    pub ford_view: super::ford_view::FordView,
+    /// A breakpoint of the monitor's (BREAK) the machine stopped at: the console hands it to
+    /// the monitor's prompt, as Ctrl-E does.
+    pub breakpoint: Option<u16>,
 }
 
 impl App {
@@ -138,6 +145,8 @@ impl App {
             front: super::front_panel::FrontPanel::new(),
             front_open: false,
             ford: None,
+            ford_view: super::ford_view::FordView::default(),
+            breakpoint: None,
         }
     }
 
@@ -161,10 +170,12 @@ impl App {
                 }
             }
             KeyCode::Char('b' | 'B') if ctrl => self.belief_layer = !self.belief_layer,
+            KeyCode::Char('f' | 'F') if ctrl => self.ford_key(rs),
+            code if self.ford_view.open && self.ford_view.key(code, self.ford.as_ref()) => {}
             KeyCode::Char('s' | 'S') if ctrl => {
                 let m = rs.machine_mut();
                 if m.is_running() {
-                    m.stop();
+                    super::front_panel::stop(m);
                 } else {
                     m.cont();
                 }
@@ -191,11 +202,33 @@ impl App {
         Action::Continue
     }
 
+    /// Back from the monitor's prompt: the pacing starts again from now (the time at the
+    /// prompt is not to be caught up).
+    pub fn resumed(&mut self) {
+        self.base = None;
+        self.window = None;
+    }
+
+    /// Ctrl-F: the Ford page open or closed. The first time, with the built-in planner, the
+    /// watch is attached: the plannings from then on are recorded.
+    fn ford_key(&mut self, rs: &mut RigSystem<Table>) {
+        self.ford_view.open = !self.ford_view.open;
+        if self.ford_view.open && self.ford.is_none() && self.ford_view.planner {
+            match crate::ford_frames::FordWatch::attach(rs.machine_mut()) {
+                Ok(watch) => {
+                    self.ford = Some(watch);
+                    self.ford_view.since = Some(rs.now());
+                }
+                Err(e) => self.notice = Some(format!("{e:#}")),
+            }
+        }
+    }
+
     #[cfg(test)] // the console runs by frames; tests run to exact times
     /// Runs the machine to emulated time `t` (scripted lines typed as the program asks for
     /// them), then brings the paper and the collision marks up to date.
     pub fn run_to(&mut self, rs: &mut RigSystem<Table>, t: Nanos) {
-        while rs.now() < t {
+        while rs.now() < t && self.breakpoint.is_none() {
             let next = t.min(rs.now() + CHUNK);
             self.run_chunk(rs, next);
         }
@@ -209,22 +242,39 @@ impl App {
         if self.ford.is_some() {
             return self.run_chunk_watched(rs, t);
         }
+        let before = rs.machine().instructions();
         if rs.pending_script() > 0 {
-            rs.run_script(t);
+            if let SessionStop::Breakpoint(a) = rs.run_script(t) {
+                self.breakpoint = Some(a);
+            }
         } else if let (Some(quiet), None) = (self.end_quiet, self.script_done) {
             // No line is left, so the pacing now only decides when the dialogue is over: the
             // same moment `manip8 run` ends a scripted run.
             rs.set_operator_pacing(OperatorPacing::Settled(quiet));
-            if rs.run_script(t) == SessionStop::ScriptDone {
-                self.script_done = Some(rs.now());
-                self.notice = Some(format!(
-                    "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
-                    rs.now() as f64 / 1e9
-                ));
+            match rs.run_script(t) {
+                SessionStop::ScriptDone => {
+                    self.script_done = Some(rs.now());
+                    self.notice = Some(format!(
+                        "the script is done (at {:.1} s): type on, or Ctrl-Q leaves",
+                        rs.now() as f64 / 1e9
+                    ));
+                }
+                SessionStop::Breakpoint(a) => self.breakpoint = Some(a),
+                _ => {}
             }
         }
-        if rs.now() < t {
-            rs.run_until(t);
+        // A breakpoint where a run ended (see `breakpoint_at_slice_end`) stops the console too.
+        self.breakpoint = self
+            .breakpoint
+            .or_else(|| breakpoint_at_slice_end(rs.machine(), before));
+        if rs.now() < t && self.breakpoint.is_none() {
+            let before = rs.machine().instructions();
+            if let pdp8::machine::StopReason::Breakpoint(a) = rs.run_until(t) {
+                self.breakpoint = Some(a);
+            }
+            self.breakpoint = self
+                .breakpoint
+                .or_else(|| breakpoint_at_slice_end(rs.machine(), before));
         }
         self.note_collisions(rs);
         self.catch_up(rs);
@@ -238,6 +288,7 @@ impl App {
         };
         while rs.now() < t {
             let at = rs.now();
+            let before = rs.machine().instructions();
             let stop = if rs.pending_script() > 0 {
                 match rs.run_script(t) {
                     SessionStop::Breakpoint(a) => Some(a),
@@ -249,8 +300,14 @@ impl App {
                     _ => None,
                 }
             };
+            let stop = stop.or_else(|| breakpoint_at_slice_end(rs.machine(), before));
             match stop {
-                Some(a) => watch.on_breakpoint(rs.machine_mut(), a),
+                Some(a) if watch.claims(a) => watch.on_breakpoint(rs.machine_mut(), a),
+                Some(a) => {
+                    // The monitor's: stop here for its prompt.
+                    self.breakpoint = Some(a);
+                    break;
+                }
                 None if rs.now() == at => break,
                 None => {}
             }
@@ -271,7 +328,7 @@ impl App {
         }
         .min(deadline);
         let mut behind = false;
-        while rs.now() < target {
+        while rs.now() < target && self.breakpoint.is_none() {
             if now.elapsed() >= FRAME_BUDGET {
                 behind = true;
                 break;
@@ -283,6 +340,8 @@ impl App {
             self.base = Some((Instant::now(), rs.now()));
         }
         self.catch_up(rs);
+        self.ford_view
+            .update(self.ford.as_ref(), rs.machine().cpu().sr);
         let (w, e) = *self.window.get_or_insert((now, rs.now()));
         let dt = now.duration_since(w).as_secs_f64();
         if dt >= 0.5 {

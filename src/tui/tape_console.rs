@@ -8,7 +8,7 @@
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use pdp8::machine::RunLimit;
+use pdp8::machine::{RunLimit, StopReason};
 use pdp8::system::System;
 use pdp8::time::{MILLISECOND, Nanos, format_seconds};
 use ratatui::crossterm::event::{
@@ -84,15 +84,33 @@ fn open() -> Result<(ratatui::DefaultTerminal, Guard)> {
     Ok((terminal, guard))
 }
 
-/// Runs the console until Ctrl-Q (or QUIT at the monitor's prompt); the machine may be running
-/// or not. Returns how it ended.
-pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
+/// `--limit-time` and `--limit-instructions`: the console ends there, as a bare run does.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Limits {
+    /// Emulated time from the start.
+    pub time: Option<Nanos>,
+    /// Instructions from the start.
+    pub instructions: Option<u64>,
+}
+
+/// Runs the console until Ctrl-Q (or QUIT at the monitor's prompt) or a limit; the machine may
+/// be running or not. Returns how it ended.
+pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result<Ended> {
+    let time_end = limits
+        .time
+        .map_or(Nanos::MAX, |t| system.machine.now().saturating_add(t));
+    let count_end = limits
+        .instructions
+        .map(|n| system.machine.instructions().saturating_add(n));
     let (mut terminal, mut guard) = open()?;
     let mut panel = FrontPanel::new();
     let mut paper = Paper::default();
     let mut panel_focus = false;
     let mut speed: Option<f64> = Some(1.0);
     let mut pace: Option<(Instant, Nanos)> = None;
+    // A breakpoint of the monitor's the machine stopped at.
+    let mut breakpoint = None;
+    let mut limit_hit = None;
     loop {
         let frame_start = Instant::now();
         if system.machine.is_running() {
@@ -100,13 +118,34 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             let target = match speed {
                 Some(x) => emu0 + (wall0.elapsed().as_secs_f64() * x * 1e9) as Nanos,
                 None => Nanos::MAX,
-            };
+            }
+            .min(time_end);
             while system.machine.is_running()
                 && system.machine.now() < target
                 && frame_start.elapsed() < BUDGET
+                && breakpoint.is_none()
             {
                 let until = (system.machine.now() + SLICE).min(target);
-                system.machine.run(RunLimit::until(until));
+                let before = system.machine.instructions();
+                let mut limit = RunLimit::until(until);
+                if let Some(c) = count_end {
+                    limit = limit.and_instructions(c.saturating_sub(before));
+                }
+                match system.machine.run(limit) {
+                    StopReason::Breakpoint(a) => breakpoint = Some(a),
+                    StopReason::InstructionLimit
+                        if count_end.is_some_and(|c| system.machine.instructions() >= c) =>
+                    {
+                        limit_hit = Some(Outcome::InstructionLimit);
+                        break;
+                    }
+                    _ => {}
+                }
+                if system.machine.now() < time_end {
+                    breakpoint = breakpoint.or_else(|| {
+                        crate::session::breakpoint_at_slice_end(&system.machine, before)
+                    });
+                }
             }
             if frame_start.elapsed() >= BUDGET && speed.is_some() {
                 // The host cannot keep up: pace from the present.
@@ -121,6 +160,30 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
             }
         }
         panel.sample(&system.machine);
+        if system.machine.now() >= time_end {
+            limit_hit = limit_hit.or(Some(Outcome::TimeLimit));
+        }
+        if let Some(outcome) = limit_hit {
+            return Ok(Ended {
+                outcome,
+                mid_line: paper.column > 0,
+            });
+        }
+        if breakpoint.take().is_some() {
+            // A breakpoint of the monitor's (BREAK): its prompt, as after Ctrl-E.
+            drop(guard);
+            let stop = Ended {
+                outcome: Outcome::Breakpoint,
+                mid_line: paper.column > 0,
+            };
+            monitor.stopped(system, stop, &mut std::io::stdout())?;
+            match monitor::prompt(system, monitor)? {
+                Flow::Run => {}
+                _ => return Ok(stop),
+            }
+            (terminal, guard) = open()?;
+            pace = None;
+        }
         let speed_label = match speed {
             Some(x) => format!("{x}×"),
             None => "max".into(),
@@ -158,7 +221,11 @@ pub fn run(system: &mut System, monitor: &mut Monitor) -> Result<Ended> {
                     let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
                     match k.code {
                         KeyCode::Char('q' | 'Q') if ctrl => {
-                            return Ok(ended(system, &paper, Outcome::Interrupted));
+                            let halted = !system.machine.is_running();
+                            return Ok(Ended {
+                                outcome: Outcome::Quit { key: 'Q', halted },
+                                mid_line: paper.column > 0,
+                            });
                         }
                         KeyCode::Char('t' | 'T') if ctrl => panel_focus = !panel_focus,
                         KeyCode::Char('r' | 'R') if ctrl => {

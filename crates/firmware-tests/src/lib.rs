@@ -70,12 +70,10 @@ pub const SOURCES: &[(&str, &str)] = &[
         "finish.pa",
         include_str!("../../../firmware/planner/finish.pa"),
     ),
-    ("util.pa", include_str!("../../../firmware/planner/util.pa")),
     (
         "pathed.pa",
         include_str!("../../../firmware/planner/pathed.pa"),
     ),
-    ("msg2.pa", include_str!("../../../firmware/planner/msg2.pa")),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 
