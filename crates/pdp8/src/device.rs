@@ -99,31 +99,37 @@ impl InterruptRequests {
     }
 }
 
+/// What a device reaches through its [`Bus`]: the event queue, the interrupt request lines and
+/// the stop request, kept together (the machine's, or a test bench's) so that a bus is one
+/// reference, and with a note of whether a device changed any of them.
+///
+/// The note is what lets the run loop call a device for an IOT and carry on without looking at
+/// anything else when the device only answered (a skip test, a read): the next event, the
+/// interrupt request and the stop request can only have changed if `changed` is set. It is set
+/// by every [`Bus`] operation that changes one of them (a request line set to what it already
+/// was changes nothing), and cleared by whoever has looked.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Lines {
+    pub(crate) scheduler: Scheduler,
+    pub(crate) requests: InterruptRequests,
+    pub(crate) stop_requested: bool,
+    /// The first device that asked to stop since the request was last taken.
+    pub(crate) stop_device: Option<DeviceId>,
+    pub(crate) changed: bool,
+}
+
 /// A device's view of the machine while it handles an IOT or an event.
 pub struct Bus<'a> {
     now: Nanos,
     device: DeviceId,
-    scheduler: &'a mut Scheduler,
-    requests: &'a mut InterruptRequests,
-    stop_requested: &'a mut bool,
+    lines: &'a mut Lines,
 }
 
 impl<'a> Bus<'a> {
-    /// Builds a bus for `device` at time `now` over the machine's (or a test bench's) parts.
-    pub fn new(
-        now: Nanos,
-        device: DeviceId,
-        scheduler: &'a mut Scheduler,
-        requests: &'a mut InterruptRequests,
-        stop_requested: &'a mut bool,
-    ) -> Self {
-        Self {
-            now,
-            device,
-            scheduler,
-            requests,
-            stop_requested,
-        }
+    /// Builds a bus for `device` at time `now` over the machine's (or a test bench's) lines.
+    #[inline(always)]
+    pub(crate) fn new(now: Nanos, device: DeviceId, lines: &'a mut Lines) -> Self {
+        Self { now, device, lines }
     }
 
     /// The emulated time of this IOT pulse train or event.
@@ -137,6 +143,7 @@ impl<'a> Bus<'a> {
     }
 
     /// Which device this bus belongs to.
+    #[inline]
     pub fn device(&self) -> DeviceId {
         self.device
     }
@@ -144,37 +151,47 @@ impl<'a> Bus<'a> {
     /// Asks for `token` to be delivered to this device at absolute time `at`, replacing any
     /// pending event of this device with the same token.
     pub fn schedule_at(&mut self, at: Nanos, token: u32) {
-        self.scheduler.schedule(self.device, token, at);
+        self.lines.changed = true;
+        self.lines.scheduler.schedule(self.device, token, at);
     }
 
     /// Asks for `token` to be delivered `delay` nanoseconds after [`Bus::now`].
     pub fn schedule_in(&mut self, delay: Nanos, token: u32) {
-        self.scheduler
-            .schedule(self.device, token, self.now + delay);
+        self.schedule_at(self.now + delay, token);
     }
 
     /// Cancels this device's pending event with `token`, if any.
     pub fn cancel(&mut self, token: u32) {
-        self.scheduler.cancel(self.device, token);
+        self.lines.changed = true;
+        self.lines.scheduler.cancel(self.device, token);
     }
 
     /// When this device's event with `token` is due, if one is pending.
     pub fn due_time(&self, token: u32) -> Option<Nanos> {
-        self.scheduler.due_time(self.device, token)
+        self.lines.scheduler.due_time(self.device, token)
     }
 
     /// Raises (`true`) or drops (`false`) this device's interrupt request.
     ///
     /// Every 8/I device flag requests an interrupt while it is set, so a device normally calls
     /// this with "any of my flags is set" whenever a flag changes.
+    #[inline]
     pub fn set_interrupt_request(&mut self, on: bool) {
-        self.requests.set(self.device, on);
+        if self.lines.requests.is_set(self.device) != on {
+            self.lines.changed = true;
+            self.lines.requests.set(self.device, on);
+        }
     }
 
     /// Asks the run loop to return to the host after the current instruction or event, for
     /// example because output is ready or input is wanted.
+    #[inline]
     pub fn request_stop(&mut self) {
-        *self.stop_requested = true;
+        self.lines.changed = true;
+        self.lines.stop_requested = true;
+        if self.lines.stop_device.is_none() {
+            self.lines.stop_device = Some(self.device);
+        }
     }
 }
 
@@ -245,14 +262,22 @@ mod tests {
 
     #[test]
     fn bus_schedules_for_its_own_device_relative_to_now() {
-        let mut s = Scheduler::new();
-        let mut r = InterruptRequests::default();
-        let mut stop = false;
-        let mut bus = Bus::new(1_000, DeviceId(2), &mut s, &mut r, &mut stop);
+        let mut lines = Lines::default();
+        let mut bus = Bus::new(1_000, DeviceId(2), &mut lines);
         bus.schedule_in(500, 9);
-        bus.set_interrupt_request(true);
-        bus.request_stop();
         assert_eq!(bus.due_time(9), Some(1_500));
-        assert!(stop && r.is_set(DeviceId(2)));
+        assert!(lines.changed);
+        for (on, changed) in [(true, true), (true, false), (false, true)] {
+            lines.changed = false;
+            Bus::new(1_000, DeviceId(2), &mut lines).set_interrupt_request(on);
+            assert_eq!(lines.requests.is_set(DeviceId(2)), on);
+            assert_eq!(
+                lines.changed, changed,
+                "a line set to what it was changes nothing"
+            );
+        }
+        lines.changed = false;
+        Bus::new(1_000, DeviceId(2), &mut lines).request_stop();
+        assert!(lines.stop_requested && lines.changed);
     }
 }

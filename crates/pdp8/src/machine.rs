@@ -321,12 +321,12 @@ impl Machine {
 
     /// The pending device events.
     pub fn scheduler(&self) -> &Scheduler {
-        &self.io.scheduler
+        &self.io.lines.scheduler
     }
 
     /// The interrupt request lines.
     pub fn interrupt_requests(&self) -> InterruptRequests {
-        self.io.requests
+        self.io.lines.requests
     }
 
     // --- state ----------------------------------------------------------------------------------
@@ -471,7 +471,7 @@ impl Machine {
     /// Whether an interrupt would be taken at this boundary.
     #[inline]
     pub(crate) fn interrupt_takeable(&self) -> bool {
-        self.cpu.ion && !self.cpu.ion_delay && self.io.requests.any()
+        self.cpu.ion && !self.cpu.ion_delay && self.io.lines.requests.any()
     }
 
     /// The interrupt cycle (the machine's part: also the lights).
@@ -607,7 +607,7 @@ impl Machine {
                 if self.now >= u {
                     return StopReason::TimeLimit;
                 }
-                match self.io.scheduler.next_due() {
+                match self.io.lines.scheduler.next_due() {
                     Some(t) if t < u => self.now = self.now.max(t),
                     _ => {
                         self.now = u;
@@ -641,7 +641,7 @@ impl Machine {
                 }
                 continue;
             }
-            let stop_at = next_stop(self.io.scheduler.next_due(), until);
+            let stop_at = next_stop(self.io.lines.scheduler.next_due(), until);
             match (count_limit, self.idle_skip) {
                 (Some(c), true) => self.fast_for_model::<true, true>(stop_at, until, c),
                 (Some(c), false) => self.fast_for_model::<true, false>(stop_at, until, c),
@@ -727,21 +727,31 @@ impl Machine {
         // on the throughput bench.
         let mut ended_by = None;
         loop {
-            if now >= stop_at {
-                break;
-            }
-            if COUNTED && count >= count_limit {
-                break;
-            }
-            let start = now;
-            let flow = regs.step(mem, &t, model, sr, &mut now);
-            count += 1;
+            // The inner loop runs every instruction that needs nothing but the registers, the
+            // clock and the count, and leaves at anything else. Its own few live values are
+            // what the compiler keeps in host registers; the rare work below, with its many
+            // values, is placed outside it (one loop with everything in it had the register
+            // allocator shuffle the memory base and the count at every instruction).
+            let (flow, start) = loop {
+                if now >= stop_at || (COUNTED && count >= count_limit) {
+                    break (Flow::Next, now);
+                }
+                let start = now;
+                let flow = regs.step(mem, &t, model, sr, &mut now);
+                count += 1;
+                match flow {
+                    Flow::Next => {}
+                    // A JMP to itself or below: the end of a loop iteration, where the loop
+                    // may be probed, unless a probe was refused a moment ago.
+                    Flow::JumpBack if !IDLE || count < probe_at => {}
+                    other => break (other, start),
+                }
+            };
             match flow {
-                Flow::Next => {}
+                // The stop time or the count limit.
+                Flow::Next => break,
                 Flow::JumpBack => {
-                    // A JMP to itself or below: the end of a loop iteration. Probe the loop
-                    // unless a probe was refused a moment ago.
-                    if IDLE && count >= probe_at {
+                    if IDLE {
                         let run = idle::Run {
                             regs,
                             now,
@@ -784,7 +794,9 @@ impl Machine {
                             if result.skip {
                                 regs.pc = (regs.pc + 1) & WORD_MASK;
                             }
-                            true
+                            // Only a device that changed the event queue, a request line or
+                            // the stop request makes the loop look again.
+                            io.lines.changed
                         }
                     } else {
                         // Device 00, the interrupt system: on the whole register set.
@@ -796,11 +808,15 @@ impl Machine {
                     // (No `continue` for the flag test: a second way back to the top of the
                     // loop made the compiler shuffle registers at every instruction.)
                     if changed {
-                        if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
+                        io.lines.changed = false;
+                        if io.lines.stop_requested
+                            || cpu.ion_delay
+                            || (cpu.ion && io.lines.requests.any())
+                        {
                             ended_by = Some(ir);
                             break;
                         }
-                        stop_at = next_stop(io.scheduler.next_due(), until);
+                        stop_at = next_stop(io.lines.scheduler.next_due(), until);
                     }
                 }
                 other => {

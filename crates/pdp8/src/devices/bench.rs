@@ -15,8 +15,7 @@
 //! Non-IOT instructions are represented by [`Bench::spend`], which simply lets their time pass,
 //! so a test states the program's timing explicitly.
 
-use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses};
-use crate::scheduler::Scheduler;
+use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Lines, Pulses};
 use crate::time::Nanos;
 
 /// The PDP-8/I memory cycle: the IOP pulses of an IOT begin this long after its start (the
@@ -38,9 +37,8 @@ pub struct Delivered {
 pub struct Bench<D: Device> {
     device: D,
     id: DeviceId,
-    scheduler: Scheduler,
-    requests: InterruptRequests,
-    stop: bool,
+    /// The event queue, the interrupt lines and the stop flag.
+    lines: Lines,
     now: Nanos,
     pulse_offset: Nanos,
     iot_time: Nanos,
@@ -61,9 +59,7 @@ impl<D: Device> Bench<D> {
         Self {
             device,
             id,
-            scheduler: Scheduler::new(),
-            requests: InterruptRequests::default(),
-            stop: false,
+            lines: Lines::default(),
             now: 0,
             pulse_offset: PDP8I_MEMORY_CYCLE,
             iot_time: PDP8I_IOT_TIME,
@@ -139,7 +135,7 @@ impl<D: Device> Bench<D> {
     /// Delivers, in order, every event due at or before `t`, each at its own scheduled time,
     /// then sets the clock to `t` (a time in the past leaves the clock where it is).
     pub fn advance_to(&mut self, t: Nanos) {
-        while let Some(event) = self.scheduler.pop_due(t) {
+        while let Some(event) = self.lines.scheduler.pop_due(t) {
             let (device, mut bus) = self.parts(event.at);
             device.event(event.token, &mut bus);
             self.delivered.push(Delivered {
@@ -176,8 +172,8 @@ impl<D: Device> Bench<D> {
     /// The I/O bus initialize pulse, as the machine gives it: drop the device's interrupt
     /// request, cancel its pending events, then call [`Device::initialize`] at `now`.
     pub fn initialize(&mut self) {
-        self.requests.set(self.id, false);
-        self.scheduler.cancel_all(self.id);
+        self.lines.requests.set(self.id, false);
+        self.lines.scheduler.cancel_all(self.id);
         let (device, mut bus) = self.parts(self.now);
         device.initialize(&mut bus);
     }
@@ -191,27 +187,28 @@ impl<D: Device> Bench<D> {
 
     /// Whether the device is requesting an interrupt.
     pub fn interrupt_requested(&self) -> bool {
-        self.requests.is_set(self.id)
+        self.lines.requests.is_set(self.id)
     }
 
     /// All interrupt request lines (only this device's can be set).
     pub fn requests(&self) -> InterruptRequests {
-        self.requests
+        self.lines.requests
     }
 
     /// Whether the device asked the run loop to return to the host, clearing the request.
     pub fn take_stop(&mut self) -> bool {
-        std::mem::take(&mut self.stop)
+        self.lines.stop_device = None;
+        std::mem::take(&mut self.lines.stop_requested)
     }
 
     /// When the device's next event is due, if any.
     pub fn next_event_time(&self) -> Option<Nanos> {
-        self.scheduler.next_due()
+        self.lines.scheduler.next_due()
     }
 
     /// When the device's pending event with `token` is due, if one is pending.
     pub fn due_time(&self, token: u32) -> Option<Nanos> {
-        self.scheduler.due_time(self.id, token)
+        self.lines.scheduler.due_time(self.id, token)
     }
 
     /// Every event delivered so far, in delivery order.
@@ -222,13 +219,7 @@ impl<D: Device> Bench<D> {
     /// The device and a bus for it at time `now`, over the bench's scheduler, lines and stop
     /// flag (borrowed apart, so the device can be called with the bus).
     fn parts(&mut self, now: Nanos) -> (&mut D, Bus<'_>) {
-        let bus = Bus::new(
-            now,
-            self.id,
-            &mut self.scheduler,
-            &mut self.requests,
-            &mut self.stop,
-        );
+        let bus = Bus::new(now, self.id, &mut self.lines);
         (&mut self.device, bus)
     }
 }

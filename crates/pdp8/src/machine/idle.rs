@@ -134,10 +134,13 @@ fn probe_loop(
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;
             }
-            if io.stop_requested || (run.ion && io.requests.any()) {
-                return Probe::Stop;
+            if io.lines.changed {
+                io.lines.changed = false;
+                if io.lines.stop_requested || (run.ion && io.lines.requests.any()) {
+                    return Probe::Stop;
+                }
+                run.stop_at = next_stop(io.lines.scheduler.next_due(), run.until);
             }
-            run.stop_at = next_stop(io.scheduler.next_due(), run.until);
             // Issued once now: from here on, would issuing it again with the same AC change
             // nothing (and answer the same)?
             if !io.is_pure_poll(ir, ac) {

@@ -2,60 +2,64 @@
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
 use super::slot::{FlagKind, Slot};
-use crate::cpu::{Cpu, Features};
-use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses};
+use crate::cpu::{Cpu, Features, WORD_MASK};
+use crate::device::{Bus, Device, DeviceId, IotResult, Lines, Pulses};
 use crate::model::Model;
-use crate::scheduler::Scheduler;
 use crate::time::Nanos;
 
 /// No device on this code.
 const NO_DEVICE: u8 = u8::MAX;
+
+/// How the hot loop reaches the device on one code: its index in the device table and what
+/// IOP1 alone does there (decided when the device is added). One table, so that an IOT finds
+/// both with one load.
+#[derive(Debug, Clone, Copy)]
+struct Route {
+    kind: FlagKind,
+    index: u8,
+}
 
 /// Devices, their codes, events and requests, kept apart from the CPU and memory so the hot
 /// loop can borrow both at once.
 pub(crate) struct Io {
     /// The devices, the standard ones by value (see [`Slot`]).
     pub(crate) devices: Vec<Slot>,
-    /// Device index for each 6-bit device code, or [`NO_DEVICE`].
-    codes: [u8; 64],
-    /// Which flag, if any, IOP1 alone tests on each code (decided when the device is added).
-    flag_kinds: [FlagKind; 64],
-    pub(crate) scheduler: Scheduler,
-    pub(crate) requests: InterruptRequests,
-    /// Set by a device through [`Bus::request_stop`].
-    pub(crate) stop_requested: bool,
-    /// The first device that asked to stop since the flag was last taken.
-    pub(crate) stop_device: Option<DeviceId>,
+    /// How each 6-bit device code is reached.
+    routes: [Route; 64],
+    /// The event queue, the interrupt request lines and the stop request: what a device's
+    /// [`Bus`] reaches.
+    pub(crate) lines: Lines,
 }
 
 impl Io {
     pub(crate) fn new() -> Self {
         Self {
             devices: Vec::new(),
-            codes: [NO_DEVICE; 64],
-            flag_kinds: [FlagKind::Absent; 64],
-            scheduler: Scheduler::new(),
-            requests: InterruptRequests::default(),
-            stop_requested: false,
-            stop_device: None,
+            routes: [Route {
+                kind: FlagKind::Absent,
+                index: NO_DEVICE,
+            }; 64],
+            lines: Lines::default(),
         }
     }
 
     /// The device answering `code`, if any.
     pub(crate) fn device_for_code(&self, code: u8) -> Option<DeviceId> {
-        match self.codes.get(usize::from(code)) {
-            Some(&i) if i != NO_DEVICE => Some(DeviceId(usize::from(i))),
+        match self.routes.get(usize::from(code)) {
+            Some(r) if r.index != NO_DEVICE => Some(DeviceId(usize::from(r.index))),
             _ => None,
         }
     }
 
     /// Claims `code` for device `id` (the caller has checked it is free and in range).
     pub(crate) fn claim(&mut self, code: u8, id: DeviceId, kind: FlagKind) {
-        self.codes[usize::from(code)] = id.0 as u8;
-        self.flag_kinds[usize::from(code)] = kind;
+        self.routes[usize::from(code)] = Route {
+            kind,
+            index: id.0 as u8,
+        };
     }
 
-    /// Runs `f` on device `id` with a bus at time `now`, noting a stop request.
+    /// Runs `f` on device `id` with a bus at time `now`.
     pub(crate) fn with_bus<R>(
         &mut self,
         id: DeviceId,
@@ -63,69 +67,38 @@ impl Io {
         f: impl FnOnce(&mut dyn Device, &mut Bus<'_>) -> R,
     ) -> R {
         let device = self.devices[id.0].device_mut();
-        let mut bus = Bus::new(
-            now,
-            id,
-            &mut self.scheduler,
-            &mut self.requests,
-            &mut self.stop_requested,
-        );
-        let r = f(device, &mut bus);
-        self.note_stop(id);
-        r
-    }
-
-    /// Notes `id` as the device that asked to stop, if a stop was just requested and none was
-    /// noted yet.
-    #[inline(always)]
-    fn note_stop(&mut self, id: DeviceId) {
-        if self.stop_requested && self.stop_device.is_none() {
-            self.stop_device = Some(id);
-        }
+        f(device, &mut Bus::new(now, id, &mut self.lines))
     }
 
     /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
-        while let Some(event) = self.scheduler.pop_due(now) {
+        while let Some(event) = self.lines.scheduler.pop_due(now) {
             let id = event.device;
-            let mut bus = Bus::new(
-                event.at,
-                id,
-                &mut self.scheduler,
-                &mut self.requests,
-                &mut self.stop_requested,
-            );
+            let mut bus = Bus::new(event.at, id, &mut self.lines);
             self.devices[id.0].event(event.token, &mut bus);
-            self.note_stop(id);
         }
     }
 
     /// The I/O bus initialize pulse: drops every request, cancels every event, and calls each
     /// device's `initialize`.
     pub(crate) fn initialize(&mut self, now: Nanos) {
-        self.requests.clear_all();
+        self.lines.requests.clear_all();
         for i in 0..self.devices.len() {
             let id = DeviceId(i);
-            self.scheduler.cancel_all(id);
-            let mut bus = Bus::new(
-                now,
-                id,
-                &mut self.scheduler,
-                &mut self.requests,
-                &mut self.stop_requested,
-            );
+            self.lines.scheduler.cancel_all(id);
+            self.lines.changed = true;
+            let mut bus = Bus::new(now, id, &mut self.lines);
             self.devices[i].initialize(&mut bus);
-            self.note_stop(id);
         }
     }
 
     /// Takes the pending stop request, if any.
     pub(crate) fn take_stop(&mut self) -> Option<DeviceId> {
-        if !self.stop_requested {
+        if !self.lines.stop_requested {
             return None;
         }
-        self.stop_requested = false;
-        self.stop_device.take()
+        self.lines.stop_requested = false;
+        self.lines.stop_device.take()
     }
 
     /// Executes IOT `ir` whose pulses start at `at`.
@@ -138,7 +111,7 @@ impl Io {
         let result = self.device_iot(ir, cpu.ac, at);
         cpu.ac = result.ac;
         if result.skip {
-            cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+            cpu.pc = (cpu.pc + 1) & WORD_MASK;
         }
     }
 
@@ -147,8 +120,7 @@ impl Io {
     /// an absent device is answered by no one: AC kept, no skip.
     ///
     /// Values in and out, and inlined with the standard devices' own decoding (see [`Slot`]):
-    /// the slow paths call it directly, the hot loop by [`Io::flag_test`] and
-    /// [`Io::loop_iot`].
+    /// the slow paths call it directly, the hot loop by [`Io::loop_iot`].
     #[inline(always)]
     pub(crate) fn device_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
         let code = ((ir >> 3) & 0o77) as u8;
@@ -156,65 +128,55 @@ impl Io {
         let Some(id) = self.device_for_code(code) else {
             return IotResult::unchanged(ac);
         };
-        let mut bus = Bus::new(
-            at,
-            id,
-            &mut self.scheduler,
-            &mut self.requests,
-            &mut self.stop_requested,
-        );
+        let mut bus = Bus::new(at, id, &mut self.lines);
         let result = self.devices[id.0].iot(code, pulses, ac, &mut bus);
-        self.note_stop(id);
         IotResult {
-            ac: result.ac & crate::cpu::WORD_MASK,
+            ac: result.ac & WORD_MASK,
             skip: result.skip,
         }
     }
 
     /// If device IOT `ir` (code 01–77) only tests a flag of a standard device (TSF, RSF, PSF,
     /// KSF with the flag up: see [`Slot::flag_test`]), or goes to no device at all, whether it
-    /// skips: it changes nothing, so the hot loop answers it inline, calls no device and
-    /// re-checks no request, stop or event. `None`: run it by [`Io::loop_iot`].
+    /// skips: it changes nothing, so the hot loop answers it inline and calls no device.
+    /// `None`: run it by [`Io::loop_iot`].
     #[inline(always)]
     pub(crate) fn flag_test(&self, ir: u16) -> Option<bool> {
-        let code = usize::from((ir >> 3) & 0o77);
-        match self.flag_kinds[code] {
-            FlagKind::None => None,
+        let route = self.routes[usize::from((ir >> 3) & 0o77)];
+        match route.kind {
+            FlagKind::None | FlagKind::Extension => None,
             FlagKind::Absent => Some(false),
             // The device table is reached through an opaque reference, so that the compiler
             // does not hoist its address and length into registers for the whole hot loop
             // (that cost every other instruction a reload at the top of the loop); only this
             // path pays for it, not an extension device's IOT.
             kind if ir & 7 == 1 => std::hint::black_box(&self.devices)
-                .get(usize::from(self.codes[code]))?
+                .get(usize::from(route.index))?
                 .flag_test(kind),
             _ => None,
         }
     }
 
-    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it. An
-    /// extension device is called through its vtable from here, inlined into the loop (one
-    /// virtual call, as every device was called before the standard ones were known by type);
-    /// a standard device by [`Io::standard_iot`], out of line.
+    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it, with
+    /// AC = `ac`, its pulses at `at`. An extension device is called through its vtable from
+    /// here, inlined into the loop (one virtual call); a standard device by
+    /// [`Io::standard_iot`], out of line.
+    ///
+    /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
+    /// request) changed is left in `self.lines.changed`: an IOT that only answered leaves it
+    /// alone, so the loop carries on at once.
     #[inline(always)]
     pub(crate) fn loop_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
-        let code = ((ir >> 3) & 0o77) as u8;
-        let index = self.codes[usize::from(code)];
+        let code = (ir >> 3) & 0o77;
+        let index = self.routes[usize::from(code)].index;
         match self.devices.get_mut(usize::from(index)) {
             None => IotResult::unchanged(ac),
             Some(Slot::Extension(device)) => {
                 let id = DeviceId(usize::from(index));
-                let mut bus = Bus::new(
-                    at,
-                    id,
-                    &mut self.scheduler,
-                    &mut self.requests,
-                    &mut self.stop_requested,
-                );
-                let result = device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus);
-                self.note_stop(id);
+                let mut bus = Bus::new(at, id, &mut self.lines);
+                let result = device.iot(code as u8, Pulses((ir & 7) as u8), ac, &mut bus);
                 IotResult {
-                    ac: result.ac & crate::cpu::WORD_MASK,
+                    ac: result.ac & WORD_MASK,
                     skip: result.skip,
                 }
             }
@@ -271,7 +233,7 @@ impl Io {
                 0 => {
                     // SKON: skip if interrupts are on, and turn them off.
                     if cpu.ion {
-                        cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+                        cpu.pc = (cpu.pc + 1) & WORD_MASK;
                     }
                     cpu.ion = false;
                     cpu.ion_delay = false;
@@ -286,15 +248,15 @@ impl Io {
                 }
                 3 => {
                     // SRQ: skip if any request is pending.
-                    if self.requests.any() {
-                        cpu.pc = (cpu.pc + 1) & crate::cpu::WORD_MASK;
+                    if self.lines.requests.any() {
+                        cpu.pc = (cpu.pc + 1) & WORD_MASK;
                     }
                 }
                 4 => {
                     // GTF: L to bit 0, request to bit 2, ION to bit 4; GT and the save field
                     // are 0 (no EAE mode B, no memory extension).
                     cpu.ac = (u16::from(cpu.link) << 11)
-                        | (u16::from(self.requests.any()) << 9)
+                        | (u16::from(self.lines.requests.any()) << 9)
                         | (u16::from(cpu.ion) << 7);
                 }
                 5 => {

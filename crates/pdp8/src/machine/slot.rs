@@ -25,8 +25,10 @@ use crate::devices::{HighSpeedPunch, HighSpeedReader, LineClock, Teletype};
 pub(crate) enum FlagKind {
     /// No device on the code: the IOT does nothing.
     Absent,
-    /// Not known here: run the device's `iot`.
+    /// A standard device whose skip IOT has side effects (the clock's): run its `iot`.
     None,
+    /// A device from outside the crate: call its `iot` through its vtable.
+    Extension,
     /// The teletype's printer flag (TSF).
     Printer,
     /// The teletype's keyboard flag (KSF).
@@ -140,8 +142,8 @@ impl Slot {
             }
             Slot::Reader(_) => FlagKind::Reader,
             Slot::Punch(_) => FlagKind::Punch,
-            // The clock's skips (CSCF, CSF) clear the flag they test; an extension's IOTs are
-            // its own business.
+            Slot::Extension(_) => FlagKind::Extension,
+            // The clock's skips (CSCF, CSF) clear the flag they test.
             _ => FlagKind::None,
         }
     }
