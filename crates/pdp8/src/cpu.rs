@@ -410,35 +410,56 @@ impl Cpu {
 /// IOT, group 3 and HLT hand the instruction back ([`Flow`]) and are finished on the whole
 /// [`Cpu`] by the caller.
 ///
-/// Invariant: all three within their widths, and every word of memory within 12 bits
+/// The link and the accumulator are one 13-bit number, L'AC, as in the hardware's adder (the
+/// link is the 13th bit, above AC's twelve): a TAD is then an add and a mask (the carry out
+/// of AC lands in the link and complements it, which is exactly TAD's rule), a rotate works
+/// on it as it stands, and the loop has one value fewer to keep in a host register. As two
+/// values (a `u16` and a `bool`) the link needed a compare, a set and an exclusive-or at every
+/// TAD, and the register allocator spilled it to the stack.
+///
+/// Invariant: L'AC within 13 bits, PC within 12, and every word of memory within 12 bits
 /// (`Memory::write` masks, and so does every store below).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Regs {
-    /// Accumulator (12 bits).
-    pub(crate) ac: u16,
-    /// Link.
-    pub(crate) link: bool,
+    /// The link (bit 12, [`LINK`]) and the accumulator (bits 0-11).
+    pub(crate) lac: u16,
     /// Program counter (12 bits).
     pub(crate) pc: u16,
 }
+
+/// The link's bit in [`Regs::lac`].
+pub(crate) const LINK: u16 = 0o10000;
+/// L'AC's 13 bits.
+const LAC_MASK: u16 = 0o17777;
 
 impl Regs {
     /// AC, L and PC of `cpu`.
     #[inline(always)]
     pub(crate) fn of(cpu: &Cpu) -> Self {
         Self {
-            ac: cpu.ac,
-            link: cpu.link,
-            pc: cpu.pc,
+            lac: (u16::from(cpu.link) << 12) | (cpu.ac & WORD_MASK),
+            pc: cpu.pc & WORD_MASK,
         }
     }
 
     /// Puts AC, L and PC back into `cpu`.
     #[inline(always)]
     pub(crate) fn store(self, cpu: &mut Cpu) {
-        cpu.ac = self.ac;
-        cpu.link = self.link;
+        cpu.ac = self.ac();
+        cpu.link = self.lac & LINK != 0;
         cpu.pc = self.pc;
+    }
+
+    /// The accumulator.
+    #[inline(always)]
+    pub(crate) fn ac(self) -> u16 {
+        self.lac & WORD_MASK
+    }
+
+    /// Sets the accumulator (12 bits), keeping the link.
+    #[inline(always)]
+    pub(crate) fn set_ac(&mut self, ac: u16) {
+        self.lac = (self.lac & LINK) | (ac & WORD_MASK);
     }
 
     /// Runs the instruction at PC to its end and adds its time to `now`, except IOT (returned
@@ -563,16 +584,7 @@ impl Regs {
             };
         }
         *now += time + t.execute;
-        match OP {
-            0 => self.ac &= mem[ea],
-            1 => self.tad(mem[ea]),
-            2 => self.isz(&mut mem[ea]),
-            3 => {
-                mem[ea] = self.ac;
-                self.ac = 0;
-            }
-            _ => self.jms(ea, mem),
-        }
+        self.memory_execute(OP, ea, mem);
         Flow::Next
     }
 
@@ -582,23 +594,23 @@ impl Regs {
     pub(crate) fn memory_execute(&mut self, op: u16, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
         let ea = ea & usize::from(WORD_MASK);
         match op {
-            0 => self.ac &= mem[ea],
+            // The link is kept: AND with a word whose bit 12 is set.
+            0 => self.lac &= mem[ea] | LINK,
             1 => self.tad(mem[ea]),
             2 => self.isz(&mut mem[ea]),
             3 => {
-                mem[ea] = self.ac;
-                self.ac = 0;
+                mem[ea] = self.lac & WORD_MASK;
+                self.lac &= LINK;
             }
             _ => self.jms(ea, mem),
         }
     }
 
-    /// TAD: a carry out of bit 0 complements the link (it does not set it).
+    /// TAD: a carry out of bit 0 complements the link (it does not set it): in L'AC, the
+    /// carry out of AC is a carry into the link's bit, and the one out of the link is dropped.
     #[inline(always)]
     fn tad(&mut self, operand: u16) {
-        let sum = self.ac + operand;
-        self.link ^= sum > WORD_MASK;
-        self.ac = sum & WORD_MASK;
+        self.lac = (self.lac + operand) & LAC_MASK;
     }
 
     /// ISZ: increment the word, skip if it became 0.
@@ -658,21 +670,20 @@ impl Regs {
     fn group1_cla<const CLA: bool>(&mut self, ir: u16, pc: u16, model: Model) {
         debug_assert_eq!(ir & 0o200 != 0, CLA);
         if CLA {
-            self.ac = 0;
+            self.lac &= LINK;
         }
         if ir & 0o100 != 0 {
-            self.link = false;
+            self.lac &= WORD_MASK;
         }
         if ir & 0o040 != 0 {
-            self.ac ^= WORD_MASK;
+            self.lac ^= WORD_MASK;
         }
         if ir & 0o020 != 0 {
-            self.link = !self.link;
+            self.lac ^= LINK;
         }
         if ir & 0o001 != 0 {
-            let v = self.ac + 1;
-            self.link ^= v > WORD_MASK;
-            self.ac = v & WORD_MASK;
+            // As TAD of 1: a carry out of AC complements the link.
+            self.lac = (self.lac + 1) & LAC_MASK;
         }
         if ir & 0o016 != 0 {
             self.rotate(ir, pc, model);
@@ -699,11 +710,12 @@ impl Regs {
     ///   bits and its low 7 bits; L is kept.
     #[inline(always)]
     fn rotate(&mut self, ir: u16, pc: u16, model: Model) {
-        let lac = (u16::from(self.link) << 12) | self.ac;
-        let lac = match ir & 0o016 {
+        let lac = self.lac;
+        let ac = lac & WORD_MASK;
+        self.lac = match ir & 0o016 {
             0o002 => match model {
                 Model::Pdp8I => lac,
-                Model::Pdp8E => (lac & 0o10000) | ((self.ac >> 6) & 0o77) | ((self.ac & 0o77) << 6),
+                Model::Pdp8E => (lac & LINK) | ((ac >> 6) & 0o77) | ((ac & 0o77) << 6),
             },
             0o004 => rotl(lac, 1),
             0o006 => rotl(lac, 2),
@@ -711,15 +723,13 @@ impl Regs {
             0o012 => rotr(lac, 2),
             0o014 => match model {
                 Model::Pdp8I => rotl(lac, 1) & rotr(lac, 1),
-                Model::Pdp8E => (lac & 0o10000) | (self.ac & ir),
+                Model::Pdp8E => (lac & LINK) | (ac & ir),
             },
             _ => match model {
                 Model::Pdp8I => rotl(lac, 2) & rotr(lac, 2),
-                Model::Pdp8E => (lac & 0o10000) | (pc & 0o7600) | (ir & 0o177),
+                Model::Pdp8E => (lac & LINK) | (pc & 0o7600) | (ir & 0o177),
             },
         };
-        self.link = lac & 0o10000 != 0;
-        self.ac = lac & WORD_MASK;
     }
 
     /// An OPR with bit 3 set, its CLA bit known to be `CLA`: group 2 (one fetch cycle,
@@ -755,9 +765,9 @@ impl Regs {
     /// [`Regs::group2`] with its CLA bit (`ir & 0o200`) known to be `CLA`.
     #[inline(always)]
     fn group2_cla<const CLA: bool>(&mut self, ir: u16, sr: u16) -> Flow {
-        let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
-            || (ir & 0o040 != 0 && self.ac == 0)
-            || (ir & 0o020 != 0 && self.link);
+        let any = (ir & 0o100 != 0 && self.lac & 0o4000 != 0)
+            || (ir & 0o040 != 0 && self.lac & WORD_MASK == 0)
+            || (ir & 0o020 != 0 && self.lac & LINK != 0);
         // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
         // SMA/SZA/SNL holds"; with no condition selected that is SKP.
         let skip = any != (ir & 0o010 != 0);
@@ -765,10 +775,10 @@ impl Regs {
             self.pc = (self.pc + 1) & WORD_MASK;
         }
         if CLA {
-            self.ac = 0;
+            self.lac &= LINK;
         }
         if ir & 0o004 != 0 {
-            self.ac |= sr & WORD_MASK;
+            self.lac |= sr & WORD_MASK;
         }
         if ir & 0o002 != 0 {
             Flow::Halt

@@ -789,8 +789,8 @@ impl Machine {
                             false
                         } else {
                             // A device: AC in, AC and skip out, by value (see `Io::loop_iot`).
-                            let result = io.loop_iot(ir, regs.ac, at);
-                            regs.ac = result.ac;
+                            let result = io.loop_iot(ir, regs.ac(), at);
+                            regs.set_ac(result.ac);
                             if result.skip {
                                 regs.pc = (regs.pc + 1) & WORD_MASK;
                             }

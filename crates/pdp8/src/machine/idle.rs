@@ -125,12 +125,12 @@ fn probe_loop(
         run.count += 1;
         if let Flow::Iot(ir) = flow {
             // A device IOT, exactly as the hot loop issues it.
-            let ac = run.regs.ac;
+            let ac = run.regs.ac();
             let result = match io.flag_test(ir) {
                 Some(skip) => crate::device::IotResult { ac, skip },
                 None => io.loop_iot(ir, ac, start + t.fetch),
             };
-            run.regs.ac = result.ac;
+            run.regs.set_ac(result.ac);
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;
             }
