@@ -619,7 +619,7 @@ impl Regs {
         let v = (*word + 1) & WORD_MASK;
         *word = v;
         if v == 0 {
-            self.pc = (self.pc + 1) & WORD_MASK;
+            self.pc = skip(self.pc);
         }
     }
 
@@ -770,9 +770,8 @@ impl Regs {
             || (ir & 0o020 != 0 && self.lac & LINK != 0);
         // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
         // SMA/SZA/SNL holds"; with no condition selected that is SKP.
-        let skip = any != (ir & 0o010 != 0);
-        if skip {
-            self.pc = (self.pc + 1) & WORD_MASK;
+        if any != (ir & 0o010 != 0) {
+            self.pc = skip(self.pc);
         }
         if CLA {
             self.lac &= LINK;
@@ -786,6 +785,20 @@ impl Regs {
             Flow::Next
         }
     }
+}
+
+/// PC after a skip (ISZ, group 2, a device's skip): the next word but one.
+///
+/// Always through this, so that a skip is a branch of the host's, not a conditional move:
+/// the empty `black_box` is a side effect the compiler may not execute on both paths, so it
+/// cannot turn `if skip { pc += 1 }` into arithmetic on the condition. As arithmetic, the
+/// address of the next instruction's fetch waited for the condition (the incremented word,
+/// AC, a device's answer), and so did everything after it; as a branch the host predicts it
+/// and fetches on. Measured on the throughput bench's poll loop: a quarter faster.
+#[inline(always)]
+pub(crate) fn skip(pc: u16) -> u16 {
+    std::hint::black_box(());
+    (pc + 1) & WORD_MASK
 }
 
 /// Rotates the 13-bit L'AC left by `n` (1 or 2).

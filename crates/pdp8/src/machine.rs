@@ -744,6 +744,26 @@ impl Machine {
                     // A JMP to itself or below: the end of a loop iteration, where the loop
                     // may be probed, unless a probe was refused a moment ago.
                     Flow::JumpBack if !IDLE || count < probe_at => {}
+                    // A device IOT: a flag test (TSF, RSF, ...) answered inline, any other
+                    // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
+                    // that changed the event queue, a request line or the stop request leaves
+                    // the inner loop, for the checks below.
+                    Flow::Iot(ir) if ir & 0o770 != 0 => {
+                        if let Some(skip) = io.flag_test(ir) {
+                            if skip {
+                                regs.pc = crate::cpu::skip(regs.pc);
+                            }
+                        } else {
+                            let result = io.loop_iot(ir, regs.ac(), start + t.fetch);
+                            regs.set_ac(result.ac);
+                            if result.skip {
+                                regs.pc = crate::cpu::skip(regs.pc);
+                            }
+                            if io.lines.changed {
+                                break (flow, start);
+                            }
+                        }
+                    }
                     other => break (other, start),
                 }
             };
@@ -778,46 +798,22 @@ impl Machine {
                     }
                 }
                 Flow::Iot(ir) => {
-                    let at = start + t.fetch;
-                    // Whether the IOT may have changed what the checks below look at.
-                    let changed = if ir & 0o770 != 0 {
-                        // A flag test (TSF, RSF, ...) is answered inline and changes nothing.
-                        if let Some(skip) = io.flag_test(ir) {
-                            if skip {
-                                regs.pc = (regs.pc + 1) & WORD_MASK;
-                            }
-                            false
-                        } else {
-                            // A device: AC in, AC and skip out, by value (see `Io::loop_iot`).
-                            let result = io.loop_iot(ir, regs.ac(), at);
-                            regs.set_ac(result.ac);
-                            if result.skip {
-                                regs.pc = (regs.pc + 1) & WORD_MASK;
-                            }
-                            // Only a device that changed the event queue, a request line or
-                            // the stop request makes the loop look again.
-                            io.lines.changed
-                        }
-                    } else {
+                    if ir & 0o770 == 0 {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
-                        io.iot(cpu, ir, at, f);
+                        io.iot(cpu, ir, start + t.fetch, f);
                         regs = Regs::of(cpu);
-                        true
-                    };
-                    // (No `continue` for the flag test: a second way back to the top of the
-                    // loop made the compiler shuffle registers at every instruction.)
-                    if changed {
-                        io.lines.changed = false;
-                        if io.lines.stop_requested
-                            || cpu.ion_delay
-                            || (cpu.ion && io.lines.requests.any())
-                        {
-                            ended_by = Some(ir);
-                            break;
-                        }
-                        stop_at = next_stop(io.lines.scheduler.next_due(), until);
                     }
+                    // A device IOT (run above) that changed something, or device 00.
+                    io.lines.changed = false;
+                    if io.lines.stop_requested
+                        || cpu.ion_delay
+                        || (cpu.ion && io.lines.requests.any())
+                    {
+                        ended_by = Some(ir);
+                        break;
+                    }
+                    stop_at = next_stop(io.lines.scheduler.next_due(), until);
                 }
                 other => {
                     // Group 3 or HLT. The clock goes through a copy: see above.
