@@ -771,7 +771,7 @@ impl Regs {
         // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
         // SMA/SZA/SNL holds"; with no condition selected that is SKP.
         if any != (ir & 0o010 != 0) {
-            self.pc = skip(self.pc);
+            self.pc = (self.pc + 1) & WORD_MASK;
         }
         if CLA {
             self.lac &= LINK;

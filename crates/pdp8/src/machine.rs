@@ -192,6 +192,14 @@ impl std::fmt::Debug for Machine {
     }
 }
 
+/// Marks the path it is called on as rarely taken, for the compiler's block layout: the end of
+/// the hot loop's run. Without it the loop's test of the stop time was laid out as a jump back
+/// to the dispatch after every instruction (three taken jumps per instruction instead of
+/// two). Empty and out of line: a call the compiler cannot remove, made once per run.
+#[cold]
+#[inline(never)]
+fn rarely() {}
+
 /// The earliest of an optional event time and an optional limit.
 #[inline]
 pub(crate) fn next_stop(due: Option<Nanos>, until: Option<Nanos>) -> Nanos {
@@ -734,6 +742,7 @@ impl Machine {
             // allocator shuffle the memory base and the count at every instruction).
             let (flow, start) = loop {
                 if now >= stop_at || (COUNTED && count >= count_limit) {
+                    rarely();
                     break (Flow::Next, now);
                 }
                 let start = now;
