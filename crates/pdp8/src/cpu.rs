@@ -787,14 +787,15 @@ impl Regs {
     }
 }
 
-/// PC after a skip (ISZ, group 2, a device's skip): the next word but one.
+/// PC after a skip (ISZ's, a device's): the next word but one.
 ///
-/// Always through this, so that a skip is a branch of the host's, not a conditional move:
-/// the empty `black_box` is a side effect the compiler may not execute on both paths, so it
-/// cannot turn `if skip { pc += 1 }` into arithmetic on the condition. As arithmetic, the
-/// address of the next instruction's fetch waited for the condition (the incremented word,
-/// AC, a device's answer), and so did everything after it; as a branch the host predicts it
-/// and fetches on. Measured on the throughput bench's poll loop: a quarter faster.
+/// Through this, a skip is a branch of the host's, not a conditional move: the empty
+/// `black_box` is a side effect the compiler may not execute on both paths, so it cannot turn
+/// `if skip { pc += 1 }` into arithmetic on the condition. As arithmetic, the address of the
+/// next instruction's fetch waited for the condition (a device's answer, the incremented word),
+/// and so did everything after it; as a branch the host predicts it and fetches on. Measured on
+/// the throughput bench's poll loop: about a quarter faster. Group 2's skips are left to the
+/// compiler (as branches they measured the same).
 #[inline(always)]
 pub(crate) fn skip(pc: u16) -> u16 {
     std::hint::black_box(());
