@@ -419,35 +419,56 @@ impl Cpu {
 /// IOT, group 3 and HLT hand the instruction back ([`Flow`]) and are finished on the whole
 /// [`Cpu`] by the caller.
 ///
-/// Invariant: all three within their widths, and every word of memory within 12 bits
+/// The link and the accumulator are one 13-bit number, L'AC, as in the hardware's adder (the
+/// link is the 13th bit, above AC's twelve): a TAD is then an add and a mask (the carry out
+/// of AC lands in the link and complements it, which is exactly TAD's rule), a rotate works
+/// on it as it stands, and the loop has one value fewer to keep in a host register. As two
+/// values (a `u16` and a `bool`) the link needed a compare, a set and an exclusive-or at every
+/// TAD, and the register allocator spilled it to the stack.
+///
+/// Invariant: L'AC within 13 bits, PC within 12, and every word of memory within 12 bits
 /// (`Memory::write` masks, and so does every store below).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Regs {
-    /// Accumulator (12 bits).
-    pub(crate) ac: u16,
-    /// Link.
-    pub(crate) link: bool,
+    /// The link (bit 12, [`LINK`]) and the accumulator (bits 0-11).
+    pub(crate) lac: u16,
     /// Program counter (12 bits).
     pub(crate) pc: u16,
 }
+
+/// The link's bit in [`Regs::lac`].
+pub(crate) const LINK: u16 = 0o10000;
+/// L'AC's 13 bits.
+const LAC_MASK: u16 = 0o17777;
 
 impl Regs {
     /// AC, L and PC of `cpu`.
     #[inline(always)]
     pub(crate) fn of(cpu: &Cpu) -> Self {
         Self {
-            ac: cpu.ac,
-            link: cpu.link,
-            pc: cpu.pc,
+            lac: (u16::from(cpu.link) << 12) | (cpu.ac & WORD_MASK),
+            pc: cpu.pc & WORD_MASK,
         }
     }
 
     /// Puts AC, L and PC back into `cpu`.
     #[inline(always)]
     pub(crate) fn store(self, cpu: &mut Cpu) {
-        cpu.ac = self.ac;
-        cpu.link = self.link;
+        cpu.ac = self.ac();
+        cpu.link = self.lac & LINK != 0;
         cpu.pc = self.pc;
+    }
+
+    /// The accumulator.
+    #[inline(always)]
+    pub(crate) fn ac(self) -> u16 {
+        self.lac & WORD_MASK
+    }
+
+    /// Sets the accumulator (12 bits), keeping the link.
+    #[inline(always)]
+    pub(crate) fn set_ac(&mut self, ac: u16) {
+        self.lac = (self.lac & LINK) | (ac & WORD_MASK);
     }
 
     /// Runs the instruction at PC to its end and adds its time to `now`, except IOT (returned
@@ -474,7 +495,15 @@ impl Regs {
         let pc = self.pc & WORD_MASK;
         let ir = mem[usize::from(pc)];
         self.pc = (pc + 1) & WORD_MASK;
-        match ir >> 7 {
+        // Masked although every word is within 12 bits, and IOT and OPR split by their own
+        // bits as the memory-reference instructions are (IOT by whether device 00 is among
+        // its codes, OPR by group and CLA): so the compiler sees 32 cases with almost as many
+        // different arms and makes one jump table, entered straight. With IOT and OPR as two
+        // ranges it tested the range first and laid out IOT and OPR as the straight-line
+        // path, a taken branch before every memory-reference instruction; and each OPR then
+        // tested bit 3 for its group in one shared branch, the mispredicted kind described
+        // above.
+        match (ir >> 7) & 0o37 {
             0o00 => self.memory_reference::<0, false, false>(ir, pc, mem, t, now),
             0o01 => self.memory_reference::<0, false, true>(ir, pc, mem, t, now),
             0o02 => self.memory_reference::<0, true, false>(ir, pc, mem, t, now),
@@ -499,11 +528,30 @@ impl Regs {
             0o25 => self.memory_reference::<5, false, true>(ir, pc, mem, t, now),
             0o26 => self.memory_reference::<5, true, false>(ir, pc, mem, t, now),
             0o27 => self.memory_reference::<5, true, true>(ir, pc, mem, t, now),
-            0o30..=0o33 => {
+            // 6000-6177: devices 00-17, so possibly the processor's own IOTs (device 00).
+            0o30 => {
                 *now += t.iot_time(ir);
                 Flow::Iot(ir)
             }
-            _ => self.operate(ir, pc, t, model, sr, now),
+            // 6200-7777: devices 20-77.
+            0o31..=0o33 => {
+                *now += t.iot;
+                Flow::Iot(ir)
+            }
+            // Group 1 without and with CLA.
+            0o34 => {
+                *now += t.fetch;
+                self.group1_cla::<false>(ir, pc, model);
+                Flow::Next
+            }
+            0o35 => {
+                *now += t.fetch;
+                self.group1_cla::<true>(ir, pc, model);
+                Flow::Next
+            }
+            // Group 2 (and group 3, bit 11) without and with CLA.
+            0o36 => self.group2_or_3::<false>(ir, t, sr, now),
+            _ => self.group2_or_3::<true>(ir, t, sr, now),
         }
     }
 
@@ -545,16 +593,7 @@ impl Regs {
             };
         }
         *now += time + t.execute;
-        match OP {
-            0 => self.ac &= mem[ea],
-            1 => self.tad(mem[ea]),
-            2 => self.isz(&mut mem[ea]),
-            3 => {
-                mem[ea] = self.ac;
-                self.ac = 0;
-            }
-            _ => self.jms(ea, mem),
-        }
+        self.memory_execute(OP, ea, mem);
         Flow::Next
     }
 
@@ -564,23 +603,23 @@ impl Regs {
     pub(crate) fn memory_execute(&mut self, op: u16, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
         let ea = ea & usize::from(WORD_MASK);
         match op {
-            0 => self.ac &= mem[ea],
+            // The link is kept: AND with a word whose bit 12 is set.
+            0 => self.lac &= mem[ea] | LINK,
             1 => self.tad(mem[ea]),
             2 => self.isz(&mut mem[ea]),
             3 => {
-                mem[ea] = self.ac;
-                self.ac = 0;
+                mem[ea] = self.lac & WORD_MASK;
+                self.lac &= LINK;
             }
             _ => self.jms(ea, mem),
         }
     }
 
-    /// TAD: a carry out of bit 0 complements the link (it does not set it).
+    /// TAD: a carry out of bit 0 complements the link (it does not set it): in L'AC, the
+    /// carry out of AC is a carry into the link's bit, and the one out of the link is dropped.
     #[inline(always)]
     fn tad(&mut self, operand: u16) {
-        let sum = self.ac + operand;
-        self.link ^= sum > WORD_MASK;
-        self.ac = sum & WORD_MASK;
+        self.lac = (self.lac + operand) & LAC_MASK;
     }
 
     /// ISZ: increment the word, skip if it became 0.
@@ -589,7 +628,7 @@ impl Regs {
         let v = (*word + 1) & WORD_MASK;
         *word = v;
         if v == 0 {
-            self.pc = (self.pc + 1) & WORD_MASK;
+            self.pc = skip(self.pc);
         }
     }
 
@@ -629,21 +668,31 @@ impl Regs {
     #[inline(always)]
     pub(crate) fn group1(&mut self, ir: u16, pc: u16, model: Model) {
         if ir & 0o200 != 0 {
-            self.ac = 0;
+            self.group1_cla::<true>(ir, pc, model);
+        } else {
+            self.group1_cla::<false>(ir, pc, model);
+        }
+    }
+
+    /// [`Regs::group1`] with its CLA bit (`ir & 0o200`) known to be `CLA`.
+    #[inline(always)]
+    fn group1_cla<const CLA: bool>(&mut self, ir: u16, pc: u16, model: Model) {
+        debug_assert_eq!(ir & 0o200 != 0, CLA);
+        if CLA {
+            self.lac &= LINK;
         }
         if ir & 0o100 != 0 {
-            self.link = false;
+            self.lac &= WORD_MASK;
         }
         if ir & 0o040 != 0 {
-            self.ac ^= WORD_MASK;
+            self.lac ^= WORD_MASK;
         }
         if ir & 0o020 != 0 {
-            self.link = !self.link;
+            self.lac ^= LINK;
         }
         if ir & 0o001 != 0 {
-            let v = self.ac + 1;
-            self.link ^= v > WORD_MASK;
-            self.ac = v & WORD_MASK;
+            // As TAD of 1: a carry out of AC complements the link.
+            self.lac = (self.lac + 1) & LAC_MASK;
         }
         if ir & 0o016 != 0 {
             self.rotate(ir, pc, model);
@@ -670,11 +719,12 @@ impl Regs {
     ///   bits and its low 7 bits; L is kept.
     #[inline(always)]
     fn rotate(&mut self, ir: u16, pc: u16, model: Model) {
-        let lac = (u16::from(self.link) << 12) | self.ac;
-        let lac = match ir & 0o016 {
+        let lac = self.lac;
+        let ac = lac & WORD_MASK;
+        self.lac = match ir & 0o016 {
             0o002 => match model {
                 Model::Pdp8I => lac,
-                Model::Pdp8E => (lac & 0o10000) | ((self.ac >> 6) & 0o77) | ((self.ac & 0o77) << 6),
+                Model::Pdp8E => (lac & LINK) | ((ac >> 6) & 0o77) | ((ac & 0o77) << 6),
             },
             0o004 => rotl(lac, 1),
             0o006 => rotl(lac, 2),
@@ -682,35 +732,61 @@ impl Regs {
             0o012 => rotr(lac, 2),
             0o014 => match model {
                 Model::Pdp8I => rotl(lac, 1) & rotr(lac, 1),
-                Model::Pdp8E => (lac & 0o10000) | (self.ac & ir),
+                Model::Pdp8E => (lac & LINK) | (ac & ir),
             },
             _ => match model {
                 Model::Pdp8I => rotl(lac, 2) & rotr(lac, 2),
-                Model::Pdp8E => (lac & 0o10000) | (pc & 0o7600) | (ir & 0o177),
+                Model::Pdp8E => (lac & LINK) | (pc & 0o7600) | (ir & 0o177),
             },
         };
-        self.link = lac & 0o10000 != 0;
-        self.ac = lac & WORD_MASK;
+    }
+
+    /// An OPR with bit 3 set, its CLA bit known to be `CLA`: group 2 (one fetch cycle,
+    /// counted here), or group 3 handed back.
+    #[inline(always)]
+    fn group2_or_3<const CLA: bool>(
+        &mut self,
+        ir: u16,
+        t: &Timing,
+        sr: u16,
+        now: &mut Nanos,
+    ) -> Flow {
+        debug_assert_eq!(ir & 0o200 != 0, CLA);
+        if ir & 1 == 0 {
+            *now += t.fetch;
+            self.group2_cla::<CLA>(ir, sr)
+        } else {
+            Flow::Group3(ir)
+        }
     }
 
     /// Group 2: the skip test on AC and L as they were, then CLA, then OSR (`sr` is the
     /// switch register), then HLT (returned as [`Flow::Halt`]; the caller clears RUN).
     #[inline(always)]
     pub(crate) fn group2(&mut self, ir: u16, sr: u16) -> Flow {
-        let any = (ir & 0o100 != 0 && self.ac & 0o4000 != 0)
-            || (ir & 0o040 != 0 && self.ac == 0)
-            || (ir & 0o020 != 0 && self.link);
+        if ir & 0o200 != 0 {
+            self.group2_cla::<true>(ir, sr)
+        } else {
+            self.group2_cla::<false>(ir, sr)
+        }
+    }
+
+    /// [`Regs::group2`] with its CLA bit (`ir & 0o200`) known to be `CLA`.
+    #[inline(always)]
+    fn group2_cla<const CLA: bool>(&mut self, ir: u16, sr: u16) -> Flow {
+        let any = (ir & 0o100 != 0 && self.lac & 0o4000 != 0)
+            || (ir & 0o040 != 0 && self.lac & WORD_MASK == 0)
+            || (ir & 0o020 != 0 && self.lac & LINK != 0);
         // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
         // SMA/SZA/SNL holds"; with no condition selected that is SKP.
-        let skip = any != (ir & 0o010 != 0);
-        if skip {
+        if any != (ir & 0o010 != 0) {
             self.pc = (self.pc + 1) & WORD_MASK;
         }
-        if ir & 0o200 != 0 {
-            self.ac = 0;
+        if CLA {
+            self.lac &= LINK;
         }
         if ir & 0o004 != 0 {
-            self.ac |= sr & WORD_MASK;
+            self.lac |= sr & WORD_MASK;
         }
         if ir & 0o002 != 0 {
             Flow::Halt { skipped: skip }
@@ -718,6 +794,21 @@ impl Regs {
             Flow::Next
         }
     }
+}
+
+/// PC after a skip (ISZ's, a device's): the next word but one.
+///
+/// Through this, a skip is a branch of the host's, not a conditional move: the empty
+/// `black_box` is a side effect the compiler may not execute on both paths, so it cannot turn
+/// `if skip { pc += 1 }` into arithmetic on the condition. As arithmetic, the address of the
+/// next instruction's fetch waited for the condition (a device's answer, the incremented word),
+/// and so did everything after it; as a branch the host predicts it and fetches on. Measured on
+/// the throughput bench's poll loop: about a quarter faster. Group 2's skips are left to the
+/// compiler (as branches they measured the same).
+#[inline(always)]
+pub(crate) fn skip(pc: u16) -> u16 {
+    std::hint::black_box(());
+    (pc + 1) & WORD_MASK
 }
 
 /// Rotates the 13-bit L'AC left by `n` (1 or 2).

@@ -15,6 +15,7 @@
 
 mod idle;
 mod io;
+mod slot;
 
 use std::any::Any;
 use std::marker::PhantomData;
@@ -191,6 +192,14 @@ impl std::fmt::Debug for Machine {
     }
 }
 
+/// Marks the path it is called on as rarely taken, for the compiler's block layout: the end of
+/// the hot loop's run. Without it the loop's test of the stop time was laid out as a jump back
+/// to the dispatch after every instruction (three taken jumps per instruction instead of
+/// two). Empty and out of line: a call the compiler cannot remove, made once per run.
+#[cold]
+#[inline(never)]
+fn rarely() {}
+
 /// The earliest of an optional event time and an optional limit.
 #[inline]
 pub(crate) fn next_stop(due: Option<Nanos>, until: Option<Nanos>) -> Nanos {
@@ -253,16 +262,18 @@ impl Machine {
             if let Some(other) = self.io.device_for_code(code) {
                 return Err(MachineError::DeviceCodeClash {
                     code,
-                    existing: self.io.devices[other.0].name(),
+                    existing: self.io.devices[other.0].device().name(),
                     new: name,
                 });
             }
         }
         let id = DeviceId(self.io.devices.len());
-        for &code in device.device_codes() {
-            self.io.claim(code, id);
+        let codes = device.device_codes().to_vec();
+        let slot = slot::Slot::new(device);
+        for code in codes {
+            self.io.claim(code, id, slot.flag_kind(code));
         }
-        self.io.devices.push(Box::new(device));
+        self.io.devices.push(slot);
         Ok(DeviceHandle {
             id,
             _type: PhantomData,
@@ -271,14 +282,14 @@ impl Machine {
 
     /// The device behind `handle`.
     pub fn device<D: Device>(&self, handle: DeviceHandle<D>) -> &D {
-        let any: &dyn Any = self.io.devices[handle.id.0].as_ref();
+        let any: &dyn Any = self.io.devices[handle.id.0].as_any();
         any.downcast_ref::<D>()
             .expect("a DeviceHandle always names a device of its own type")
     }
 
     /// The device behind `handle`, writable.
     pub fn device_mut<D: Device>(&mut self, handle: DeviceHandle<D>) -> &mut D {
-        let any: &mut dyn Any = self.io.devices[handle.id.0].as_mut();
+        let any: &mut dyn Any = self.io.devices[handle.id.0].as_any_mut();
         any.downcast_mut::<D>()
             .expect("a DeviceHandle always names a device of its own type")
     }
@@ -308,7 +319,7 @@ impl Machine {
 
     /// The name of device `id`, if there is one.
     pub fn device_name(&self, id: DeviceId) -> Option<&'static str> {
-        self.io.devices.get(id.0).map(|d| d.name())
+        self.io.devices.get(id.0).map(|d| d.device().name())
     }
 
     /// The device answering 6-bit `code`, if any.
@@ -318,12 +329,12 @@ impl Machine {
 
     /// The pending device events.
     pub fn scheduler(&self) -> &Scheduler {
-        &self.io.scheduler
+        &self.io.lines.scheduler
     }
 
     /// The interrupt request lines.
     pub fn interrupt_requests(&self) -> InterruptRequests {
-        self.io.requests
+        self.io.lines.requests
     }
 
     // --- state ----------------------------------------------------------------------------------
@@ -468,7 +479,7 @@ impl Machine {
     /// Whether an interrupt would be taken at this boundary.
     #[inline]
     pub(crate) fn interrupt_takeable(&self) -> bool {
-        self.cpu.ion && !self.cpu.ion_delay && self.io.requests.any()
+        self.cpu.ion && !self.cpu.ion_delay && self.io.lines.requests.any()
     }
 
     /// The interrupt cycle (the machine's part: also the lights).
@@ -608,7 +619,7 @@ impl Machine {
                 if self.now >= u {
                     return StopReason::TimeLimit;
                 }
-                match self.io.scheduler.next_due() {
+                match self.io.lines.scheduler.next_due() {
                     Some(t) if t < u => self.now = self.now.max(t),
                     _ => {
                         self.now = u;
@@ -642,12 +653,12 @@ impl Machine {
                 }
                 continue;
             }
-            let stop_at = next_stop(self.io.scheduler.next_due(), until);
+            let stop_at = next_stop(self.io.lines.scheduler.next_due(), until);
             match (count_limit, self.idle_skip) {
-                (Some(c), true) => self.fast::<true, true>(stop_at, until, c),
-                (Some(c), false) => self.fast::<true, false>(stop_at, until, c),
-                (None, true) => self.fast::<false, true>(stop_at, until, u64::MAX),
-                (None, false) => self.fast::<false, false>(stop_at, until, u64::MAX),
+                (Some(c), true) => self.fast_for_model::<true, true>(stop_at, until, c),
+                (Some(c), false) => self.fast_for_model::<true, false>(stop_at, until, c),
+                (None, true) => self.fast_for_model::<false, true>(stop_at, until, u64::MAX),
+                (None, false) => self.fast_for_model::<false, false>(stop_at, until, u64::MAX),
             }
             if let Some(id) = self.io.take_stop() {
                 return StopReason::DeviceRequest(id);
@@ -655,6 +666,24 @@ impl Machine {
             if !self.cpu.run {
                 return StopReason::Halted;
             }
+        }
+    }
+
+    /// [`Machine::fast`] compiled for this machine's model (`E8`: the 8/E), so that its timing
+    /// table is a constant: the times become immediates in the instruction arms rather than
+    /// values the loop keeps in registers (it has more live values than the host has
+    /// registers, and each one freed is one fewer spilled), and the model's rotate variants
+    /// are decided at compile time.
+    #[inline(always)]
+    fn fast_for_model<const COUNTED: bool, const IDLE: bool>(
+        &mut self,
+        stop_at: Nanos,
+        until: Option<Nanos>,
+        count_limit: u64,
+    ) {
+        match self.features.model {
+            Model::Pdp8I => self.fast::<COUNTED, IDLE, false>(stop_at, until, count_limit),
+            Model::Pdp8E => self.fast::<COUNTED, IDLE, true>(stop_at, until, count_limit),
         }
     }
 
@@ -678,13 +707,19 @@ impl Machine {
     /// limit); and the ordinary loop then carries on from the iteration boundary reached, so it
     /// makes the final approach to the stop itself.
     #[inline(never)]
-    fn fast<const COUNTED: bool, const IDLE: bool>(
+    fn fast<const COUNTED: bool, const IDLE: bool, const E8: bool>(
         &mut self,
         mut stop_at: Nanos,
         until: Option<Nanos>,
         count_limit: u64,
     ) {
-        let t = self.timing;
+        // The model's constants (see `fast_for_model`); `self.timing` is always the model's.
+        let (t, model) = if E8 {
+            (Timing::PDP8E, Model::Pdp8E)
+        } else {
+            (Timing::PDP8I, Model::Pdp8I)
+        };
+        debug_assert!(self.timing == t && self.features.model == model);
         let f = self.features;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
@@ -692,7 +727,6 @@ impl Machine {
         let mem = self.memory.words_mut();
         let cpu = &mut self.cpu;
         let io = &mut self.io;
-        let timing = &self.timing;
         // The switches do not change during a run (only the host sets them).
         let sr = cpu.sr;
         // No probe before `probe_at` (an instruction count): see `idle`.
@@ -706,21 +740,52 @@ impl Machine {
         let mut ended_by = None;
         let mut halt_skipped = false;
         loop {
-            if now >= stop_at {
-                break;
-            }
-            if COUNTED && count >= count_limit {
-                break;
-            }
-            let start = now;
-            let flow = regs.step(mem, &t, f.model, sr, &mut now);
-            count += 1;
+            // The inner loop runs every instruction that needs nothing but the registers, the
+            // clock and the count, and leaves at anything else. Its own few live values are
+            // what the compiler keeps in host registers; the rare work below, with its many
+            // values, is placed outside it (one loop with everything in it had the register
+            // allocator shuffle the memory base and the count at every instruction).
+            let (flow, start) = loop {
+                if now >= stop_at || (COUNTED && count >= count_limit) {
+                    rarely();
+                    break (Flow::Next, now);
+                }
+                let start = now;
+                let flow = regs.step(mem, &t, model, sr, &mut now);
+                count += 1;
+                match flow {
+                    Flow::Next => {}
+                    // A JMP to itself or below: the end of a loop iteration, where the loop
+                    // may be probed, unless a probe was refused a moment ago.
+                    Flow::JumpBack if !IDLE || count < probe_at => {}
+                    // A device IOT: a flag test (TSF, RSF, ...) answered inline, any other
+                    // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
+                    // that changed the event queue, a request line or the stop request leaves
+                    // the inner loop, for the checks below.
+                    Flow::Iot(ir) if ir & 0o770 != 0 => {
+                        if let Some(skip) = io.flag_test(ir) {
+                            if skip {
+                                regs.pc = crate::cpu::skip(regs.pc);
+                            }
+                        } else {
+                            let result = io.loop_iot(ir, regs.ac(), start + t.fetch);
+                            regs.set_ac(result.ac);
+                            if result.skip {
+                                regs.pc = crate::cpu::skip(regs.pc);
+                            }
+                            if io.lines.changed {
+                                break (flow, start);
+                            }
+                        }
+                    }
+                    other => break (other, start),
+                }
+            };
             match flow {
-                Flow::Next => {}
+                // The stop time or the count limit.
+                Flow::Next => break,
                 Flow::JumpBack => {
-                    // A JMP to itself or below: the end of a loop iteration. Probe the loop
-                    // unless a probe was refused a moment ago.
-                    if IDLE && count >= probe_at {
+                    if IDLE {
                         let run = idle::Run {
                             regs,
                             now,
@@ -747,31 +812,28 @@ impl Machine {
                     }
                 }
                 Flow::Iot(ir) => {
-                    let at = start + t.fetch;
-                    if ir & 0o770 != 0 {
-                        // A device: AC in, AC and skip out, by value (see `Io::device_iot`).
-                        let result = io.device_iot(ir, regs.ac, at);
-                        regs.ac = result.ac;
-                        if result.skip {
-                            regs.pc = (regs.pc + 1) & WORD_MASK;
-                        }
-                    } else {
+                    if ir & 0o770 == 0 {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
-                        io.iot(cpu, ir, at, f);
+                        io.iot(cpu, ir, start + t.fetch, f);
                         regs = Regs::of(cpu);
                     }
-                    if io.stop_requested || cpu.ion_delay || (cpu.ion && io.requests.any()) {
+                    // A device IOT (run above) that changed something, or device 00.
+                    io.lines.changed = false;
+                    if io.lines.stop_requested
+                        || cpu.ion_delay
+                        || (cpu.ion && io.lines.requests.any())
+                    {
                         ended_by = Some(ir);
                         break;
                     }
-                    stop_at = next_stop(io.scheduler.next_due(), until);
+                    stop_at = next_stop(io.lines.scheduler.next_due(), until);
                 }
                 other => {
                     // Group 3 or HLT. The clock goes through a copy: see above.
                     regs.store(cpu);
                     let mut clock = now;
-                    let flow = cpu.finish(other, mem, timing, f, &mut clock);
+                    let flow = cpu.finish(other, mem, &t, f, &mut clock);
                     now = clock;
                     regs = Regs::of(cpu);
                     if let Flow::Halt { skipped: skip } = flow {

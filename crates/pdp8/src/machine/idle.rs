@@ -125,16 +125,22 @@ fn probe_loop(
         run.count += 1;
         if let Flow::Iot(ir) = flow {
             // A device IOT, exactly as the hot loop issues it.
-            let ac = run.regs.ac;
-            let result = io.device_iot(ir, ac, start + t.fetch);
-            run.regs.ac = result.ac;
+            let ac = run.regs.ac();
+            let result = match io.flag_test(ir) {
+                Some(skip) => crate::device::IotResult { ac, skip },
+                None => io.loop_iot(ir, ac, start + t.fetch),
+            };
+            run.regs.set_ac(result.ac);
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;
             }
-            if io.stop_requested || (run.ion && io.requests.any()) {
-                return Probe::Stop;
+            if io.lines.changed {
+                io.lines.changed = false;
+                if io.lines.stop_requested || (run.ion && io.lines.requests.any()) {
+                    return Probe::Stop;
+                }
+                run.stop_at = next_stop(io.lines.scheduler.next_due(), run.until);
             }
-            run.stop_at = next_stop(io.scheduler.next_due(), run.until);
             // Issued once now: from here on, would issuing it again with the same AC change
             // nothing (and answer the same)?
             if !io.is_pure_poll(ir, ac) {
