@@ -105,12 +105,12 @@ pub(crate) enum Flow {
     /// An IOT with this instruction word: the machine must dispatch it. Its time has already
     /// been counted.
     Iot(u16),
-    /// The instruction was a HLT (the RUN flip-flop is cleared at its end). `skipped`: its
-    /// group-2 skip held, so PC is two past it (the panel's MA needs the HLT's address).
-    Halt {
-        /// Whether the HLT's skip condition held.
-        skipped: bool,
-    },
+    /// The instruction was a HLT (the RUN flip-flop is cleared at its end).
+    Halt,
+    /// A HLT whose group-2 skip held, so PC is two past it (the panel's MA needs the HLT's
+    /// address). A variant of its own, not a flag on `Halt`: a payload there cost the hot loop
+    /// 1–3.5 host instructions per emulated instruction (cachegrind), on loops with no HLT.
+    HaltSkipped,
     /// Only from [`Regs`]: a group-3 (MQ/EAE) instruction with this word, which needs the
     /// whole register set; its time has not been counted. [`Cpu::finish`] runs it.
     Group3(u16),
@@ -255,9 +255,9 @@ impl Cpu {
                 self.group3(ir, mem, t, f, now);
                 Flow::Next
             }
-            Flow::Halt { skipped } => {
+            Flow::Halt | Flow::HaltSkipped => {
                 self.run = false;
-                Flow::Halt { skipped }
+                flow
             }
             Flow::JumpBack => Flow::Next,
             other => other,
@@ -761,7 +761,7 @@ impl Regs {
     }
 
     /// Group 2: the skip test on AC and L as they were, then CLA, then OSR (`sr` is the
-    /// switch register), then HLT (returned as [`Flow::Halt`]; the caller clears RUN).
+    /// switch register), then HLT (returned as [`Flow::Halt`] or [`Flow::HaltSkipped`]; the caller clears RUN).
     #[inline(always)]
     pub(crate) fn group2(&mut self, ir: u16, sr: u16) -> Flow {
         if ir & 0o200 != 0 {
@@ -779,7 +779,8 @@ impl Regs {
             || (ir & 0o020 != 0 && self.lac & LINK != 0);
         // Bit 8 reverses the sense: SPA/SNA/SZL skip when all hold, which is "none of
         // SMA/SZA/SNL holds"; with no condition selected that is SKP.
-        if any != (ir & 0o010 != 0) {
+        let skipped = any != (ir & 0o010 != 0);
+        if skipped {
             self.pc = (self.pc + 1) & WORD_MASK;
         }
         if CLA {
@@ -789,7 +790,11 @@ impl Regs {
             self.lac |= sr & WORD_MASK;
         }
         if ir & 0o002 != 0 {
-            Flow::Halt { skipped: skip }
+            if skipped {
+                Flow::HaltSkipped
+            } else {
+                Flow::Halt
+            }
         } else {
             Flow::Next
         }

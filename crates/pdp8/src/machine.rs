@@ -648,7 +648,7 @@ impl Machine {
                 if let Some(id) = self.io.take_stop() {
                     return StopReason::DeviceRequest(id);
                 }
-                if matches!(flow, Flow::Halt { .. }) {
+                if matches!(flow, Flow::Halt | Flow::HaltSkipped) {
                     return StopReason::Halted;
                 }
                 continue;
@@ -738,7 +738,6 @@ impl Machine {
         // Nothing is tracked per instruction: one more value live in the loop cost 10-20 %
         // on the throughput bench.
         let mut ended_by = None;
-        let mut halt_skipped = false;
         loop {
             // The inner loop runs every instruction that needs nothing but the registers, the
             // clock and the count, and leaves at anything else. Its own few live values are
@@ -836,11 +835,12 @@ impl Machine {
                     let flow = cpu.finish(other, mem, &t, f, &mut clock);
                     now = clock;
                     regs = Regs::of(cpu);
-                    if let Flow::Halt { skipped: skip } = flow {
+                    if matches!(flow, Flow::Halt | Flow::HaltSkipped) {
+                        let skipped = flow == Flow::HaltSkipped;
                         // PC is past the HLT (two past when its skip held, see `group2`):
-                        // the OPR.
-                        ended_by = Some(0o7000);
-                        halt_skipped = skip;
+                        // the OPR, with bit 11 saying whether it skipped (not a second value
+                        // kept alive across the loop: see `ended_by`).
+                        ended_by = Some(0o7000 | u16::from(skipped));
                         break;
                     }
                 }
@@ -858,10 +858,11 @@ impl Machine {
         self.cycle.mb = mem[usize::from(regs.pc & WORD_MASK)];
         self.cycle.ir = ended_by.unwrap_or(self.cycle.mb);
         self.cycle.lamp = MajorState::Fetch;
-        if ended_by == Some(0o7000) {
+        if let Some(hlt) = ended_by.filter(|w| w >> 9 == 7) {
             // A HLT: the 8/I stops at TP3 of its fetch, MA and MB on the HLT itself.
-            let at = regs.pc.wrapping_sub(1 + u16::from(halt_skipped)) & WORD_MASK;
+            let at = regs.pc.wrapping_sub(1 + (hlt & 1)) & WORD_MASK;
             (self.cycle.ma, self.cycle.mb) = (at, mem[usize::from(at)]);
+            self.cycle.ir = 0o7000;
         }
     }
 
