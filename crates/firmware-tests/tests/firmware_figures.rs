@@ -23,12 +23,17 @@ fn measure_is(s: &mut Session, x: i32, y: i32) -> (u16, Nanos) {
     let (mut t0, mut t1) = (None, None);
     let deadline = s.sys.now() + 120 * S;
     while t1.is_none() && s.sys.now() < deadline {
-        if let StopReason::Breakpoint(a) = s.sys.run_until(s.sys.now() + 100 * MILLISECOND) {
-            if a == entry {
-                t0 = Some(s.sys.now());
-            } else if a == exit {
-                t1 = Some(s.sys.now());
-            }
+        let stop = s.sys.run_until(s.sys.now() + 100 * MILLISECOND);
+        // A slice that ends just before a breakpoint's instruction leaves the machine there, and
+        // the next run does not stop at the instruction it starts from: take it as reached.
+        let at = match stop {
+            StopReason::Breakpoint(a) => Some(a),
+            _ => Some(s.sys.machine().cpu().pc).filter(|&pc| pc == entry || pc == exit),
+        };
+        if at == Some(entry) {
+            t0 = Some(s.sys.now());
+        } else if at == Some(exit) {
+            t1 = Some(s.sys.now());
         }
     }
     s.sys.machine_mut().clear_breakpoint(entry);
