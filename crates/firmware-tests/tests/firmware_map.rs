@@ -3,9 +3,9 @@
 use firmware_tests::{MAZE, ORDER, SOURCES, addr, assemble, maze_cells};
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2363;
+const PROGRAM_CEILING: usize = 2109;
 /// Words outside the map at most.
-const OUTSIDE_CEILING: usize = 462;
+const OUTSIDE_CEILING: usize = 195;
 
 /// Inside the thesis's map (Appendix III): 0000-1777 and 3000-5177, but not the path
 /// (3300-3377), which the program fills at run time; nor the graph (2000-2777).
@@ -61,7 +61,7 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
     // The thesis: about 2000 words of program. Ours is larger (docs/firmware.md reports it
     // page by page, `manip8 firmware --budget`); these ceilings keep what issue 11 has won
     // (2751 words of program and 1053 outside the map before it, 2527 and 664 at the start
-    // of its third round).
+    // of its third round, 2363 and 462 at the start of its fourth).
     let program = program_words(&asm);
     let outside = asm
         .image
