@@ -55,32 +55,23 @@ pub const CH5_EXEC: (&str, &str) = (
     include_str!("../../../../firmware/planner/ch5exec.pa"),
 );
 
-/// Part 2's sources that still sit in 5200-6777 on a planner from before issue 11 moved them
-/// into the thesis's map, and where the test image puts the ones Chapter V's commands use
-/// (`None`: left out, its labels defined as 7777 — only for tests that move nothing).
-const PART2_OUTSIDE: &[(&str, Option<(&str, &str)>)] = &[
-    ("sensor.pa", None),
-    ("est.pa", None),
-    ("pkcy.pa", None),
-    ("finish.pa", None),
-    ("util.pa", None),
-    ("pathed.pa", Some(("*6400", "*7400"))),
-    ("msg2.pa", Some(("*6600", "*7600"))),
+/// The planner's sources that still sit in 5200-7577 (issue 11 has moved all of part 2 into the
+/// thesis's map but EST, page 26, and PLAN, page 27), and where the test image puts them: above
+/// Chapter V, in 7400-7777 (pages 36 and 37; nothing of the test image uses the loaders' page).
+const PART2_OUTSIDE: &[(&str, (&str, &str))] = &[
+    ("est.pa", ("\n*5400", "\n*7400")),
+    ("pkcy.pa", ("\n*5600", "\n*7600")),
 ];
 
-/// What the test image keeps of `util.pa`: CMDHK, which CMD calls before every READY (the
-/// warning after TF is not needed by tests that move nothing).
-const CMDHK_ALONE: &str = "CMDHK,  0\n        DCA STOPF\n        DCA CONTF\n        JMP I CMDHK\n";
-
-/// What the test image has of `ch5exec.pa` (no execution without part 2): the words SW's answer
-/// names, ULPUT keeping nothing.
+/// What the test image has of `ch5exec.pa` (no execution in it): the words SW's answer names,
+/// ULPUT keeping nothing. It goes after EST on page 36.
 const EXEC_LEFT_OUT: &str = "ULPUT,  0\n        CLA\n        JMP I ULPUT\n";
 
-/// Whether the planner's own sources still use 5200-6777 (before issue 11's map).
+/// Whether the planner's own sources still use 5200-7577 (issue 11 not finished).
 pub fn part2_outside() -> bool {
     SOURCES
         .iter()
-        .any(|(name, text)| *name == "sensor.pa" && text.contains("\n*5200"))
+        .any(|(name, text)| *name == "est.pa" && text.contains("\n*5400"))
 }
 
 /// The labels a source defines (`NAME,` or `NAME=` at a line's start).
@@ -116,27 +107,12 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
     let hooks = SOURCES
         .iter()
         .any(|(n, t)| *n == "page0.pa" && t.contains("\nSPATH,"));
-    let mut dropped = Vec::new();
-    let mut kept = Vec::new();
     for (name, text) in SOURCES {
         let mut text = text.to_string();
-        if outside {
-            match PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
-                Some((_, None)) => {
-                    dropped.extend(labels(&text));
-                    continue;
-                }
-                Some((_, Some((from, to)))) => {
-                    text = text.replacen(from, to, 1);
-                    if *name == "pathed.pa" {
-                        // Part 2's CMDHK is util.pa's on a planner before issue 11 moved it in.
-                        if SOURCES.iter().any(|(n, _)| *n == "util.pa") {
-                            text.push_str(CMDHK_ALONE);
-                        }
-                        text.push_str(EXEC_LEFT_OUT);
-                    }
-                }
-                None => {}
+        if outside && let Some((_, (from, to))) = PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
+            text = text.replacen(from, to, 1);
+            if *name == "est.pa" {
+                text.push_str(EXEC_LEFT_OUT);
             }
         }
         if !hooks {
@@ -159,16 +135,13 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
             }
         }
         if *name == "end.pa" {
-            let mut dummies: String = dropped
-                .iter()
-                .filter(|l| !kept.contains(*l) && l.as_str() != "CMDHK")
-                .map(|l| format!("{l}=7777\n"))
-                .collect();
             if outside {
-                // No execution without part 2: a plan is only typed.
-                dummies.push_str("EXGO=NEWGR\nEXRUN=NEWGR\nUL=2741\nEDST=MPTR\nEJW=BPTR\n");
+                // No execution in this image: a plan is only typed.
+                sources.push(pal8::Source::new(
+                    "exec-left-out.pa",
+                    "EXGO=NEWGR\nEXRUN=NEWGR\nUL=2741\nEDST=MPTR\nEJW=BPTR\n",
+                ));
             }
-            sources.push(pal8::Source::new("part2-left-out.pa", dummies));
             for (n, t) in options {
                 sources.push(pal8::Source::new(*n, *t));
             }
@@ -178,8 +151,6 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
             if !outside {
                 sources.push(pal8::Source::new(CH5_EXEC.0, CH5_EXEC.1));
             }
-        } else {
-            kept.extend(labels(&text));
         }
         sources.push(pal8::Source::new(*name, text));
     }
