@@ -3,9 +3,9 @@
 use firmware_tests::{MAZE, ORDER, SOURCES, addr, assemble, maze_cells};
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2109;
+const PROGRAM_CEILING: usize = 2101;
 /// Words outside the map at most.
-const OUTSIDE_CEILING: usize = 195;
+const OUTSIDE_CEILING: usize = 189;
 
 /// Inside the thesis's map (Appendix III): 0000-1777 and 3000-5177, but not the path
 /// (3300-3377), which the program fills at run time; nor the graph (2000-2777).
