@@ -3,7 +3,7 @@
 use firmware_tests::{MAZE, ORDER, SOURCES, addr, assemble, maze_cells};
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2101;
+const PROGRAM_CEILING: usize = 2099;
 /// Words outside the map at most.
 const OUTSIDE_CEILING: usize = 189;
 
