@@ -176,10 +176,8 @@ pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result
                 outcome: Outcome::Breakpoint,
                 mid_line: paper.column > 0,
             };
-            monitor.stopped(system, stop, &mut std::io::stdout())?;
-            match monitor::prompt(system, monitor)? {
-                Flow::Run => {}
-                _ => return Ok(stop),
+            if !at_the_prompt(system, monitor, stop)? {
+                return Ok(stop);
             }
             (terminal, guard) = open()?;
             pace = None;
@@ -240,10 +238,8 @@ pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result
                             drop(guard);
                             system.machine.stop();
                             let stop = ended(system, &paper, Outcome::Interrupted);
-                            monitor.stopped(system, stop, &mut std::io::stdout())?;
-                            match monitor::prompt(system, monitor)? {
-                                Flow::Run => {}
-                                _ => return Ok(stop),
+                            if !at_the_prompt(system, monitor, stop)? {
+                                return Ok(stop);
                             }
                             (terminal, guard) = open()?;
                             pace = None;
@@ -271,6 +267,13 @@ pub fn run(system: &mut System, monitor: &mut Monitor, limits: Limits) -> Result
             }
         }
     }
+}
+
+/// The monitor's prompt after `stop` (the console's screen already given up): says why the
+/// machine stopped, then reads commands; true if one ran the machine again (GO, CONT).
+fn at_the_prompt(system: &mut System, monitor: &mut Monitor, stop: Ended) -> Result<bool> {
+    monitor.stopped(system, stop, &mut std::io::stdout())?;
+    Ok(matches!(monitor::prompt(system, monitor)?, Flow::Run))
 }
 
 fn ended(system: &System, paper: &Paper, running: Outcome) -> Ended {

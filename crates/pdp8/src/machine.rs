@@ -497,6 +497,9 @@ impl Machine {
         self.cpu.normalize();
         let pc = self.cpu.pc & WORD_MASK;
         let ir = self.memory.read(pc);
+        // Before the instruction runs (an auto-index pointer is incremented by it): the history
+        // records it, and the lamps after it show the operand's cycle.
+        let ea = crate::cpu::effective_address(ir, pc, &self.memory);
         if let Some(h) = self.history.as_mut() {
             h.push(TraceEntry {
                 time: self.now,
@@ -505,13 +508,12 @@ impl Machine {
                 ac: self.cpu.ac,
                 link: self.cpu.link,
                 mq: self.cpu.mq,
-                ea: crate::cpu::effective_address(ir, pc, &self.memory),
+                ea,
             });
         }
         // The delay after ION ends with the fetch of the next instruction.
         self.cpu.ion_delay = false;
         let start = self.now;
-        let ea = crate::cpu::effective_address(ir, pc, &self.memory);
         let flow = self.cpu.execute(
             self.memory.words_mut(),
             &self.timing,

@@ -90,11 +90,10 @@ fn labels(text: &str) -> Vec<String> {
         .collect()
 }
 
-/// The planner with Chapter V. On today's planner (part 2 still in 5200-6777) this is the
-/// **test image** of docs/chapter5.md: part 2's collision, PK/CY planning and finishing
-/// sources left out (their labels 7777), its small routines and messages moved to
-/// 7000-7577, and the hooks SPATH and XCMD put in by text (what issue 11 adds). Once the planner
-/// is inside the map, it is the built-in image's sources as they are.
+/// The planner with Chapter V. While part of the planner is still outside the thesis's map
+/// this is the **test image** of docs/chapter5.md: EST and PLAN moved above Chapter V
+/// ([`PART2_OUTSIDE`]) and no execution. Once the planner is inside the map, it is the
+/// built-in image's sources as they are, with the execution.
 pub fn assemble() -> pal8::Assembly {
     assemble_with(&[])
 }
@@ -104,34 +103,12 @@ pub fn assemble() -> pal8::Assembly {
 pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
     let mut sources = Vec::new();
     let outside = part2_outside();
-    let hooks = SOURCES
-        .iter()
-        .any(|(n, t)| *n == "page0.pa" && t.contains("\nSPATH,"));
     for (name, text) in SOURCES {
         let mut text = text.to_string();
         if outside && let Some((_, (from, to))) = PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
             text = text.replacen(from, to, 1);
             if *name == "est.pa" {
                 text.push_str(EXEC_LEFT_OUT);
-            }
-        }
-        if !hooks {
-            match *name {
-                "page0.pa" => {
-                    let at = text.find("\nTIES,").expect("TIES in page 0");
-                    let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-                    text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\nXRDY,   CMDHK\n");
-                }
-                "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-                "cmdint.pa" => {
-                    text = text
-                        .replace(
-                            "JMP ERROR       / END OF THE TABLE: NOT A COMMAND",
-                            "JMP I XCMD",
-                        )
-                        .replace("JMS I (CMDHK)", "JMS I XRDY");
-                }
-                _ => {}
             }
         }
         if *name == "end.pa" {
@@ -368,39 +345,29 @@ pub fn assemble_exec() -> pal8::Assembly {
     pal8::assemble(&sources, &pal8::Options::default())
 }
 
-/// A planner source as the execution's images need it: the hooks SPATH and XCMD in page 0 if
-/// the planner has none, planning through SPATH, and CMD's hook before READY at EXHK in the
-/// place of CMDHK (the same literal: pages 0 and 1 have no word left to add XRDY).
+/// Whether the planner has the hook XRDY (a page-0 word CMD calls before READY). Until it
+/// has, the execution's images point CMD's `(CMDHK)` literal at EXHK instead.
+fn planner_has_xrdy() -> bool {
+    SOURCES
+        .iter()
+        .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,"))
+}
+
+/// A planner source as the execution's images need it: CMD's hook before READY at EXHK in
+/// the place of CMDHK while the planner has no XRDY (the same literal: pages 0 and 1 have no
+/// word to spare for XRDY yet).
 fn with_exec_hooks(name: &str, text: &str) -> String {
-    let mut text = text.to_string();
-    match name {
-        "page0.pa" if !text.contains("\nSPATH,") => {
-            let at = text.find("\nTIES,").expect("TIES in page 0");
-            let eol = at + 1 + text[at + 1..].find('\n').expect("a line");
-            text.insert_str(eol + 1, "SPATH,  ALGRTM\nXCMD,   ERROR\n");
-        }
-        "isfs.pa" | "pkcy.pa" => text = text.replace("JMS I (ALGRTM)", "JMS I SPATH"),
-        // CMD's hook before READY: EXHK in the place of CMDHK (the same literal: pages 0
-        // and 1 have no word left for issue 11 to add XRDY).
-        "cmdint.pa"
-            if !SOURCES
-                .iter()
-                .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,")) =>
-        {
-            text = text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
-        }
-        _ => {}
+    if name == "cmdint.pa" && !planner_has_xrdy() {
+        text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
+    } else {
+        text.to_string()
     }
-    text
 }
 
 /// `ch5exec.pa`'s assembly-time XRDY := EXHK left out while the planner has no XRDY (CMD's
 /// literal points to EXHK instead).
 fn without_xrdy(text: &str) -> String {
-    if SOURCES
-        .iter()
-        .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,"))
-    {
+    if planner_has_xrdy() {
         return text.to_string();
     }
     text.replace("*XRDY\n        EXHK\n", "")
