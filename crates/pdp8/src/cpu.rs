@@ -22,18 +22,48 @@ pub const WORD_MASK: u16 = 0o7777;
 /// this size and put the field number above the 12 address bits.
 pub const FIELD_WORDS: usize = 4096;
 
+/// Entries in the array behind [`Memory`]: one for every `u16`, although only the first
+/// [`FIELD_WORDS`] are memory (the rest stay 0; nothing writes there).
+///
+/// Why: the hot loop indexes memory with PC, an effective address or a pointer read from
+/// memory, each within 12 bits by the machine's invariants, but the compiler cannot prove it
+/// of a value carried round the loop, so with a 4096-word array every access needed a mask (or
+/// a bounds check). A mask on the fetch address is one more cycle on the path from a jump's
+/// instruction word to the next fetch, the path that bounds a loop's speed. With an entry for
+/// every `u16` any such index is in bounds as it stands. The 120 KB beyond the field are never
+/// touched, so they cost address space, not cache.
+pub(crate) const CORE_SLOTS: usize = 1 << 16;
+
+/// The array the engines run on: memory and its unused tail (see [`CORE_SLOTS`]).
+pub(crate) type Core = [u16; CORE_SLOTS];
+
+/// A cleared core array, made on the heap (as an array value it would pass through the stack).
+pub(crate) fn new_core() -> Box<Core> {
+    let words: Box<[u16]> = vec![0; CORE_SLOTS].into_boxed_slice();
+    words
+        .try_into()
+        .expect("a boxed slice of CORE_SLOTS words is a Core")
+}
+
 /// Core memory: one 4K field.
 ///
-/// Addresses are always masked to 12 bits, so no access can fall outside (and the compiler
-/// drops the bounds checks in the hot loop).
-#[derive(Clone, PartialEq, Eq)]
+/// Addresses are always masked to 12 bits, so no access can fall outside the field.
+#[derive(Clone)]
 pub struct Memory {
-    words: Box<[u16; FIELD_WORDS]>,
+    words: Box<Core>,
 }
+
+impl PartialEq for Memory {
+    fn eq(&self, other: &Self) -> bool {
+        self.words() == other.words()
+    }
+}
+
+impl Eq for Memory {}
 
 impl std::fmt::Debug for Memory {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let used = self.words.iter().filter(|&&w| w != 0).count();
+        let used = self.words().iter().filter(|&&w| w != 0).count();
         write!(f, "Memory {{ 4K words, {used} non-zero }}")
     }
 }
@@ -47,30 +77,32 @@ impl Default for Memory {
 impl Memory {
     /// Cleared memory (real core keeps its contents over power-off; a fresh emulator starts at 0).
     pub fn new() -> Self {
-        Self {
-            words: Box::new([0; FIELD_WORDS]),
-        }
+        Self { words: new_core() }
     }
 
     /// The word at `address` (masked to 12 bits).
     #[inline]
     pub fn read(&self, address: u16) -> u16 {
-        self.words[(address & WORD_MASK) as usize]
+        self.words[usize::from(address & WORD_MASK)]
     }
 
     /// Stores `word` (masked to 12 bits) at `address` (masked to 12 bits).
     #[inline]
     pub fn write(&mut self, address: u16, word: u16) {
-        self.words[(address & WORD_MASK) as usize] = word & WORD_MASK;
+        self.words[usize::from(address & WORD_MASK)] = word & WORD_MASK;
     }
 
     /// All 4096 words of field 0.
     pub fn words(&self) -> &[u16; FIELD_WORDS] {
-        &self.words
+        self.words
+            .first_chunk()
+            .expect("the core array holds the field")
     }
 
-    /// All 4096 words, writable. Callers must keep every word within 12 bits.
-    pub(crate) fn words_mut(&mut self) -> &mut [u16; FIELD_WORDS] {
+    /// The whole core array, writable, for the engines. Callers must keep every word within
+    /// 12 bits and write nothing past the field (every index they use is masked to 12 bits or
+    /// built from such values).
+    pub(crate) fn words_mut(&mut self) -> &mut Core {
         &mut self.words
     }
 }
@@ -228,7 +260,7 @@ impl Cpu {
     #[inline(always)]
     pub(crate) fn execute(
         &mut self,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         f: Features,
         now: &mut Nanos,
@@ -245,7 +277,7 @@ impl Cpu {
     pub(crate) fn finish(
         &mut self,
         flow: Flow,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         f: Features,
         now: &mut Nanos,
@@ -271,7 +303,7 @@ impl Cpu {
         &mut self,
         ir: u16,
         pc: u16,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         f: Features,
         now: &mut Nanos,
@@ -294,7 +326,7 @@ impl Cpu {
     pub(crate) fn group3(
         &mut self,
         ir: u16,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         f: Features,
         now: &mut Nanos,
@@ -328,7 +360,7 @@ impl Cpu {
     pub(crate) fn cycle(
         &mut self,
         state: &mut CycleState,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         f: Features,
         now: &mut Nanos,
@@ -395,12 +427,7 @@ impl Cpu {
 
     /// The interrupt cycle: the execute cycle of a `JMS 0`. PC goes to 0000, PC := 0001,
     /// interrupts off.
-    pub(crate) fn interrupt_cycle(
-        &mut self,
-        mem: &mut [u16; FIELD_WORDS],
-        t: &Timing,
-        now: &mut Nanos,
-    ) {
+    pub(crate) fn interrupt_cycle(&mut self, mem: &mut Core, t: &Timing, now: &mut Nanos) {
         mem[0] = self.pc & WORD_MASK;
         self.pc = 1;
         self.ion = false;
@@ -486,13 +513,15 @@ impl Regs {
     #[inline(always)]
     pub(crate) fn step(
         &mut self,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         model: Model,
         sr: u16,
         now: &mut Nanos,
     ) -> Flow {
-        let pc = self.pc & WORD_MASK;
+        // PC is within 12 bits (the invariant above), so it indexes the core array unmasked
+        // (see [`CORE_SLOTS`]).
+        let pc = self.pc;
         let ir = mem[usize::from(pc)];
         self.pc = (pc + 1) & WORD_MASK;
         // Masked although every word is within 12 bits, and IOT and OPR split by their own
@@ -564,7 +593,7 @@ impl Regs {
         &mut self,
         ir: u16,
         pc: u16,
-        mem: &mut [u16; FIELD_WORDS],
+        mem: &mut Core,
         t: &Timing,
         now: &mut Nanos,
     ) -> Flow {
@@ -576,9 +605,10 @@ impl Regs {
             // them only from an instruction in page 0.
             if is_autoindex(direct as u16) {
                 *slot = (*slot + 1) & WORD_MASK;
-                (usize::from(*slot & WORD_MASK), t.fetch + t.defer_autoindex)
+                (usize::from(*slot), t.fetch + t.defer_autoindex)
             } else {
-                (usize::from(*slot & WORD_MASK), t.fetch + t.defer)
+                // A word of memory: within 12 bits, so in the field.
+                (usize::from(*slot), t.fetch + t.defer)
             }
         } else {
             (direct, t.fetch)
@@ -598,10 +628,9 @@ impl Regs {
     }
 
     /// The EXECUTE cycle of AND (0), TAD (1), ISZ (2), DCA (3) or JMS (4) on address `ea`
-    /// (below 4096).
+    /// (below 4096: every caller's is built from 12-bit values, so it is not masked again).
     #[inline(always)]
-    pub(crate) fn memory_execute(&mut self, op: u16, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
-        let ea = ea & usize::from(WORD_MASK);
+    pub(crate) fn memory_execute(&mut self, op: u16, ea: usize, mem: &mut Core) {
         match op {
             // The link is kept: AND with a word whose bit 12 is set.
             0 => self.lac &= mem[ea] | LINK,
@@ -634,8 +663,7 @@ impl Regs {
 
     /// JMS: the return address into `ea`, continue after it.
     #[inline(always)]
-    fn jms(&mut self, ea: usize, mem: &mut [u16; FIELD_WORDS]) {
-        let ea = ea & usize::from(WORD_MASK);
+    fn jms(&mut self, ea: usize, mem: &mut Core) {
         mem[ea] = self.pc;
         self.pc = (ea as u16 + 1) & WORD_MASK;
     }

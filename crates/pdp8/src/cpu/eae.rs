@@ -26,7 +26,7 @@
 //! On the 8/E with `eae` on, the same mode-A operations and extra times apply (8/E mode B is
 //! not modelled, and the 8/E's KE8-E times are not checked against anything).
 
-use super::{Cpu, FIELD_WORDS, WORD_MASK};
+use super::{Core, Cpu, WORD_MASK};
 use crate::model::Timing;
 use crate::time::Nanos;
 
@@ -45,13 +45,7 @@ pub const KE8I_NMI_FIRST_SHIFT: Nanos = 80;
 
 /// Runs the EAE operation selected by bits 8–10 of `ir`; the group-3 fetch time has already
 /// been counted.
-pub(super) fn operate(
-    cpu: &mut Cpu,
-    ir: u16,
-    mem: &mut [u16; FIELD_WORDS],
-    t: &Timing,
-    now: &mut Nanos,
-) {
+pub(super) fn operate(cpu: &mut Cpu, ir: u16, mem: &mut Core, t: &Timing, now: &mut Nanos) {
     let code = (ir >> 1) & 7;
     if code == 0 {
         return;

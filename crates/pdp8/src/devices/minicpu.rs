@@ -4,7 +4,7 @@
 //! bench) while watching the device through the bench.
 
 use super::bench::Bench;
-use crate::cpu::{Cpu, FIELD_WORDS, Features, Flow, WORD_MASK};
+use crate::cpu::{Core, Cpu, Features, Flow, WORD_MASK, new_core};
 use crate::device::Device;
 use crate::model::{Model, Timing};
 use crate::time::Nanos;
@@ -23,7 +23,7 @@ pub(crate) const RIM_HIGH_SPEED: [u16; 17] = [
 
 /// A 4K PDP-8/I whose IOTs go to a bench.
 pub(crate) struct MiniCpu {
-    pub mem: Box<[u16; FIELD_WORDS]>,
+    pub mem: Box<Core>,
     pub pc: u16,
     pub ac: u16,
     pub link: bool,
@@ -35,7 +35,7 @@ pub(crate) struct MiniCpu {
 impl MiniCpu {
     pub fn new() -> Self {
         Self {
-            mem: Box::new([0; FIELD_WORDS]),
+            mem: new_core(),
             pc: 0,
             ac: 0,
             link: false,

@@ -17,7 +17,7 @@
 //! holds in a host register anyway: a per-address table of refused heads cost a memory look-up
 //! at every backward jump, 10-20 % of a counting loop's speed.
 
-use crate::cpu::{FIELD_WORDS, Features, Flow, Regs, WORD_MASK, direct_address, is_autoindex};
+use crate::cpu::{Core, Features, Flow, Regs, WORD_MASK, direct_address, is_autoindex};
 use crate::model::Timing;
 use crate::time::Nanos;
 
@@ -93,7 +93,7 @@ fn stores_nothing(ir: u16, pc: u16) -> bool {
 #[inline(never)]
 pub(crate) fn probe(
     mut run: Run,
-    mem: &mut [u16; FIELD_WORDS],
+    mem: &mut Core,
     io: &mut Io,
     t: &Timing,
     f: Features,
@@ -102,13 +102,7 @@ pub(crate) fn probe(
     (probe, run)
 }
 
-fn probe_loop(
-    run: &mut Run,
-    mem: &mut [u16; FIELD_WORDS],
-    io: &mut Io,
-    t: &Timing,
-    f: Features,
-) -> Probe {
+fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Features) -> Probe {
     let at_head = run.regs;
     let (t0, c0) = (run.now, run.count);
     for _ in 0..MAX_PROBE {
