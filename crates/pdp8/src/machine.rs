@@ -178,6 +178,9 @@ pub struct Machine {
     idle_skip: bool,
     /// Instructions the fast-forward accounted without running them.
     skipped: u64,
+    /// The idle probe's last refusal and its back-off, kept from one run to the next (see
+    /// `idle::Refusal`).
+    refusal: idle::Refusal,
 }
 
 impl std::fmt::Debug for Machine {
@@ -228,6 +231,7 @@ impl Machine {
             breakpoint_count: 0,
             idle_skip: true,
             skipped: 0,
+            refusal: idle::Refusal::NONE,
         }
     }
 
@@ -731,9 +735,11 @@ impl Machine {
         let io = &mut self.io;
         // The switches do not change during a run (only the host sets them).
         let sr = cpu.sr;
-        // No probe before `probe_at` (an instruction count): see `idle`.
+        // No probe before `probe_at` (an instruction count): see `idle`. A run starts at an
+        // event, after which any loop may have become idle, so the first backward jump may
+        // probe at once, unless it closes the loop refused last (see `idle::Refusal`).
         let mut probe_at = count;
-        let mut backoff = idle::FIRST_BACKOFF;
+        let mut refusal = self.refusal;
         let mut skipped = self.skipped;
         // The IR lamps at the end: the instruction that ended the loop where one did (an IOT
         // that must leave it, a HLT); `None` when a limit ended it between instructions.
@@ -787,6 +793,11 @@ impl Machine {
                 Flow::Next => break,
                 Flow::JumpBack => {
                     if IDLE {
+                        let head = regs.pc;
+                        if head == refusal.head && count < refusal.until {
+                            probe_at = refusal.until;
+                            continue;
+                        }
                         let run = idle::Run {
                             regs,
                             now,
@@ -805,10 +816,10 @@ impl Machine {
                         match probe {
                             idle::Probe::Stop => break,
                             idle::Probe::Refused => {
-                                probe_at = count + backoff;
-                                backoff = (backoff * 2).min(idle::MAX_BACKOFF);
+                                refusal.refused(head, count);
+                                probe_at = refusal.until;
                             }
-                            idle::Probe::Skipped => backoff = idle::FIRST_BACKOFF,
+                            idle::Probe::Skipped => refusal = idle::Refusal::NONE,
                         }
                     }
                 }
@@ -852,6 +863,7 @@ impl Machine {
         self.now = now;
         self.instructions = count;
         self.skipped = skipped;
+        self.refusal = refusal;
         // The lights as they would stand at the next fetch. The IR lamps hold the instruction
         // that ended the run where one did (a HLT shows OPR, as on the 8/I); after a time or
         // instruction limit they show the word about to be fetched, a sample of a running

@@ -39,6 +39,44 @@ pub(crate) const FIRST_BACKOFF: u64 = 16;
 /// See [`FIRST_BACKOFF`].
 pub(crate) const MAX_BACKOFF: u64 = 4096;
 
+/// The last loop a probe refused, and until when (an instruction count) it is not probed again.
+///
+/// Kept by the machine from one run to the next. A run ends at every device event, and a loop
+/// that polls a device which never declares its poll pure (an extension device's flag, say)
+/// meets one every few dozen instructions: starting the back-off afresh at each run had it
+/// probed, run and refused twice per event (about an eighth of such a loop's host time). Only
+/// the refused loop waits out its back-off across the event; any other loop reached after it
+/// is probed at once, as a wait entered because of the event must be. The back-off doubles
+/// with each refusal (of any loop) and starts again from [`FIRST_BACKOFF`] when a probe skips.
+/// When the probe runs changes nothing the machine does, only how much host time it spends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Refusal {
+    /// The head (PC) of the loop refused last; `u16::MAX`, no address, when there is none.
+    pub(crate) head: u16,
+    /// The instruction count before which that loop is not probed again.
+    pub(crate) until: u64,
+    /// The back-off the next refusal will impose.
+    pub(crate) backoff: u64,
+}
+
+impl Refusal {
+    /// No refusal, and the back-off at its start.
+    pub(crate) const NONE: Refusal = Refusal {
+        head: u16::MAX,
+        until: 0,
+        backoff: FIRST_BACKOFF,
+    };
+
+    /// Notes that the loop at `head` was refused with the instruction count at `count`: no
+    /// probe (of any loop in this run, of this one in later runs) for the back-off, which then
+    /// doubles.
+    pub(crate) fn refused(&mut self, head: u16, count: u64) {
+        self.head = head;
+        self.until = count + self.backoff;
+        self.backoff = (self.backoff * 2).min(MAX_BACKOFF);
+    }
+}
+
 /// What a probe found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Probe {
