@@ -436,6 +436,120 @@ impl Cpu {
     }
 }
 
+/// The top five bits of an instruction (opcode, indirect bit, page bit), as an enum of 32
+/// values: a `match` on it is exhaustive without a default arm, so the compiler's jump table
+/// needs no range test (on the masked integer it kept one, for a default it could not see
+/// was dead). [`decode`] maps the bits to it; the two are the same number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+enum Decode {
+    /// Instruction bits 0-4 = 00 (octal).
+    D00,
+    /// Instruction bits 0-4 = 01 (octal).
+    D01,
+    /// Instruction bits 0-4 = 02 (octal).
+    D02,
+    /// Instruction bits 0-4 = 03 (octal).
+    D03,
+    /// Instruction bits 0-4 = 04 (octal).
+    D04,
+    /// Instruction bits 0-4 = 05 (octal).
+    D05,
+    /// Instruction bits 0-4 = 06 (octal).
+    D06,
+    /// Instruction bits 0-4 = 07 (octal).
+    D07,
+    /// Instruction bits 0-4 = 10 (octal).
+    D10,
+    /// Instruction bits 0-4 = 11 (octal).
+    D11,
+    /// Instruction bits 0-4 = 12 (octal).
+    D12,
+    /// Instruction bits 0-4 = 13 (octal).
+    D13,
+    /// Instruction bits 0-4 = 14 (octal).
+    D14,
+    /// Instruction bits 0-4 = 15 (octal).
+    D15,
+    /// Instruction bits 0-4 = 16 (octal).
+    D16,
+    /// Instruction bits 0-4 = 17 (octal).
+    D17,
+    /// Instruction bits 0-4 = 20 (octal).
+    D20,
+    /// Instruction bits 0-4 = 21 (octal).
+    D21,
+    /// Instruction bits 0-4 = 22 (octal).
+    D22,
+    /// Instruction bits 0-4 = 23 (octal).
+    D23,
+    /// Instruction bits 0-4 = 24 (octal).
+    D24,
+    /// Instruction bits 0-4 = 25 (octal).
+    D25,
+    /// Instruction bits 0-4 = 26 (octal).
+    D26,
+    /// Instruction bits 0-4 = 27 (octal).
+    D27,
+    /// Instruction bits 0-4 = 30 (octal).
+    D30,
+    /// Instruction bits 0-4 = 31 (octal).
+    D31,
+    /// Instruction bits 0-4 = 32 (octal).
+    D32,
+    /// Instruction bits 0-4 = 33 (octal).
+    D33,
+    /// Instruction bits 0-4 = 34 (octal).
+    D34,
+    /// Instruction bits 0-4 = 35 (octal).
+    D35,
+    /// Instruction bits 0-4 = 36 (octal).
+    D36,
+    /// Instruction bits 0-4 = 37 (octal).
+    D37,
+}
+
+/// The [`Decode`] of instruction `ir`. A `match` of the number onto the variant of the same
+/// number, which the compiler reduces to the number itself (a table of the variants cost a
+/// load on the way to every dispatch).
+#[inline(always)]
+fn decode(ir: u16) -> Decode {
+    match (ir >> 7) & 0o37 {
+        0 => Decode::D00,
+        1 => Decode::D01,
+        2 => Decode::D02,
+        3 => Decode::D03,
+        4 => Decode::D04,
+        5 => Decode::D05,
+        6 => Decode::D06,
+        7 => Decode::D07,
+        8 => Decode::D10,
+        9 => Decode::D11,
+        10 => Decode::D12,
+        11 => Decode::D13,
+        12 => Decode::D14,
+        13 => Decode::D15,
+        14 => Decode::D16,
+        15 => Decode::D17,
+        16 => Decode::D20,
+        17 => Decode::D21,
+        18 => Decode::D22,
+        19 => Decode::D23,
+        20 => Decode::D24,
+        21 => Decode::D25,
+        22 => Decode::D26,
+        23 => Decode::D27,
+        24 => Decode::D30,
+        25 => Decode::D31,
+        26 => Decode::D32,
+        27 => Decode::D33,
+        28 => Decode::D34,
+        29 => Decode::D35,
+        30 => Decode::D36,
+        _ => Decode::D37,
+    }
+}
+
 /// The registers that all but the rare instructions use: AC, L and PC.
 ///
 /// The hot loop holds these three in locals and leaves the rest of [`Cpu`] in memory. Keeping
@@ -532,55 +646,55 @@ impl Regs {
         // path, a taken branch before every memory-reference instruction; and each OPR then
         // tested bit 3 for its group in one shared branch, the mispredicted kind described
         // above.
-        match (ir >> 7) & 0o37 {
-            0o00 => self.memory_reference::<0, false, false>(ir, pc, mem, t, now),
-            0o01 => self.memory_reference::<0, false, true>(ir, pc, mem, t, now),
-            0o02 => self.memory_reference::<0, true, false>(ir, pc, mem, t, now),
-            0o03 => self.memory_reference::<0, true, true>(ir, pc, mem, t, now),
-            0o04 => self.memory_reference::<1, false, false>(ir, pc, mem, t, now),
-            0o05 => self.memory_reference::<1, false, true>(ir, pc, mem, t, now),
-            0o06 => self.memory_reference::<1, true, false>(ir, pc, mem, t, now),
-            0o07 => self.memory_reference::<1, true, true>(ir, pc, mem, t, now),
-            0o10 => self.memory_reference::<2, false, false>(ir, pc, mem, t, now),
-            0o11 => self.memory_reference::<2, false, true>(ir, pc, mem, t, now),
-            0o12 => self.memory_reference::<2, true, false>(ir, pc, mem, t, now),
-            0o13 => self.memory_reference::<2, true, true>(ir, pc, mem, t, now),
-            0o14 => self.memory_reference::<3, false, false>(ir, pc, mem, t, now),
-            0o15 => self.memory_reference::<3, false, true>(ir, pc, mem, t, now),
-            0o16 => self.memory_reference::<3, true, false>(ir, pc, mem, t, now),
-            0o17 => self.memory_reference::<3, true, true>(ir, pc, mem, t, now),
-            0o20 => self.memory_reference::<4, false, false>(ir, pc, mem, t, now),
-            0o21 => self.memory_reference::<4, false, true>(ir, pc, mem, t, now),
-            0o22 => self.memory_reference::<4, true, false>(ir, pc, mem, t, now),
-            0o23 => self.memory_reference::<4, true, true>(ir, pc, mem, t, now),
-            0o24 => self.memory_reference::<5, false, false>(ir, pc, mem, t, now),
-            0o25 => self.memory_reference::<5, false, true>(ir, pc, mem, t, now),
-            0o26 => self.memory_reference::<5, true, false>(ir, pc, mem, t, now),
-            0o27 => self.memory_reference::<5, true, true>(ir, pc, mem, t, now),
+        match decode(ir) {
+            Decode::D00 => self.memory_reference::<0, false, false>(ir, pc, mem, t, now),
+            Decode::D01 => self.memory_reference::<0, false, true>(ir, pc, mem, t, now),
+            Decode::D02 => self.memory_reference::<0, true, false>(ir, pc, mem, t, now),
+            Decode::D03 => self.memory_reference::<0, true, true>(ir, pc, mem, t, now),
+            Decode::D04 => self.memory_reference::<1, false, false>(ir, pc, mem, t, now),
+            Decode::D05 => self.memory_reference::<1, false, true>(ir, pc, mem, t, now),
+            Decode::D06 => self.memory_reference::<1, true, false>(ir, pc, mem, t, now),
+            Decode::D07 => self.memory_reference::<1, true, true>(ir, pc, mem, t, now),
+            Decode::D10 => self.memory_reference::<2, false, false>(ir, pc, mem, t, now),
+            Decode::D11 => self.memory_reference::<2, false, true>(ir, pc, mem, t, now),
+            Decode::D12 => self.memory_reference::<2, true, false>(ir, pc, mem, t, now),
+            Decode::D13 => self.memory_reference::<2, true, true>(ir, pc, mem, t, now),
+            Decode::D14 => self.memory_reference::<3, false, false>(ir, pc, mem, t, now),
+            Decode::D15 => self.memory_reference::<3, false, true>(ir, pc, mem, t, now),
+            Decode::D16 => self.memory_reference::<3, true, false>(ir, pc, mem, t, now),
+            Decode::D17 => self.memory_reference::<3, true, true>(ir, pc, mem, t, now),
+            Decode::D20 => self.memory_reference::<4, false, false>(ir, pc, mem, t, now),
+            Decode::D21 => self.memory_reference::<4, false, true>(ir, pc, mem, t, now),
+            Decode::D22 => self.memory_reference::<4, true, false>(ir, pc, mem, t, now),
+            Decode::D23 => self.memory_reference::<4, true, true>(ir, pc, mem, t, now),
+            Decode::D24 => self.memory_reference::<5, false, false>(ir, pc, mem, t, now),
+            Decode::D25 => self.memory_reference::<5, false, true>(ir, pc, mem, t, now),
+            Decode::D26 => self.memory_reference::<5, true, false>(ir, pc, mem, t, now),
+            Decode::D27 => self.memory_reference::<5, true, true>(ir, pc, mem, t, now),
             // 6000-6177: devices 00-17, so possibly the processor's own IOTs (device 00).
-            0o30 => {
+            Decode::D30 => {
                 *now += t.iot_time(ir);
                 Flow::Iot(ir)
             }
             // 6200-7777: devices 20-77.
-            0o31..=0o33 => {
+            Decode::D31 | Decode::D32 | Decode::D33 => {
                 *now += t.iot;
                 Flow::Iot(ir)
             }
             // Group 1 without and with CLA.
-            0o34 => {
+            Decode::D34 => {
                 *now += t.fetch;
                 self.group1_cla::<false>(ir, pc, model);
                 Flow::Next
             }
-            0o35 => {
+            Decode::D35 => {
                 *now += t.fetch;
                 self.group1_cla::<true>(ir, pc, model);
                 Flow::Next
             }
             // Group 2 (and group 3, bit 11) without and with CLA.
-            0o36 => self.group2_or_3::<false>(ir, t, sr, now),
-            _ => self.group2_or_3::<true>(ir, t, sr, now),
+            Decode::D36 => self.group2_or_3::<false>(ir, t, sr, now),
+            Decode::D37 => self.group2_or_3::<true>(ir, t, sr, now),
         }
     }
 
