@@ -739,7 +739,9 @@ impl Machine {
         // event, after which any loop may have become idle, so the first backward jump may
         // probe at once, unless it closes the loop refused last (see `idle::Refusal`).
         let mut probe_at = count;
-        let mut refusal = self.refusal;
+        // `self.refusal` is used in place (a copy in and out cost two dozen instructions per
+        // run, and a run ends at every event).
+        let refusal = &mut self.refusal;
         let mut skipped = self.skipped;
         // The IR lamps at the end: the instruction that ended the loop where one did (an IOT
         // that must leave it, a HLT); `None` when a limit ended it between instructions.
@@ -819,7 +821,7 @@ impl Machine {
                                 refusal.refused(head, count);
                                 probe_at = refusal.until;
                             }
-                            idle::Probe::Skipped => refusal = idle::Refusal::NONE,
+                            idle::Probe::Skipped => *refusal = idle::Refusal::NONE,
                         }
                     }
                 }
@@ -863,7 +865,6 @@ impl Machine {
         self.now = now;
         self.instructions = count;
         self.skipped = skipped;
-        self.refusal = refusal;
         // The lights as they would stand at the next fetch. The IR lamps hold the instruction
         // that ended the run where one did (a HLT shows OPR, as on the 8/I); after a time or
         // instruction limit they show the word about to be fetched, a sample of a running

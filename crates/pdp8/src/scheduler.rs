@@ -83,10 +83,20 @@ impl Scheduler {
     }
 
     /// Removes and returns the earliest event due at or before `now`, if any.
+    ///
+    /// The test is inline and the search out of line: the machine asks after every event
+    /// whether another is due, and usually none is.
+    #[inline]
     pub fn pop_due(&mut self, now: Nanos) -> Option<Event> {
         if self.next_due.is_none_or(|t| t > now) {
             return None;
         }
+        self.pop_earliest()
+    }
+
+    /// Removes and returns the earliest pending event.
+    #[inline(never)]
+    fn pop_earliest(&mut self) -> Option<Event> {
         let index = self
             .pending
             .iter()
