@@ -727,6 +727,10 @@ impl Machine {
         };
         debug_assert!(self.timing == t && self.features.model == model);
         let f = self.features;
+        // When the IOT that has just run (its time counted, so the clock is at its end)
+        // started its pulses: after its fetch. Worked out from the clock rather than kept
+        // from before the instruction, which was one more value live in the loop.
+        let iot_pulses = |now: Nanos, ir: u16| now - t.iot_time(ir) + t.fetch;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
         let mut count = self.instructions;
@@ -754,12 +758,11 @@ impl Machine {
             // what the compiler keeps in host registers; the rare work below, with its many
             // values, is placed outside it (one loop with everything in it had the register
             // allocator shuffle the memory base and the count at every instruction).
-            let (flow, start) = loop {
+            let flow = loop {
                 if now >= stop_at || (COUNTED && count >= count_limit) {
                     rarely();
-                    break (Flow::Next, now);
+                    break Flow::Next;
                 }
-                let start = now;
                 let flow = regs.step(mem, &t, model, sr, &mut now);
                 count += 1;
                 match flow {
@@ -777,22 +780,32 @@ impl Machine {
                                 regs.pc = crate::cpu::skip(regs.pc);
                             }
                         } else {
-                            let result = io.loop_iot(ir, regs.ac(), start + t.fetch);
+                            let result = io.loop_iot(ir, regs.ac(), iot_pulses(now, ir));
                             regs.set_ac(result.ac);
                             if result.skip {
                                 regs.pc = crate::cpu::skip(regs.pc);
                             }
                             if io.lines.changed {
-                                break (flow, start);
+                                break flow;
                             }
                         }
                     }
-                    other => break (other, start),
+                    other => break other,
                 }
             };
             match flow {
                 // The stop time or the count limit.
-                Flow::Next => break,
+                Flow::Next => {
+                    if COUNTED && count >= count_limit {
+                        break;
+                    }
+                    match io.deliver_in_loop(now, until, cpu.ion) {
+                        Some(next) => stop_at = next,
+                        None => break,
+                    }
+                    // After an event any loop may have become idle (see `refusal`).
+                    probe_at = count;
+                }
                 Flow::JumpBack => {
                     if IDLE {
                         let head = regs.pc;
@@ -816,7 +829,18 @@ impl Machine {
                         (regs, now, count, skipped, stop_at) =
                             (run.regs, run.now, run.count, run.skipped, run.stop_at);
                         match probe {
-                            idle::Probe::Stop => break,
+                            // The stop time or the count limit, or an IOT that needs the slow
+                            // path (then it still does: `deliver_in_loop` says so).
+                            idle::Probe::Stop => {
+                                if COUNTED && count >= count_limit {
+                                    break;
+                                }
+                                match io.deliver_in_loop(now, until, cpu.ion) {
+                                    Some(next) => stop_at = next,
+                                    None => break,
+                                }
+                                probe_at = count;
+                            }
                             idle::Probe::Refused => {
                                 refusal.refused(head, count);
                                 probe_at = refusal.until;
@@ -829,7 +853,7 @@ impl Machine {
                     if ir & 0o770 == 0 {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
-                        io.iot(cpu, ir, start + t.fetch, f);
+                        io.iot(cpu, ir, iot_pulses(now, ir), f);
                         regs = Regs::of(cpu);
                     }
                     // A device IOT (run above) that changed something, or device 00.

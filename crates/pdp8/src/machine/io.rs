@@ -79,6 +79,37 @@ impl Io {
         }
     }
 
+    /// For the hot loop, at the time it stopped for (`now`, its stop time; the caller has
+    /// checked the count limit): if it stopped for an event rather than the time limit,
+    /// delivers what is due, as [`crate::machine::Machine::run`] would at this boundary, and
+    /// gives the loop's next stop time, or `None` if it must return: at the time limit, or if
+    /// a device asked to stop or an interrupt is now takeable (`ion`: the interrupt enable;
+    /// the hot loop runs only when its delay is over), since those are `run`'s to handle.
+    /// Carrying on saves leaving the loop and entering it again at every event (its registers
+    /// stored and reloaded, `run`'s checks, the lamps), which for a device polled every few
+    /// dozen instructions was a tenth of the host's time.
+    ///
+    /// Exact: `run` does nothing else at an event boundary here. The breakpoints, the history
+    /// and the ION delay that make it take the slow path do not change during the hot loop
+    /// (ION is an IOT, after which the loop leaves), and an event changes only the lines.
+    #[inline(never)]
+    pub(crate) fn deliver_in_loop(
+        &mut self,
+        now: Nanos,
+        until: Option<Nanos>,
+        ion: bool,
+    ) -> Option<Nanos> {
+        if until.is_some_and(|u| now >= u) {
+            return None;
+        }
+        self.deliver_due(now);
+        self.lines.changed = false;
+        if self.lines.stop_requested || (ion && self.lines.requests.any()) {
+            return None;
+        }
+        Some(super::next_stop(self.lines.scheduler.next_due(), until))
+    }
+
     /// The I/O bus initialize pulse: drops every request, cancels every event, and calls each
     /// device's `initialize`.
     pub(crate) fn initialize(&mut self, now: Nanos) {
