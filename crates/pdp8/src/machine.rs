@@ -8,8 +8,9 @@
 //! 4. one instruction runs.
 //!
 //! The hot loop keeps the registers in locals, compares the time with one cached "next stop"
-//! (the earliest of the next event and the time limit) per instruction, and only leaves the
-//! loop on an IOT that may have changed something, a HLT, or the stop time. While the CPU is
+//! (the earliest of the next event and the time limit) per instruction, delivers due events
+//! itself in the order above, and only returns to `run` for an interrupt, a device's stop
+//! request, a HLT, the ION delay or a limit. While the CPU is
 //! halted, `run` with a time limit moves time forward from event to event, so devices finish
 //! what they were doing (a printer completing a character) as they would on the real machine.
 
@@ -693,9 +694,11 @@ impl Machine {
         }
     }
 
-    /// The hot loop: instructions until `stop_at`, the count limit (when `COUNTED`), a HLT, or
-    /// an IOT after which an interrupt, a stop request or the ION delay needs the slow path.
-    /// Entered only when no interrupt is takeable and the ION delay is over.
+    /// The hot loop: instructions until the time limit `until`, the count limit (when
+    /// `COUNTED`), a HLT, or an IOT or event after which an interrupt, a stop request or the
+    /// ION delay needs the slow path. Entered only when no interrupt is takeable and the ION
+    /// delay is over. `stop_at` is the earlier of the next event and `until`; at an event the
+    /// loop delivers it itself and goes on (see `Io::deliver_in_loop`).
     ///
     /// Only AC, L, PC ([`Regs`]), the clock and the count live in locals; the other registers
     /// stay in `self.cpu`, and the rare instructions that need them (device-00 IOTs, group 3,

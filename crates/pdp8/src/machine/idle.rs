@@ -33,20 +33,22 @@ pub(crate) const MAX_PROBE: u64 = 48;
 
 /// How many instructions after a refused probe the next one may start, at first and at
 /// most. A refusal doubles the wait (a busy program costs one probe per few thousand
-/// instructions); a run starts again from the first, since a run ends at every event and the
-/// program may be idle after it.
+/// instructions); a probe that skips starts it again from the first. After an event any loop
+/// but the one refused last may be probed at once (see [`Refusal`]).
 pub(crate) const FIRST_BACKOFF: u64 = 16;
 /// See [`FIRST_BACKOFF`].
 pub(crate) const MAX_BACKOFF: u64 = 4096;
 
 /// The last loop a probe refused, and until when (an instruction count) it is not probed again.
 ///
-/// Kept by the machine from one run to the next. A run ends at every device event, and a loop
-/// that polls a device which never declares its poll pure (an extension device's flag, say)
-/// meets one every few dozen instructions: starting the back-off afresh at each run had it
-/// probed, run and refused twice per event (about an eighth of such a loop's host time). Only
-/// the refused loop waits out its back-off across the event; any other loop reached after it
-/// is probed at once, as a wait entered because of the event must be. The back-off doubles
+/// Kept by the machine across events (and from one run to the next). A loop that polls a
+/// device which never declares its poll pure (an extension device's flag, say) meets an event
+/// every few dozen instructions: starting the back-off afresh at each event had it probed, run
+/// and refused twice per event (about an eighth of such a loop's host time). Only the refused
+/// loop waits out its back-off across the event; any other loop reached after it is probed at
+/// once, as a wait entered because of the event must be. (Measured on the film, the maze and
+/// the doorway: 0.2 % fewer of their instructions fast-forwarded, the refused loops that
+/// became idle after an event found a few thousand instructions later.) The back-off doubles
 /// with each refusal (of any loop) and starts again from [`FIRST_BACKOFF`] when a probe skips.
 /// When the probe runs changes nothing the machine does, only how much host time it spends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
