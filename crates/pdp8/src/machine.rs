@@ -420,7 +420,8 @@ impl Machine {
     /// iteration (so an IOT's first issue has its effects, and the period is measured) time and
     /// the instruction count move over every whole iteration that ends by the next event, time
     /// limit or instruction limit, and the ordinary loop runs the rest (less than one
-    /// iteration). A loop found not idle is not probed again until the next event. CPU state,
+    /// iteration). A loop found not idle is not probed again for a while (a back-off in
+    /// instructions that doubles with each refusal, kept across events for that loop). CPU state,
     /// memory, devices, time and count come out identical to running every instruction; only
     /// the host time differs. Off is for checking exactly that.
     pub fn set_idle_skip(&mut self, on: bool) {
