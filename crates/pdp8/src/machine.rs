@@ -743,12 +743,18 @@ impl Machine {
         let io = &mut self.io;
         // The switches do not change during a run (only the host sets them).
         let sr = cpu.sr;
-        // No probe before `probe_at` (an instruction count): see `idle`. A run starts at an
-        // event, after which any loop may have become idle, so the first backward jump may
-        // probe at once, unless it closes the loop refused last (see `idle::Refusal`).
-        let mut probe_at = count;
+        // When to probe for an idle loop (see `idle`). At a run's start and after every event
+        // any loop may have become idle, so the loop is "seeking": its first backward jump
+        // probes, unless it closes the loop refused last (`idle::Refusal`). After a refusal it
+        // is not: no backward jump is looked at until `probe_time`, which is folded into the
+        // inner loop's stop time, so that no instruction tests it (a test of a back-off at
+        // every backward jump was a compare and two taken jumps per JMP). `real_stop` is the
+        // next event or the time limit; `stop_at` is what the inner loop compares with.
+        let mut seeking = IDLE;
+        let mut probe_time = Nanos::MAX;
+        let mut real_stop = stop_at;
         // `self.refusal` is used in place (a copy in and out cost two dozen instructions per
-        // run, and a run ends at every event).
+        // run).
         let refusal = &mut self.refusal;
         let mut skipped = self.skipped;
         // The IR lamps at the end: the instruction that ended the loop where one did (an IOT
@@ -756,65 +762,86 @@ impl Machine {
         // Nothing is tracked per instruction: one more value live in the loop cost 10-20 %
         // on the throughput bench.
         let mut ended_by = None;
-        loop {
-            // The inner loop runs every instruction that needs nothing but the registers, the
-            // clock and the count, and leaves at anything else. Its own few live values are
-            // what the compiler keeps in host registers; the rare work below, with its many
-            // values, is placed outside it (one loop with everything in it had the register
-            // allocator shuffle the memory base and the count at every instruction).
-            let flow = loop {
-                if now >= stop_at || (COUNTED && count >= count_limit) {
-                    rarely();
-                    break Flow::Next;
-                }
-                let flow = regs.step(mem, &t, model, sr, &mut now);
-                count += 1;
-                match flow {
-                    Flow::Next => {}
-                    // A JMP to itself or below: the end of a loop iteration, where the loop
-                    // may be probed, unless a probe was refused a moment ago.
-                    Flow::JumpBack if !IDLE || count < probe_at => {}
-                    // A device IOT: a flag test (TSF, RSF, ...) answered inline, any other
-                    // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
-                    // that changed the event queue, a request line or the stop request leaves
-                    // the inner loop, for the checks below.
-                    Flow::Iot(ir) if ir & 0o770 != 0 => {
-                        if let Some(skip) = io.flag_test(ir) {
-                            if skip {
-                                regs.pc = crate::cpu::skip(regs.pc);
-                            }
-                        } else {
-                            let result = io.loop_iot(ir, regs.ac(), iot_pulses(now, ir));
-                            regs.set_ac(result.ac);
-                            if result.skip {
-                                regs.pc = crate::cpu::skip(regs.pc);
-                            }
-                            if io.lines.changed {
-                                break flow;
+        // The inner loop runs every instruction that needs nothing but the registers, the
+        // clock and the count, and leaves at anything else. Its own few live values are what
+        // the compiler keeps in host registers; the rare work below, with its many values, is
+        // placed outside it (one loop with everything in it had the register allocator
+        // shuffle the memory base and the count at every instruction). It is written twice:
+        // seeking, it leaves at a backward jump for the probe; otherwise it runs through it
+        // as through any jump.
+        macro_rules! inner_loop {
+            ($seeking:expr) => {
+                loop {
+                    if now >= stop_at || (COUNTED && count >= count_limit) {
+                        rarely();
+                        break Flow::Next;
+                    }
+                    let flow = regs.step(mem, &t, model, sr, &mut now);
+                    count += 1;
+                    match flow {
+                        Flow::Next => {}
+                        // A JMP to itself or below: the end of a loop iteration, where the
+                        // loop may be probed when seeking.
+                        Flow::JumpBack if !$seeking => {}
+                        // A device IOT: a flag test (TSF, RSF, ...) answered inline, any other
+                        // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
+                        // that changed the event queue, a request line or the stop request
+                        // leaves the inner loop, for the checks below.
+                        Flow::Iot(ir) if ir & 0o770 != 0 => {
+                            if let Some(skip) = io.flag_test(ir) {
+                                if skip {
+                                    regs.pc = crate::cpu::skip(regs.pc);
+                                }
+                            } else {
+                                let result = io.loop_iot(ir, regs.ac(), iot_pulses(now, ir));
+                                regs.set_ac(result.ac);
+                                if result.skip {
+                                    regs.pc = crate::cpu::skip(regs.pc);
+                                }
+                                if io.lines.changed {
+                                    break flow;
+                                }
                             }
                         }
+                        other => break other,
                     }
-                    other => break other,
                 }
             };
+        }
+        loop {
+            let flow = if IDLE && seeking {
+                inner_loop!(true)
+            } else {
+                inner_loop!(false)
+            };
             match flow {
-                // The stop time or the count limit.
+                // The stop time, the probe time or the count limit.
                 Flow::Next => {
                     if COUNTED && count >= count_limit {
                         break;
                     }
+                    if now < real_stop {
+                        // The probe time: the next backward jump probes.
+                        seeking = true;
+                        stop_at = real_stop;
+                        continue;
+                    }
                     match io.deliver_in_loop(now, until, cpu.ion) {
-                        Some(next) => stop_at = next,
+                        Some(next) => real_stop = next,
                         None => break,
                     }
                     // After an event any loop may have become idle (see `refusal`).
-                    probe_at = count;
+                    seeking = IDLE;
+                    stop_at = real_stop;
                 }
+                // Only while seeking.
                 Flow::JumpBack => {
                     if IDLE {
                         let head = regs.pc;
-                        if head == refusal.head && count < refusal.until {
-                            probe_at = refusal.until;
+                        if head == refusal.head && now < refusal.until {
+                            seeking = false;
+                            probe_time = refusal.until;
+                            stop_at = real_stop.min(probe_time);
                             continue;
                         }
                         let run = idle::Run {
@@ -822,7 +849,7 @@ impl Machine {
                             now,
                             count,
                             skipped,
-                            stop_at,
+                            stop_at: real_stop,
                             until,
                             count_limit,
                             counted: COUNTED,
@@ -830,8 +857,9 @@ impl Machine {
                             ion: cpu.ion,
                         };
                         let (probe, run) = idle::probe(run, mem, io, &t, f);
-                        (regs, now, count, skipped, stop_at) =
+                        (regs, now, count, skipped, real_stop) =
                             (run.regs, run.now, run.count, run.skipped, run.stop_at);
+                        stop_at = real_stop;
                         match probe {
                             // The stop time or the count limit, or an IOT that needs the slow
                             // path (then it still does: `deliver_in_loop` says so).
@@ -840,14 +868,16 @@ impl Machine {
                                     break;
                                 }
                                 match io.deliver_in_loop(now, until, cpu.ion) {
-                                    Some(next) => stop_at = next,
+                                    Some(next) => real_stop = next,
                                     None => break,
                                 }
-                                probe_at = count;
+                                stop_at = real_stop;
                             }
                             idle::Probe::Refused => {
-                                refusal.refused(head, count);
-                                probe_at = refusal.until;
+                                refusal.refused(head, now, t.fetch);
+                                seeking = false;
+                                probe_time = refusal.until;
+                                stop_at = real_stop.min(probe_time);
                             }
                             idle::Probe::Skipped => *refusal = idle::Refusal::NONE,
                         }
@@ -869,7 +899,12 @@ impl Machine {
                         ended_by = Some(ir);
                         break;
                     }
-                    stop_at = next_stop(io.lines.scheduler.next_due(), until);
+                    real_stop = next_stop(io.lines.scheduler.next_due(), until);
+                    stop_at = if seeking {
+                        real_stop
+                    } else {
+                        real_stop.min(probe_time)
+                    };
                 }
                 other => {
                     // Group 3 or HLT. The clock goes through a copy: see above.

@@ -13,9 +13,10 @@
 //! The hot loop calls [`probe`] when an instruction leaves PC at or below its own address (a
 //! backward or self jump: the end of a loop iteration), unless a probe was refused a short while
 //! ago ([`FIRST_BACKOFF`]); the probe runs one iteration itself, for real, checking each
-//! instruction before it runs it. The back-off is by instruction count, a number the hot loop
-//! holds in a host register anyway: a per-address table of refused heads cost a memory look-up
-//! at every backward jump, 10-20 % of a counting loop's speed.
+//! instruction before it runs it. The back-off is waited out in emulated time, folded into the
+//! hot loop's stop time, so that no instruction tests it: a per-address table of refused heads
+//! cost a memory look-up at every backward jump (10-20 % of a counting loop's speed), and a
+//! test of an instruction count at every backward jump a compare and two taken jumps.
 
 use crate::cpu::{Core, Features, Flow, Regs, WORD_MASK, direct_address, is_autoindex};
 use crate::model::Timing;
@@ -39,7 +40,7 @@ pub(crate) const FIRST_BACKOFF: u64 = 16;
 /// See [`FIRST_BACKOFF`].
 pub(crate) const MAX_BACKOFF: u64 = 4096;
 
-/// The last loop a probe refused, and until when (an instruction count) it is not probed again.
+/// The last loop a probe refused, and until when (an emulated time) it is not probed again.
 ///
 /// Kept by the machine across events (and from one run to the next). A loop that polls a
 /// device which never declares its poll pure (an extension device's flag, say) meets an event
@@ -55,9 +56,9 @@ pub(crate) const MAX_BACKOFF: u64 = 4096;
 pub(crate) struct Refusal {
     /// The head (PC) of the loop refused last; `u16::MAX`, no address, when there is none.
     pub(crate) head: u16,
-    /// The instruction count before which that loop is not probed again.
-    pub(crate) until: u64,
-    /// The back-off the next refusal will impose.
+    /// The time before which that loop is not probed again.
+    pub(crate) until: Nanos,
+    /// The back-off the next refusal will impose, in instructions.
     pub(crate) backoff: u64,
 }
 
@@ -69,12 +70,13 @@ impl Refusal {
         backoff: FIRST_BACKOFF,
     };
 
-    /// Notes that the loop at `head` was refused with the instruction count at `count`: no
-    /// probe (of any loop in this run, of this one in later runs) for the back-off, which then
-    /// doubles.
-    pub(crate) fn refused(&mut self, head: u16, count: u64) {
+    /// Notes that the loop at `head` was refused at time `now`: no probe (of any loop until
+    /// the next event, of this one after it) for the back-off, which then doubles. The back-off
+    /// is counted in instructions and waited out in time, at `fetch` (the shortest instruction)
+    /// each, so that the hot loop can fold it into its stop time.
+    pub(crate) fn refused(&mut self, head: u16, now: Nanos, fetch: Nanos) {
         self.head = head;
-        self.until = count + self.backoff;
+        self.until = now + self.backoff * fetch;
         self.backoff = (self.backoff * 2).min(MAX_BACKOFF);
     }
 }
