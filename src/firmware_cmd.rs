@@ -19,15 +19,17 @@ const PLANNER_LIST: &str = include_str!(concat!(env!("OUT_DIR"), "/planner.lst")
 const PLANNER_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
 
 /// The zeroed tables and rings of the planner, from its listing's symbols: OBTABL and WALTBL
-/// (128 words from OBTABL), the keyboard ring (16 from KBUF), the printer ring (32 from PBUF).
+/// (from OBTABL up to WALEND, the first word past WALTBL's 96), the keyboard ring (16 from
+/// KBUF), the printer ring (32 from PBUF).
 fn planner_tables() -> Result<Vec<std::ops::Range<u16>>> {
     let at = |name: &str| {
         listed_symbol(PLANNER_LIST, name)
             .with_context(|| format!("the planner's listing has no symbol {name}"))
     };
-    let (obtabl, kbuf, pbuf) = (at("OBTABL")?, at("KBUF")?, at("PBUF")?);
+    let (obtabl, walend) = (at("OBTABL")?, at("WALEND")?);
+    let (kbuf, pbuf) = (at("KBUF")?, at("PBUF")?);
     Ok(vec![
-        obtabl..obtabl + 0o200,
+        obtabl..walend,
         kbuf..kbuf + 0o20,
         pbuf..pbuf + 0o40,
     ])

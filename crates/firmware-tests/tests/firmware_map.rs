@@ -21,11 +21,12 @@ fn allowed(address: u16) -> bool {
 }
 
 /// The words of program and constants: everything loaded but the zeroed tables (OBTABL and
-/// WALTBL, 3600-3777) and the rings (KBUF, 16 words; PBUF, 32).
+/// WALTBL, 3600 up to WALEND, 3760: code without literals fills the rest of page 17) and the
+/// rings (KBUF, 16 words; PBUF, 32).
 fn program_words(asm: &pal8::Assembly) -> usize {
     let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
-    let (obtabl, kbuf, pbuf) = (at("OBTABL"), at("KBUF"), at("PBUF"));
-    let tables = [obtabl..obtabl + 0o200, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40];
+    let (obtabl, walend, kbuf, pbuf) = (at("OBTABL"), at("WALEND"), at("KBUF"), at("PBUF"));
+    let tables = [obtabl..walend, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40];
     asm.image
         .iter()
         .filter(|(l, _)| !tables.iter().any(|r| r.contains(&l.address)))
