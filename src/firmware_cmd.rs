@@ -28,11 +28,7 @@ fn planner_tables() -> Result<Vec<std::ops::Range<u16>>> {
     };
     let (obtabl, walend) = (at("OBTABL")?, at("WALEND")?);
     let (kbuf, pbuf) = (at("KBUF")?, at("PBUF")?);
-    Ok(vec![
-        obtabl..walend,
-        kbuf..kbuf + 0o20,
-        pbuf..pbuf + 0o40,
-    ])
+    Ok(vec![obtabl..walend, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40])
 }
 
 /// The planner's budget table (docs/firmware.md, "Words per page").

@@ -145,6 +145,40 @@ fn the_documented_addresses_are_where_the_labels_are() {
     assert_eq!(word(addr::HELD), Some(0));
 }
 
+/// The hook XRDY (page 0): CMD calls CMDHK through it before every READY, so an extension
+/// assembled after the planner (Chapter V's EXHK) can run first by setting the word.
+#[test]
+fn cmd_calls_cmdhk_through_the_page_zero_hook_xrdy() {
+    let asm = assemble(&[]);
+    let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
+    let (xrdy, cmd, cmdhk) = (at("XRDY"), at("CMD"), at("CMDHK"));
+    assert!(xrdy < 0o200, "XRDY at {xrdy:04o} is not on page 0");
+    assert_eq!(asm.image.get(0, xrdy), Some(cmdhk));
+    // CMD's JMS I XRDY (4400 + the page-0 address), before READY's MESAGE call.
+    let jms = 0o4400 | xrdy;
+    let calls: Vec<u16> = (cmd..cmd + 0o10)
+        .filter(|&a| asm.image.get(0, a) == Some(jms))
+        .collect();
+    assert_eq!(calls.len(), 1, "CMD calls XRDY once");
+    // No other JMS of the planner reaches CMDHK: the hook is the only way.
+    let mut direct = Vec::new();
+    for (location, w) in asm.image.iter() {
+        let a = location.address;
+        if w >> 9 != 4 || w & 0o400 == 0 {
+            continue; // not a JMS I
+        }
+        let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
+        let pointer = page | (w & 0o177);
+        if pointer != xrdy && asm.image.get(0, pointer) == Some(cmdhk) {
+            direct.push(format!("{a:04o}"));
+        }
+    }
+    assert!(
+        direct.is_empty(),
+        "JMS I to CMDHK not through XRDY at {direct:?}"
+    );
+}
+
 #[test]
 fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
     let asm = assemble(&[MAZE]);
