@@ -1,6 +1,9 @@
 //! The assembled planner against the memory map of Appendix III's Table I.
 
-use firmware_tests::{MAZE, ORDER, SOURCES, addr, assemble, maze_cells};
+use firmware_tests::{MAZE, ORDER, SOURCES, Session, addr, assemble, maze_cells, walls_option};
+use pdp8::time::SECOND;
+use rig::SessionStop;
+use table::Scenario;
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
 const PROGRAM_CEILING: usize = 2099;
@@ -197,4 +200,37 @@ fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
             location.address
         );
     }
+}
+
+/// WALTBL holds 96 walls (3620-3757, the maze's 96 cells; 3760-3777 are code since issue 11):
+/// with 95 preloaded, NM enters the 96th and refuses the 97th with `?`, the tables and the
+/// words past WALTBL unchanged.
+#[test]
+fn nm_enters_the_96th_wall_and_refuses_the_97th() {
+    let cells: Vec<(i32, i32)> = (1..=15)
+        .flat_map(|y| (1..=15).map(move |x| (x, y)))
+        .filter(|&(x, y)| x % 2 == 0 || y % 2 == 0)
+        .take(95)
+        .collect();
+    assert_eq!(cells.len(), 95);
+    let option = walls_option(&cells);
+    let scenario =
+        Scenario::from_toml("[jaws]\ngrid = [1, 1]\nopening = 0.0\n", "empty").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[("walls.pa", option.as_str())]);
+    let walend = s.symbol("WALEND");
+    assert_eq!(walend, addr::WALTBL + 96);
+    let past: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
+    let stop = s.dialogue(["NM", "15,15", "W", "NM", "13,15", "W"], 600 * SECOND);
+    assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
+    assert!(
+        s.text().ends_with(
+            "NM\nOBJECT AT (15,15)\nNAME=W\nREADY\nNM\nOBJECT AT (13,15)\nNAME=W?\nREADY\n"
+        ),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.word(addr::WALCNT), 96);
+    assert_eq!(s.word(addr::WALTBL + 95), 15 * 16 + 15);
+    let after: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
+    assert_eq!(after, past, "NM wrote past WALTBL");
 }
