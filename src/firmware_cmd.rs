@@ -19,7 +19,7 @@ const PLANNER_LIST: &str = include_str!(concat!(env!("OUT_DIR"), "/planner.lst")
 const PLANNER_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/planner_image.rs"));
 
 /// The zeroed tables and rings of the planner, from its listing's symbols: OBTABL and WALTBL
-/// (from OBTABL up to WALEND, the first word past WALTBL's 96), the keyboard ring (16 from
+/// (from OBTABL up to WALEND, the first word past WALTBL's 98), the keyboard ring (16 from
 /// KBUF), the printer ring (32 from PBUF).
 fn planner_tables() -> Result<Vec<std::ops::Range<u16>>> {
     let at = |name: &str| {

@@ -44,8 +44,8 @@ const WALCNT: u16 = 0o36;
 const OBCNT: u16 = 0o37;
 /// The switch-register bit for one order.
 const SWMASK: u16 = 0o40;
-/// WALTBL holds this many walls (3620-3757; issue 11 gave 3760-3777 to code).
-const WALTBL_WORDS: usize = 96;
+/// WALTBL holds this many walls (3620-3761; issue 11 gave 3762-3777 to two messages).
+const WALTBL_WORDS: usize = 98;
 /// The move of each path digit 0–7 as (dx, dy): N, NE, E, SE, S, SW, W, NW.
 const DIRS: [(i32, i32); 8] = [
     (0, 1),

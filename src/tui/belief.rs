@@ -68,8 +68,8 @@ impl Addresses {
 
 /// Most objects OBTABL holds.
 const OBJECTS: u16 = 8;
-/// Most walls WALTBL holds (96 since issue 11).
-const WALLS: u16 = 96;
+/// Most walls WALTBL holds (98 since issue 11).
+const WALLS: u16 = 98;
 /// Most moves a path holds (64 words of three digits, less the end digit).
 const MOVES: usize = 191;
 /// The digit that ends a path.

@@ -24,7 +24,7 @@ fn allowed(address: u16) -> bool {
 }
 
 /// The words of program and constants: everything loaded but the zeroed tables (OBTABL and
-/// WALTBL, 3600 up to WALEND, 3760: code without literals fills the rest of page 17) and the
+/// WALTBL, 3600 up to WALEND, 3762: two messages fill the rest of page 17) and the
 /// rings (KBUF, 16 words; PBUF, 32).
 fn program_words(asm: &pal8::Assembly) -> usize {
     let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
@@ -202,23 +202,23 @@ fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
     }
 }
 
-/// WALTBL holds 96 walls (3620-3757, the maze's 96 cells; 3760-3777 are code since issue 11):
-/// with 95 preloaded, NM enters the 96th and refuses the 97th with `?`, the tables and the
-/// words past WALTBL unchanged.
+/// WALTBL holds 98 walls (3620-3761: the maze's 96 cells and the two more its dialogue test
+/// names; 3762-3777 hold two messages since issue 11): with 97 preloaded, NM enters the 98th
+/// and refuses the 99th with `?`, the tables and the words past WALTBL unchanged.
 #[test]
-fn nm_enters_the_96th_wall_and_refuses_the_97th() {
+fn nm_enters_the_98th_wall_and_refuses_the_99th() {
     let cells: Vec<(i32, i32)> = (1..=15)
         .flat_map(|y| (1..=15).map(move |x| (x, y)))
         .filter(|&(x, y)| x % 2 == 0 || y % 2 == 0)
-        .take(95)
+        .take(97)
         .collect();
-    assert_eq!(cells.len(), 95);
+    assert_eq!(cells.len(), 97);
     let option = walls_option(&cells);
     let scenario =
         Scenario::from_toml("[jaws]\ngrid = [1, 1]\nopening = 0.0\n", "empty").expect("scenario");
     let mut s = Session::with_scenario(&scenario, &[("walls.pa", option.as_str())]);
     let walend = s.symbol("WALEND");
-    assert_eq!(walend, addr::WALTBL + 96);
+    assert_eq!(walend, addr::WALTBL + 98);
     let past: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
     let stop = s.dialogue(["NM", "15,15", "W", "NM", "13,15", "W"], 600 * SECOND);
     assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
@@ -229,8 +229,8 @@ fn nm_enters_the_96th_wall_and_refuses_the_97th() {
         "{}",
         s.text()
     );
-    assert_eq!(s.word(addr::WALCNT), 96);
-    assert_eq!(s.word(addr::WALTBL + 95), 15 * 16 + 15);
+    assert_eq!(s.word(addr::WALCNT), 98);
+    assert_eq!(s.word(addr::WALTBL + 97), 15 * 16 + 15);
     let after: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
     assert_eq!(after, past, "NM wrote past WALTBL");
 }
