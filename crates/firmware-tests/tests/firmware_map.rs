@@ -6,9 +6,9 @@ use rig::SessionStop;
 use table::Scenario;
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2099;
+const PROGRAM_CEILING: usize = 2048;
 /// Words outside the map at most.
-const OUTSIDE_CEILING: usize = 189;
+const OUTSIDE_CEILING: usize = 185;
 
 /// Inside the thesis's map (Appendix III): 0000-1777 and 3000-5177, but not the path
 /// (3300-3377), which the program fills at run time; nor the graph (2000-2777).
@@ -65,7 +65,7 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
     // The thesis: about 2000 words of program. Ours is larger (docs/firmware.md reports it
     // page by page, `manip8 firmware --budget`); these ceilings keep what issue 11 has won
     // (2751 words of program and 1053 outside the map before it, 2527 and 664 at the start
-    // of its third round, 2363 and 462 at the start of its fourth).
+    // of its third round, 2363 and 462 at the start of its fourth, 2099 and 189 of its sixth).
     let program = program_words(&asm);
     let outside = asm
         .image
