@@ -6,7 +6,7 @@ use rig::SessionStop;
 use table::Scenario;
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2022;
+const PROGRAM_CEILING: usize = 2021;
 /// Words outside the map at most.
 const OUTSIDE_CEILING: usize = 185;
 
