@@ -1,11 +1,14 @@
 //! The assembled planner against the memory map of Appendix III's Table I.
 
-use firmware_tests::{MAZE, ORDER, SOURCES, addr, assemble, maze_cells};
+use firmware_tests::{MAZE, ORDER, SOURCES, Session, addr, assemble, maze_cells, walls_option};
+use pdp8::time::SECOND;
+use rig::SessionStop;
+use table::Scenario;
 
 /// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2099;
+const PROGRAM_CEILING: usize = 2021;
 /// Words outside the map at most.
-const OUTSIDE_CEILING: usize = 189;
+const OUTSIDE_CEILING: usize = 185;
 
 /// Inside the thesis's map (Appendix III): 0000-1777 and 3000-5177, but not the path
 /// (3300-3377), which the program fills at run time; nor the graph (2000-2777).
@@ -21,11 +24,12 @@ fn allowed(address: u16) -> bool {
 }
 
 /// The words of program and constants: everything loaded but the zeroed tables (OBTABL and
-/// WALTBL, 3600-3777) and the rings (KBUF, 16 words; PBUF, 32).
+/// WALTBL, 3600 up to WALEND, 3762: two messages fill the rest of page 17) and the
+/// rings (KBUF, 16 words; PBUF, 32).
 fn program_words(asm: &pal8::Assembly) -> usize {
     let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
-    let (obtabl, kbuf, pbuf) = (at("OBTABL"), at("KBUF"), at("PBUF"));
-    let tables = [obtabl..obtabl + 0o200, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40];
+    let (obtabl, walend, kbuf, pbuf) = (at("OBTABL"), at("WALEND"), at("KBUF"), at("PBUF"));
+    let tables = [obtabl..walend, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40];
     asm.image
         .iter()
         .filter(|(l, _)| !tables.iter().any(|r| r.contains(&l.address)))
@@ -61,7 +65,7 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
     // The thesis: about 2000 words of program. Ours is larger (docs/firmware.md reports it
     // page by page, `manip8 firmware --budget`); these ceilings keep what issue 11 has won
     // (2751 words of program and 1053 outside the map before it, 2527 and 664 at the start
-    // of its third round, 2363 and 462 at the start of its fourth).
+    // of its third round, 2363 and 462 at the start of its fourth, 2099 and 189 of its sixth).
     let program = program_words(&asm);
     let outside = asm
         .image
@@ -144,6 +148,40 @@ fn the_documented_addresses_are_where_the_labels_are() {
     assert_eq!(word(addr::HELD), Some(0));
 }
 
+/// The hook XRDY (page 0): CMD calls CMDHK through it before every READY, so an extension
+/// assembled after the planner (Chapter V's EXHK) can run first by setting the word.
+#[test]
+fn cmd_calls_cmdhk_through_the_page_zero_hook_xrdy() {
+    let asm = assemble(&[]);
+    let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
+    let (xrdy, cmd, cmdhk) = (at("XRDY"), at("CMD"), at("CMDHK"));
+    assert!(xrdy < 0o200, "XRDY at {xrdy:04o} is not on page 0");
+    assert_eq!(asm.image.get(0, xrdy), Some(cmdhk));
+    // CMD's JMS I XRDY (4400 + the page-0 address), before READY's MESAGE call.
+    let jms = 0o4400 | xrdy;
+    let calls: Vec<u16> = (cmd..cmd + 0o10)
+        .filter(|&a| asm.image.get(0, a) == Some(jms))
+        .collect();
+    assert_eq!(calls.len(), 1, "CMD calls XRDY once");
+    // No other JMS of the planner reaches CMDHK: the hook is the only way.
+    let mut direct = Vec::new();
+    for (location, w) in asm.image.iter() {
+        let a = location.address;
+        if w >> 9 != 4 || w & 0o400 == 0 {
+            continue; // not a JMS I
+        }
+        let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
+        let pointer = page | (w & 0o177);
+        if pointer != xrdy && asm.image.get(0, pointer) == Some(cmdhk) {
+            direct.push(format!("{a:04o}"));
+        }
+    }
+    assert!(
+        direct.is_empty(),
+        "JMS I to CMDHK not through XRDY at {direct:?}"
+    );
+}
+
 #[test]
 fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
     let asm = assemble(&[MAZE]);
@@ -162,4 +200,37 @@ fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
             location.address
         );
     }
+}
+
+/// WALTBL holds 98 walls (3620-3761: the maze's 96 cells and the two more its dialogue test
+/// names; 3762-3777 hold two messages since issue 11): with 97 preloaded, NM enters the 98th
+/// and refuses the 99th with `?`, the tables and the words past WALTBL unchanged.
+#[test]
+fn nm_enters_the_98th_wall_and_refuses_the_99th() {
+    let cells: Vec<(i32, i32)> = (1..=15)
+        .flat_map(|y| (1..=15).map(move |x| (x, y)))
+        .filter(|&(x, y)| x % 2 == 0 || y % 2 == 0)
+        .take(97)
+        .collect();
+    assert_eq!(cells.len(), 97);
+    let option = walls_option(&cells);
+    let scenario =
+        Scenario::from_toml("[jaws]\ngrid = [1, 1]\nopening = 0.0\n", "empty").expect("scenario");
+    let mut s = Session::with_scenario(&scenario, &[("walls.pa", option.as_str())]);
+    let walend = s.symbol("WALEND");
+    assert_eq!(walend, addr::WALTBL + 98);
+    let past: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
+    let stop = s.dialogue(["NM", "15,15", "W", "NM", "13,15", "W"], 600 * SECOND);
+    assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
+    assert!(
+        s.text().ends_with(
+            "NM\nOBJECT AT (15,15)\nNAME=W\nREADY\nNM\nOBJECT AT (13,15)\nNAME=W?\nREADY\n"
+        ),
+        "{}",
+        s.text()
+    );
+    assert_eq!(s.word(addr::WALCNT), 98);
+    assert_eq!(s.word(addr::WALTBL + 97), 15 * 16 + 15);
+    let after: Vec<u16> = (walend..0o4000).map(|a| s.word(a)).collect();
+    assert_eq!(after, past, "NM wrote past WALTBL");
 }
