@@ -137,6 +137,12 @@ pub(crate) enum Flow {
     /// An IOT with this instruction word: the machine must dispatch it. Its time has already
     /// been counted.
     Iot(u16),
+    /// Only from [`Regs`]: an IOT known to be a device's (code 01-77, not the processor's
+    /// device 00), time counted; [`Cpu::finish`] hands it on as [`Flow::Iot`]. Its own variant
+    /// because the dispatch already knows it for 6200-7777 (and tests it once for 6000-6177):
+    /// the hot loop then calls the device without testing the code again (two host
+    /// instructions per IOT).
+    DeviceIot(u16),
     /// The instruction was a HLT (the RUN flip-flop is cleared at its end).
     Halt,
     /// A HLT whose group-2 skip held, so PC is two past it (the panel's MA needs the HLT's
@@ -292,6 +298,7 @@ impl Cpu {
                 flow
             }
             Flow::JumpBack => Flow::Next,
+            Flow::DeviceIot(ir) => Flow::Iot(ir),
             other => other,
         }
     }
@@ -674,12 +681,16 @@ impl Regs {
             // 6000-6177: devices 00-17, so possibly the processor's own IOTs (device 00).
             Decode::D30 => {
                 *now += t.iot_time(ir);
-                Flow::Iot(ir)
+                if ir & 0o770 != 0 {
+                    Flow::DeviceIot(ir)
+                } else {
+                    Flow::Iot(ir)
+                }
             }
             // 6200-7777: devices 20-77.
             Decode::D31 | Decode::D32 | Decode::D33 => {
                 *now += t.iot;
-                Flow::Iot(ir)
+                Flow::DeviceIot(ir)
             }
             // Group 1 without and with CLA.
             Decode::D34 => {

@@ -735,6 +735,9 @@ impl Machine {
         // started its pulses: after its fetch. Worked out from the clock rather than kept
         // from before the instruction, which was one more value live in the loop.
         let iot_pulses = |now: Nanos, ir: u16| now - t.iot_time(ir) + t.fetch;
+        // The same for a device IOT ([`Flow::DeviceIot`]), whose time is always `t.iot`:
+        // without the test of the code that `iot_time` makes.
+        let device_pulses = |now: Nanos| now - t.iot + t.fetch;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
         let mut count = self.instructions;
@@ -787,13 +790,14 @@ impl Machine {
                         // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
                         // that changed the event queue, a request line or the stop request
                         // leaves the inner loop, for the checks below.
-                        Flow::Iot(ir) if ir & 0o770 != 0 => {
-                            if let Some(skip) = io.flag_test(ir) {
+                        Flow::DeviceIot(ir) => {
+                            let route = io.route(ir);
+                            if let Some(skip) = io.flag_test(route, ir) {
                                 if skip {
                                     regs.pc = crate::cpu::skip(regs.pc);
                                 }
                             } else {
-                                let result = io.loop_iot(ir, regs.ac(), iot_pulses(now, ir));
+                                let result = io.loop_iot(route, ir, regs.ac(), device_pulses(now));
                                 regs.set_ac(result.ac);
                                 if result.skip {
                                     regs.pc = crate::cpu::skip(regs.pc);
@@ -883,8 +887,8 @@ impl Machine {
                         }
                     }
                 }
-                Flow::Iot(ir) => {
-                    if ir & 0o770 == 0 {
+                Flow::Iot(ir) | Flow::DeviceIot(ir) => {
+                    if let Flow::Iot(ir) = flow {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
                         io.iot(cpu, ir, iot_pulses(now, ir), f);

@@ -159,12 +159,14 @@ fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Feature
         let start = run.now;
         let flow = run.regs.step(mem, t, f.model, run.sr, &mut run.now);
         run.count += 1;
-        if let Flow::Iot(ir) = flow {
-            // A device IOT, exactly as the hot loop issues it.
+        if let Flow::DeviceIot(ir) = flow {
+            // A device IOT (`stores_nothing` refused device 00), exactly as the hot loop
+            // issues it.
             let ac = run.regs.ac();
-            let result = match io.flag_test(ir) {
+            let route = io.route(ir);
+            let result = match io.flag_test(route, ir) {
                 Some(skip) => crate::device::IotResult { ac, skip },
-                None => io.loop_iot(ir, ac, start + t.fetch),
+                None => io.loop_iot(route, ir, ac, start + t.fetch),
             };
             run.regs.set_ac(result.ac);
             if result.skip {

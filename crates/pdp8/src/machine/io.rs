@@ -14,7 +14,7 @@ const NO_DEVICE: u8 = u8::MAX;
 /// IOP1 alone does there (decided when the device is added). One table, so that an IOT finds
 /// both with one load.
 #[derive(Debug, Clone, Copy)]
-struct Route {
+pub(crate) struct Route {
     kind: FlagKind,
     index: u8,
 }
@@ -167,13 +167,22 @@ impl Io {
         }
     }
 
-    /// If device IOT `ir` (code 01–77) only tests a flag of a standard device (TSF, RSF, PSF,
-    /// KSF with the flag up: see [`Slot::flag_test`]), or goes to no device at all, whether it
-    /// skips: it changes nothing, so the hot loop answers it inline and calls no device.
-    /// `None`: run it by [`Io::loop_iot`].
+    /// How device IOT `ir` reaches its device, and its code (01–77): one look-up, used by
+    /// both [`Io::flag_test`] and [`Io::loop_iot`] (the route was looked up twice, once for
+    /// the flag kind and once for the device), and the code worked out once for the look-up
+    /// and the device's `iot`.
     #[inline(always)]
-    pub(crate) fn flag_test(&self, ir: u16) -> Option<bool> {
-        let route = self.routes[usize::from((ir >> 3) & 0o77)];
+    pub(crate) fn route(&self, ir: u16) -> (Route, u8) {
+        let code = (ir >> 3) & 0o77;
+        (self.routes[usize::from(code)], code as u8)
+    }
+
+    /// If device IOT `ir` (code 01–77, reached by `route`) only tests a flag of a standard
+    /// device (TSF, RSF, PSF, KSF with the flag up: see [`Slot::flag_test`]), or goes to no
+    /// device at all, whether it skips: it changes nothing, so the hot loop answers it inline
+    /// and calls no device. `None`: run it by [`Io::loop_iot`].
+    #[inline(always)]
+    pub(crate) fn flag_test(&self, (route, _): (Route, u8), ir: u16) -> Option<bool> {
         match route.kind {
             FlagKind::None | FlagKind::Extension => None,
             FlagKind::Absent => Some(false),
@@ -188,28 +197,31 @@ impl Io {
         }
     }
 
-    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it, with
-    /// AC = `ac`, its pulses at `at`. An extension device is called through its vtable from
-    /// here, inlined into the loop (one virtual call); a standard device by
-    /// [`Io::standard_iot`], out of line.
+    /// A device IOT (code 01–77, reached by `route`) for the hot loop, after
+    /// [`Io::flag_test`] declined it, with AC = `ac`, its pulses at `at`. An extension device
+    /// is called through its vtable from here, inlined into the loop (one virtual call); a
+    /// standard device by [`Io::standard_iot`], out of line. The AC given back is not masked
+    /// to 12 bits: the caller's [`crate::cpu::Regs::set_ac`] does that (masking here too was
+    /// one more host instruction per IOT).
     ///
     /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
     /// request) changed is left in `self.lines.changed`: an IOT that only answered leaves it
     /// alone, so the loop carries on at once.
     #[inline(always)]
-    pub(crate) fn loop_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
-        let code = (ir >> 3) & 0o77;
-        let index = self.routes[usize::from(code)].index;
+    pub(crate) fn loop_iot(
+        &mut self,
+        (route, code): (Route, u8),
+        ir: u16,
+        ac: u16,
+        at: Nanos,
+    ) -> IotResult {
+        let index = route.index;
         match self.devices.get_mut(usize::from(index)) {
             None => IotResult::unchanged(ac),
             Some(Slot::Extension(device)) => {
                 let id = DeviceId(usize::from(index));
                 let mut bus = Bus::new(at, id, &mut self.lines);
-                let result = device.iot(code as u8, Pulses((ir & 7) as u8), ac, &mut bus);
-                IotResult {
-                    ac: result.ac & WORD_MASK,
-                    skip: result.skip,
-                }
+                device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus)
             }
             Some(_) => self.standard_iot(ir, ac, at),
         }
