@@ -267,18 +267,18 @@ impl Machine {
             if let Some(other) = self.io.device_for_code(code) {
                 return Err(MachineError::DeviceCodeClash {
                     code,
-                    existing: self.io.devices[other.0].device().name(),
+                    existing: self.io.device(other).map_or("?", |d| d.name()),
                     new: name,
                 });
             }
         }
-        let id = DeviceId(self.io.devices.len());
         let codes = device.device_codes().to_vec();
-        let slot = slot::Slot::new(device);
-        for code in codes {
-            self.io.claim(code, id, slot.flag_kind(code));
+        let (slot, ext) = slot::Slot::new(device);
+        let kinds: Vec<_> = codes.iter().map(|&code| slot.flag_kind(code)).collect();
+        let id = self.io.add((slot, ext));
+        for (code, kind) in codes.into_iter().zip(kinds) {
+            self.io.claim(code, id, kind);
         }
-        self.io.devices.push(slot);
         Ok(DeviceHandle {
             id,
             _type: PhantomData,
@@ -287,15 +287,17 @@ impl Machine {
 
     /// The device behind `handle`.
     pub fn device<D: Device>(&self, handle: DeviceHandle<D>) -> &D {
-        let any: &dyn Any = self.io.devices[handle.id.0].as_any();
-        any.downcast_ref::<D>()
+        self.io
+            .device_any(handle.id)
+            .and_then(|any| any.downcast_ref::<D>())
             .expect("a DeviceHandle always names a device of its own type")
     }
 
     /// The device behind `handle`, writable.
     pub fn device_mut<D: Device>(&mut self, handle: DeviceHandle<D>) -> &mut D {
-        let any: &mut dyn Any = self.io.devices[handle.id.0].as_any_mut();
-        any.downcast_mut::<D>()
+        self.io
+            .device_any_mut(handle.id)
+            .and_then(|any| any.downcast_mut::<D>())
             .expect("a DeviceHandle always names a device of its own type")
     }
 
@@ -309,9 +311,11 @@ impl Machine {
     ) -> R {
         let now = self.now;
         self.io.with_bus(handle.id, now, |d, bus| {
-            let any: &mut dyn Any = d;
-            let d = any
-                .downcast_mut::<D>()
+            let d = d
+                .and_then(|d| {
+                    let any: &mut dyn Any = d;
+                    any.downcast_mut::<D>()
+                })
                 .expect("a DeviceHandle always names a device of its own type");
             f(d, bus)
         })
@@ -324,7 +328,7 @@ impl Machine {
 
     /// The name of device `id`, if there is one.
     pub fn device_name(&self, id: DeviceId) -> Option<&'static str> {
-        self.io.devices.get(id.0).map(|d| d.device().name())
+        self.io.device(id).map(|d| d.name())
     }
 
     /// The device answering 6-bit `code`, if any.
@@ -791,19 +795,20 @@ impl Machine {
                         // that changed the event queue, a request line or the stop request
                         // leaves the inner loop, for the checks below.
                         Flow::DeviceIot(ir) => {
-                            let route = io.route(ir);
-                            if let Some(skip) = io.flag_test(route, ir) {
-                                if skip {
-                                    regs.pc = crate::cpu::skip(regs.pc);
+                            match io.loop_iot(io.route(ir), ir, regs.ac(), device_pulses(now)) {
+                                io::LoopIot::Answered(skip) => {
+                                    if skip {
+                                        regs.pc = crate::cpu::skip(regs.pc);
+                                    }
                                 }
-                            } else {
-                                let result = io.loop_iot(route, ir, regs.ac(), device_pulses(now));
-                                regs.set_ac(result.ac);
-                                if result.skip {
-                                    regs.pc = crate::cpu::skip(regs.pc);
-                                }
-                                if io.lines.changed {
-                                    break flow;
+                                io::LoopIot::Ran(result) => {
+                                    regs.set_ac(result.ac);
+                                    if result.skip {
+                                        regs.pc = crate::cpu::skip(regs.pc);
+                                    }
+                                    if io.lines.changed {
+                                        break flow;
+                                    }
                                 }
                             }
                         }

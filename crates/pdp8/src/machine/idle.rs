@@ -163,10 +163,9 @@ fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Feature
             // A device IOT (`stores_nothing` refused device 00), exactly as the hot loop
             // issues it.
             let ac = run.regs.ac();
-            let route = io.route(ir);
-            let result = match io.flag_test(route, ir) {
-                Some(skip) => crate::device::IotResult { ac, skip },
-                None => io.loop_iot(route, ir, ac, start + t.fetch),
+            let result = match io.loop_iot(io.route(ir), ir, ac, start + t.fetch) {
+                super::io::LoopIot::Answered(skip) => crate::device::IotResult { ac, skip },
+                super::io::LoopIot::Ran(result) => result,
             };
             run.regs.set_ac(result.ac);
             if result.skip {

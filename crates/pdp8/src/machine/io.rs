@@ -1,11 +1,12 @@
 //! The I/O side of the machine: the device table, the event queue, the interrupt requests and
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
-use super::slot::{FlagKind, Slot};
+use super::slot::{Extension, FlagKind, Slot};
 use crate::cpu::{Cpu, Features, WORD_MASK};
 use crate::device::{Bus, Device, DeviceId, IotResult, Lines, Pulses};
 use crate::model::Model;
 use crate::time::Nanos;
+use std::any::Any;
 
 /// No device on this code.
 const NO_DEVICE: u8 = u8::MAX;
@@ -19,9 +20,28 @@ pub(crate) struct Route {
     index: u8,
 }
 
+/// What [`Io::loop_iot`] did.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum LoopIot {
+    /// A flag test answered inline: whether it skips. AC and everything else are unchanged.
+    Answered(bool),
+    /// The device ran: its AC (not masked to 12 bits: the caller's
+    /// [`crate::cpu::Regs::set_ac`] does that, once) and skip.
+    Ran(IotResult),
+}
+
 /// Devices, their codes, events and requests, kept apart from the CPU and memory so the hot
 /// loop can borrow both at once.
+///
+/// `repr(C)` with the extension table first: the table's address is then the `Io`'s own,
+/// which the hot loop holds anyway (otherwise the compiler kept the table's address as one
+/// more value, spilled to the stack and reloaded at every extension IOT).
+#[repr(C)]
 pub(crate) struct Io {
+    /// The extension devices' boxes, at their device index (empty for a standard device and
+    /// beyond the last device). 256 entries, so that a route's `u8` index reaches its entry
+    /// with no bounds test; filled only by [`Io::add`], with the slot.
+    extensions: [Extension; 256],
     /// The devices, the standard ones by value (see [`Slot`]).
     pub(crate) devices: Vec<Slot>,
     /// How each 6-bit device code is reached.
@@ -35,6 +55,7 @@ impl Io {
     pub(crate) fn new() -> Self {
         Self {
             devices: Vec::new(),
+            extensions: [const { None }; 256],
             routes: [Route {
                 kind: FlagKind::Absent,
                 index: NO_DEVICE,
@@ -51,6 +72,32 @@ impl Io {
         }
     }
 
+    /// Adds the device `slot` with its extension table entry `ext` (see [`Slot::new`]) as the
+    /// next device (the caller has checked there is room).
+    pub(crate) fn add(&mut self, (slot, ext): (Slot, Extension)) -> DeviceId {
+        let id = DeviceId(self.devices.len());
+        self.devices.push(slot);
+        self.extensions[id.0] = ext;
+        id
+    }
+
+    /// The device `id` as a trait object, if there is one.
+    pub(crate) fn device(&self, id: DeviceId) -> Option<&dyn Device> {
+        self.devices.get(id.0)?.device(&self.extensions[id.0])
+    }
+
+    /// The device `id` as `Any`, for getting it back by its own type.
+    pub(crate) fn device_any(&self, id: DeviceId) -> Option<&dyn Any> {
+        self.devices.get(id.0)?.as_any(&self.extensions[id.0])
+    }
+
+    /// The device `id` as writable `Any`.
+    pub(crate) fn device_any_mut(&mut self, id: DeviceId) -> Option<&mut dyn Any> {
+        self.devices
+            .get_mut(id.0)?
+            .as_any_mut(&mut self.extensions[id.0])
+    }
+
     /// Claims `code` for device `id` (the caller has checked it is free and in range).
     pub(crate) fn claim(&mut self, code: u8, id: DeviceId, kind: FlagKind) {
         self.routes[usize::from(code)] = Route {
@@ -59,14 +106,17 @@ impl Io {
         };
     }
 
-    /// Runs `f` on device `id` with a bus at time `now`.
+    /// Runs `f` on device `id` (`None` if there is none) with a bus at time `now`.
     pub(crate) fn with_bus<R>(
         &mut self,
         id: DeviceId,
         now: Nanos,
-        f: impl FnOnce(&mut dyn Device, &mut Bus<'_>) -> R,
+        f: impl FnOnce(Option<&mut dyn Device>, &mut Bus<'_>) -> R,
     ) -> R {
-        let device = self.devices[id.0].device_mut();
+        let device = match self.devices.get_mut(id.0) {
+            Some(slot) => slot.device_mut(&mut self.extensions[id.0]),
+            None => None,
+        };
         f(device, &mut Bus::new(now, id, &mut self.lines))
     }
 
@@ -75,7 +125,9 @@ impl Io {
         while let Some(event) = self.lines.scheduler.pop_due(now) {
             let id = event.device;
             let mut bus = Bus::new(event.at, id, &mut self.lines);
-            self.devices[id.0].event(event.token, &mut bus);
+            if let Some(slot) = self.devices.get_mut(id.0) {
+                slot.event(&mut self.extensions[id.0], event.token, &mut bus);
+            }
         }
     }
 
@@ -119,7 +171,7 @@ impl Io {
             self.lines.scheduler.cancel_all(id);
             self.lines.changed = true;
             let mut bus = Bus::new(now, id, &mut self.lines);
-            self.devices[i].initialize(&mut bus);
+            self.devices[i].initialize(&mut self.extensions[i], &mut bus);
         }
     }
 
@@ -160,7 +212,10 @@ impl Io {
             return IotResult::unchanged(ac);
         };
         let mut bus = Bus::new(at, id, &mut self.lines);
-        let result = self.devices[id.0].iot(code, pulses, ac, &mut bus);
+        let result = match self.devices.get_mut(id.0) {
+            Some(slot) => slot.iot(&mut self.extensions[id.0], code, pulses, ac, &mut bus),
+            None => IotResult::unchanged(ac),
+        };
         IotResult {
             ac: result.ac & WORD_MASK,
             skip: result.skip,
@@ -197,12 +252,12 @@ impl Io {
         }
     }
 
-    /// A device IOT (code 01–77, reached by `route`) for the hot loop, after
-    /// [`Io::flag_test`] declined it, with AC = `ac`, its pulses at `at`. An extension device
-    /// is called through its vtable from here, inlined into the loop (one virtual call); a
-    /// standard device by [`Io::standard_iot`], out of line. The AC given back is not masked
-    /// to 12 bits: the caller's [`crate::cpu::Regs::set_ac`] does that (masking here too was
-    /// one more host instruction per IOT).
+    /// A device IOT (code 01–77, reached by `route`) for the hot loop and the idle probe,
+    /// with AC = `ac`, its pulses at `at`: an extension device is called through its vtable
+    /// from here, inlined into the loop (one virtual call, its box straight from the extension
+    /// table); a standard device's flag test is answered inline ([`Io::flag_test`]); any other
+    /// IOT of a standard device goes to [`Io::standard_iot`], out of line. The extension is
+    /// tested first, so that its IOT pays for one test of the route's kind, not two.
     ///
     /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
     /// request) changed is left in `self.lines.changed`: an IOT that only answered leaves it
@@ -214,16 +269,20 @@ impl Io {
         ir: u16,
         ac: u16,
         at: Nanos,
-    ) -> IotResult {
-        let index = route.index;
-        match self.devices.get_mut(usize::from(index)) {
-            None => IotResult::unchanged(ac),
-            Some(Slot::Extension(device)) => {
-                let id = DeviceId(usize::from(index));
-                let mut bus = Bus::new(at, id, &mut self.lines);
-                device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus)
-            }
-            Some(_) => self.standard_iot(ir, ac, at),
+    ) -> LoopIot {
+        let index = usize::from(route.index);
+        if route.kind == FlagKind::Extension {
+            return LoopIot::Ran(match &mut self.extensions[index] {
+                Some(device) => {
+                    let mut bus = Bus::new(at, DeviceId(index), &mut self.lines);
+                    device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus)
+                }
+                None => IotResult::unchanged(ac),
+            });
+        }
+        match self.flag_test((route, code), ir) {
+            Some(skip) => LoopIot::Answered(skip),
+            None => LoopIot::Ran(self.standard_iot(ir, ac, at)),
         }
     }
 
@@ -240,7 +299,12 @@ impl Io {
     pub(crate) fn is_pure_poll(&self, ir: u16, ac: u16) -> bool {
         let code = ((ir >> 3) & 0o77) as u8;
         match self.device_for_code(code) {
-            Some(id) => self.devices[id.0].is_pure_poll(code, Pulses((ir & 7) as u8), ac),
+            Some(id) => self.devices[id.0].is_pure_poll(
+                &self.extensions[id.0],
+                code,
+                Pulses((ir & 7) as u8),
+                ac,
+            ),
             None => true,
         }
     }

@@ -8,7 +8,11 @@
 //! KW8/I) are known to this crate, so the table holds them by value and [`Slot::iot`] calls
 //! them statically; their skip tests then compile into the run loop as a few loads and a
 //! compare. A device from outside the crate (the rig's, a test's) is recognised by nothing
-//! and keeps the trait object: the same [`Device`] contract, one virtual call.
+//! and keeps the trait object: the same [`Device`] contract, one virtual call. Its box lives
+//! in the machine's extension table (`Io`'s, by device index), not in its slot: the hot loop
+//! reaches it with one load and a null test instead of the slot's bounds test, its size
+//! times the index and its variant test (three host instructions of about fifty per poll
+//! IOT); the slot only says "extension".
 //!
 //! Which kind a device is gets decided once, when it is added ([`Slot::new`], by its type), so
 //! nothing changes for a caller of [`crate::machine::Machine::add_device`] or
@@ -22,13 +26,16 @@ use crate::devices::{HighSpeedPunch, HighSpeedReader, LineClock, Teletype};
 /// What IOP1 alone (the skip IOT) does on one device code, for the hot loop's inline answer
 /// ([`Slot::flag_test`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+///
+/// `Extension` is the first variant, 0, so that the hot loop's first test of the kind (is it
+/// an extension device?) is a test for zero.
 pub(crate) enum FlagKind {
+    /// A device from outside the crate: call its `iot` through its vtable.
+    Extension,
     /// No device on the code: the IOT does nothing.
     Absent,
     /// A standard device whose skip IOT has side effects (the clock's): run its `iot`.
     None,
-    /// A device from outside the crate: call its `iot` through its vtable.
-    Extension,
     /// The teletype's printer flag (TSF).
     Printer,
     /// The teletype's keyboard flag (KSF).
@@ -49,23 +56,32 @@ pub(crate) enum Slot {
     Punch(HighSpeedPunch),
     /// The KW8/I line clock.
     Clock(LineClock),
-    /// Any other device, called through its vtable.
-    Extension(Box<dyn Device>),
+    /// Any other device, called through its vtable; the box is in the machine's extension
+    /// table at the same index (see the module's comment).
+    Extension,
 }
 
 /// Runs `$body` with `$d` bound to the slot's device by its own type (a static call for the
-/// standard devices, a virtual one for an extension).
+/// standard devices, a virtual one for an extension, whose box is `$ext`: its entry in the
+/// extension table). `$vacant` is for an extension slot whose entry is empty, which the
+/// machine never makes (it fills both together): what an absent device would do.
 macro_rules! on_device {
-    ($slot:expr, $d:ident => $body:expr) => {
+    ($slot:expr, $ext:expr, $d:ident => $body:expr, $vacant:expr) => {
         match $slot {
             Slot::Teletype($d) => $body,
             Slot::Reader($d) => $body,
             Slot::Punch($d) => $body,
             Slot::Clock($d) => $body,
-            Slot::Extension($d) => $body,
+            Slot::Extension => match $ext {
+                Some($d) => $body,
+                None => $vacant,
+            },
         }
     };
 }
+
+/// An entry of the extension table: the box of an extension device, or nothing.
+pub(crate) type Extension = Option<Box<dyn Device>>;
 
 /// Moves `device` out of `holder` if it is a `T` (the standard devices are recognised by
 /// their type, without `unsafe`: through `Any` on an `Option` that can be emptied).
@@ -75,59 +91,65 @@ fn take_as<T: Device, D: Device>(holder: &mut Option<D>) -> Option<T> {
 }
 
 impl Slot {
-    /// The slot for `device`: by value if it is one of the standard devices, boxed otherwise.
-    pub(crate) fn new<D: Device>(device: D) -> Slot {
+    /// The slot for `device` and its extension table entry: by value in the slot if it is one
+    /// of the standard devices (the entry empty), boxed in the entry otherwise.
+    pub(crate) fn new<D: Device>(device: D) -> (Slot, Extension) {
         let mut holder = Some(device);
         if let Some(d) = take_as::<Teletype, D>(&mut holder) {
-            return Slot::Teletype(d);
+            return (Slot::Teletype(d), None);
         }
         if let Some(d) = take_as::<HighSpeedReader, D>(&mut holder) {
-            return Slot::Reader(d);
+            return (Slot::Reader(d), None);
         }
         if let Some(d) = take_as::<HighSpeedPunch, D>(&mut holder) {
-            return Slot::Punch(d);
+            return (Slot::Punch(d), None);
         }
         if let Some(d) = take_as::<LineClock, D>(&mut holder) {
-            return Slot::Clock(d);
+            return (Slot::Clock(d), None);
         }
         match holder {
-            Some(d) => Slot::Extension(Box::new(d)),
+            Some(d) => (Slot::Extension, Some(Box::new(d))),
             // Every branch above that emptied the holder returned.
             None => unreachable!("a device is moved out of its holder only to be returned"),
         }
     }
 
-    /// The device as a trait object (for the host's rare calls).
-    pub(crate) fn device(&self) -> &dyn Device {
-        on_device!(self, d => d.as_ref_dyn())
+    /// The device as a trait object (for the host's rare calls); `ext` is the slot's entry in
+    /// the extension table (as for every method here that reaches the device).
+    pub(crate) fn device<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Device> {
+        on_device!(self, ext, d => Some(d.as_ref_dyn()), None)
     }
 
     /// The device as a writable trait object.
-    pub(crate) fn device_mut(&mut self) -> &mut dyn Device {
-        on_device!(self, d => d.as_mut_dyn())
+    pub(crate) fn device_mut<'a>(
+        &'a mut self,
+        ext: &'a mut Extension,
+    ) -> Option<&'a mut dyn Device> {
+        on_device!(self, ext, d => Some(d.as_mut_dyn()), None)
     }
 
     /// The device as `Any`, for getting it back by its concrete type.
-    pub(crate) fn as_any(&self) -> &dyn Any {
-        on_device!(self, d => d.as_any_ref())
+    pub(crate) fn as_any<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Any> {
+        on_device!(self, ext, d => Some(d.as_any_ref()), None)
     }
 
     /// The device as writable `Any`.
-    pub(crate) fn as_any_mut(&mut self) -> &mut dyn Any {
-        on_device!(self, d => d.as_any_mut())
+    pub(crate) fn as_any_mut<'a>(&'a mut self, ext: &'a mut Extension) -> Option<&'a mut dyn Any> {
+        on_device!(self, ext, d => Some(d.as_any_mut()), None)
     }
 
-    /// [`Device::iot`], called statically for the standard devices. Inlined into the run loop,
-    /// so that a standard device's flag test needs no call at all.
+    /// [`Device::iot`], called statically for the standard devices. Inlined into its callers
+    /// (the hot loop calls an extension's `iot` itself, see `Io::loop_iot`).
     #[inline(always)]
     pub(crate) fn iot(
         &mut self,
+        ext: &mut Extension,
         code: u8,
         pulses: Pulses,
         ac: u16,
         bus: &mut Bus<'_>,
     ) -> IotResult {
-        on_device!(self, d => d.iot(code, pulses, ac, bus))
+        on_device!(self, ext, d => d.iot(code, pulses, ac, bus), IotResult::unchanged(ac))
     }
 
     /// Which flag IOP1 alone tests on `code` of this device, as far as the hot loop may
@@ -142,7 +164,7 @@ impl Slot {
             }
             Slot::Reader(_) => FlagKind::Reader,
             Slot::Punch(_) => FlagKind::Punch,
-            Slot::Extension(_) => FlagKind::Extension,
+            Slot::Extension => FlagKind::Extension,
             // The clock's skips (CSCF, CSF) clear the flag they test.
             _ => FlagKind::None,
         }
@@ -171,19 +193,19 @@ impl Slot {
 
     /// [`Device::is_pure_poll`].
     #[inline]
-    pub(crate) fn is_pure_poll(&self, code: u8, pulses: Pulses, ac: u16) -> bool {
-        on_device!(self, d => d.is_pure_poll(code, pulses, ac))
+    pub(crate) fn is_pure_poll(&self, ext: &Extension, code: u8, pulses: Pulses, ac: u16) -> bool {
+        on_device!(self, ext, d => d.is_pure_poll(code, pulses, ac), true)
     }
 
     /// [`Device::event`].
     #[inline]
-    pub(crate) fn event(&mut self, token: u32, bus: &mut Bus<'_>) {
-        on_device!(self, d => d.event(token, bus))
+    pub(crate) fn event(&mut self, ext: &mut Extension, token: u32, bus: &mut Bus<'_>) {
+        on_device!(self, ext, d => d.event(token, bus), ())
     }
 
     /// [`Device::initialize`].
-    pub(crate) fn initialize(&mut self, bus: &mut Bus<'_>) {
-        on_device!(self, d => d.initialize(bus))
+    pub(crate) fn initialize(&mut self, ext: &mut Extension, bus: &mut Bus<'_>) {
+        on_device!(self, ext, d => d.initialize(bus), ())
     }
 }
 
@@ -254,7 +276,7 @@ mod tests {
         code: u8,
         expect_answer: bool,
     ) {
-        let slot = Slot::new(bench.device().clone());
+        let (slot, _) = Slot::new(bench.device().clone());
         let answer = slot.flag_test(slot.flag_kind(code));
         assert_eq!(
             answer.is_some(),
@@ -307,24 +329,54 @@ mod tests {
         punch.spend(second);
         assert!(punch.device().flag());
         check_flag_test(&mut punch, 0o02, true);
-        let clock = Slot::new(LineClock::new());
+        let (clock, _) = Slot::new(LineClock::new());
         assert_eq!(clock.flag_test(clock.flag_kind(0o13)), None);
-        let other = Slot::new(Other);
+        let (other, _) = Slot::new(Other);
         assert_eq!(other.flag_test(other.flag_kind(0o50)), None);
     }
 
     #[test]
     fn the_standard_devices_are_held_by_value_and_others_boxed() {
-        assert!(matches!(Slot::new(Teletype::new()), Slot::Teletype(_)));
-        assert!(matches!(Slot::new(HighSpeedReader::new()), Slot::Reader(_)));
-        assert!(matches!(Slot::new(HighSpeedPunch::new()), Slot::Punch(_)));
-        assert!(matches!(Slot::new(LineClock::new()), Slot::Clock(_)));
-        let other = Slot::new(Other);
-        assert!(matches!(other, Slot::Extension(_)));
-        assert_eq!(other.device().name(), "OTHER");
-        assert!(other.as_any().downcast_ref::<Other>().is_some());
-        let tty = Slot::new(Teletype::new());
-        assert!(tty.as_any().downcast_ref::<Teletype>().is_some());
-        assert_eq!(tty.device().name(), "KL8/I");
+        assert!(matches!(
+            Slot::new(Teletype::new()),
+            (Slot::Teletype(_), None)
+        ));
+        assert!(matches!(
+            Slot::new(HighSpeedReader::new()),
+            (Slot::Reader(_), None)
+        ));
+        assert!(matches!(
+            Slot::new(HighSpeedPunch::new()),
+            (Slot::Punch(_), None)
+        ));
+        assert!(matches!(
+            Slot::new(LineClock::new()),
+            (Slot::Clock(_), None)
+        ));
+        let (other, ext) = Slot::new(Other);
+        assert!(matches!(other, Slot::Extension) && ext.is_some());
+        assert_eq!(other.device(&ext).map(|d| d.name()), Some("OTHER"));
+        assert!(
+            other
+                .as_any(&ext)
+                .and_then(|a| a.downcast_ref::<Other>())
+                .is_some()
+        );
+        // An extension slot without its entry answers as no device would.
+        assert!(other.device(&None).is_none());
+        let mut bus_lines = crate::device::Lines::default();
+        let mut bus = Bus::new(0, crate::device::DeviceId(0), &mut bus_lines);
+        let mut vacant = Slot::Extension;
+        assert_eq!(
+            vacant.iot(&mut None, 0o50, Pulses(1), 0o17, &mut bus),
+            IotResult::unchanged(0o17)
+        );
+        let (tty, none) = Slot::new(Teletype::new());
+        assert!(
+            tty.as_any(&none)
+                .and_then(|a| a.downcast_ref::<Teletype>())
+                .is_some()
+        );
+        assert_eq!(tty.device(&none).map(|d| d.name()), Some("KL8/I"));
     }
 }
