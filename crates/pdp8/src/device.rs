@@ -10,6 +10,7 @@
 //! the core that feeds the device's input queue and drains its output.
 
 use std::any::Any;
+use std::marker::PhantomData;
 
 use crate::scheduler::Scheduler;
 use crate::time::Nanos;
@@ -119,17 +120,41 @@ pub(crate) struct Lines {
 }
 
 /// A device's view of the machine while it handles an IOT or an event.
+///
+/// The machine (or a test bench) holds one bus, with its [`Lines`] inside it, for all its
+/// devices, and points it at a device and a time before each call ([`Bus::at`]): an IOT then
+/// writes two words and passes the bus's address, where a bus built for each call over a
+/// reference to the lines took three stores, a reload of the lines' address and the address
+/// of the new bus (the hot loop's extension IOT). The lifetime parameter means nothing now;
+/// it stays so that every `Device` implementation (`bus: &mut Bus<'_>`) is unchanged.
+#[derive(Debug)]
 pub struct Bus<'a> {
     now: Nanos,
     device: DeviceId,
-    lines: &'a mut Lines,
+    pub(crate) lines: Lines,
+    _unchanged_signature: PhantomData<&'a mut Lines>,
 }
 
-impl<'a> Bus<'a> {
-    /// Builds a bus for `device` at time `now` over the machine's (or a test bench's) lines.
+impl Bus<'_> {
+    /// A bus over empty lines (no event, no request, no stop), pointed at device 0 at time 0:
+    /// the one a machine or a test bench holds. Not public: a bus comes from a machine.
+    pub(crate) fn new() -> Self {
+        Self {
+            now: 0,
+            device: DeviceId(0),
+            lines: Lines::default(),
+            _unchanged_signature: PhantomData,
+        }
+    }
+}
+
+impl Bus<'_> {
+    /// Points the bus at `device` at time `now`, for one IOT, event or host call.
     #[inline(always)]
-    pub(crate) fn new(now: Nanos, device: DeviceId, lines: &'a mut Lines) -> Self {
-        Self { now, device, lines }
+    pub(crate) fn at(&mut self, now: Nanos, device: DeviceId) -> &mut Self {
+        self.now = now;
+        self.device = device;
+        self
     }
 
     /// The emulated time of this IOT pulse train or event.
@@ -262,22 +287,26 @@ mod tests {
 
     #[test]
     fn bus_schedules_for_its_own_device_relative_to_now() {
-        let mut lines = Lines::default();
-        let mut bus = Bus::new(1_000, DeviceId(2), &mut lines);
+        let mut b = Bus::new();
+        let bus = b.at(1_000, DeviceId(2));
         bus.schedule_in(500, 9);
         assert_eq!(bus.due_time(9), Some(1_500));
-        assert!(lines.changed);
+        assert!(b.lines.changed);
+        // Pointed at another device, the bus schedules for that one.
+        b.at(2_000, DeviceId(3)).schedule_in(1, 9);
+        assert_eq!(b.lines.scheduler.due_time(DeviceId(3), 9), Some(2_001));
+        assert_eq!(b.lines.scheduler.due_time(DeviceId(2), 9), Some(1_500));
         for (on, changed) in [(true, true), (true, false), (false, true)] {
-            lines.changed = false;
-            Bus::new(1_000, DeviceId(2), &mut lines).set_interrupt_request(on);
-            assert_eq!(lines.requests.is_set(DeviceId(2)), on);
+            b.lines.changed = false;
+            b.at(1_000, DeviceId(2)).set_interrupt_request(on);
+            assert_eq!(b.lines.requests.is_set(DeviceId(2)), on);
             assert_eq!(
-                lines.changed, changed,
+                b.lines.changed, changed,
                 "a line set to what it was changes nothing"
             );
         }
-        lines.changed = false;
-        Bus::new(1_000, DeviceId(2), &mut lines).request_stop();
-        assert!(lines.stop_requested && lines.changed);
+        b.lines.changed = false;
+        b.at(1_000, DeviceId(2)).request_stop();
+        assert!(b.lines.stop_requested && b.lines.changed);
     }
 }

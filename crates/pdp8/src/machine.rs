@@ -338,12 +338,12 @@ impl Machine {
 
     /// The pending device events.
     pub fn scheduler(&self) -> &Scheduler {
-        &self.io.lines.scheduler
+        &self.io.bus.lines.scheduler
     }
 
     /// The interrupt request lines.
     pub fn interrupt_requests(&self) -> InterruptRequests {
-        self.io.lines.requests
+        self.io.bus.lines.requests
     }
 
     // --- state ----------------------------------------------------------------------------------
@@ -489,7 +489,7 @@ impl Machine {
     /// Whether an interrupt would be taken at this boundary.
     #[inline]
     pub(crate) fn interrupt_takeable(&self) -> bool {
-        self.cpu.ion && !self.cpu.ion_delay && self.io.lines.requests.any()
+        self.cpu.ion && !self.cpu.ion_delay && self.io.bus.lines.requests.any()
     }
 
     /// The interrupt cycle (the machine's part: also the lights).
@@ -631,7 +631,7 @@ impl Machine {
                 if self.now >= u {
                     return StopReason::TimeLimit;
                 }
-                match self.io.lines.scheduler.next_due() {
+                match self.io.bus.lines.scheduler.next_due() {
                     Some(t) if t < u => self.now = self.now.max(t),
                     _ => {
                         self.now = u;
@@ -665,7 +665,7 @@ impl Machine {
                 }
                 continue;
             }
-            let stop_at = next_stop(self.io.lines.scheduler.next_due(), until);
+            let stop_at = next_stop(self.io.bus.lines.scheduler.next_due(), until);
             match (count_limit, self.idle_skip) {
                 (Some(c), true) => self.fast_for_model::<true, true>(stop_at, until, c),
                 (Some(c), false) => self.fast_for_model::<true, false>(stop_at, until, c),
@@ -741,7 +741,7 @@ impl Machine {
         let iot_pulses = |now: Nanos, ir: u16| now - t.iot_time(ir) + t.fetch;
         // The same for a device IOT ([`Flow::DeviceIot`]), whose time is always `t.iot`:
         // without the test of the code that `iot_time` makes.
-        let device_pulses = |now: Nanos| now - t.iot + t.fetch;
+        let device_delay = t.iot - t.fetch;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
         let mut count = self.instructions;
@@ -795,7 +795,7 @@ impl Machine {
                         // that changed the event queue, a request line or the stop request
                         // leaves the inner loop, for the checks below.
                         Flow::DeviceIot(ir) => {
-                            match io.loop_iot(io.route(ir), ir, regs.ac(), device_pulses(now)) {
+                            match io.loop_iot(io.route(ir), ir, regs.ac(), now - device_delay) {
                                 io::LoopIot::Answered(skip) => {
                                     if skip {
                                         regs.pc = crate::cpu::skip(regs.pc);
@@ -806,7 +806,7 @@ impl Machine {
                                     if result.skip {
                                         regs.pc = crate::cpu::skip(regs.pc);
                                     }
-                                    if io.lines.changed {
+                                    if io.bus.lines.changed {
                                         break flow;
                                     }
                                 }
@@ -900,15 +900,15 @@ impl Machine {
                         regs = Regs::of(cpu);
                     }
                     // A device IOT (run above) that changed something, or device 00.
-                    io.lines.changed = false;
-                    if io.lines.stop_requested
+                    io.bus.lines.changed = false;
+                    if io.bus.lines.stop_requested
                         || cpu.ion_delay
-                        || (cpu.ion && io.lines.requests.any())
+                        || (cpu.ion && io.bus.lines.requests.any())
                     {
                         ended_by = Some(ir);
                         break;
                     }
-                    real_stop = next_stop(io.lines.scheduler.next_due(), until);
+                    real_stop = next_stop(io.bus.lines.scheduler.next_due(), until);
                     stop_at = if seeking {
                         real_stop
                     } else {

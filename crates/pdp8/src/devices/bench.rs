@@ -15,7 +15,7 @@
 //! Non-IOT instructions are represented by [`Bench::spend`], which simply lets their time pass,
 //! so a test states the program's timing explicitly.
 
-use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Lines, Pulses};
+use crate::device::{Bus, Device, DeviceId, InterruptRequests, IotResult, Pulses};
 use crate::time::Nanos;
 
 /// The PDP-8/I memory cycle: the IOP pulses of an IOT begin this long after its start (the
@@ -37,8 +37,8 @@ pub struct Delivered {
 pub struct Bench<D: Device> {
     device: D,
     id: DeviceId,
-    /// The event queue, the interrupt lines and the stop flag.
-    lines: Lines,
+    /// The device's bus, and in it the event queue, the interrupt lines and the stop flag.
+    bus: Bus<'static>,
     now: Nanos,
     pulse_offset: Nanos,
     iot_time: Nanos,
@@ -59,7 +59,7 @@ impl<D: Device> Bench<D> {
         Self {
             device,
             id,
-            lines: Lines::default(),
+            bus: Bus::new(),
             now: 0,
             pulse_offset: PDP8I_MEMORY_CYCLE,
             iot_time: PDP8I_IOT_TIME,
@@ -107,8 +107,8 @@ impl<D: Device> Bench<D> {
         self.advance_to(start);
         let at = start + self.pulse_offset;
         let result = if self.device.device_codes().contains(&(code & 0o77)) {
-            let (device, mut bus) = self.parts(at);
-            device.iot(code & 0o77, Pulses(pulses & 7), ac & 0o7777, &mut bus)
+            let (device, bus) = self.parts(at);
+            device.iot(code & 0o77, Pulses(pulses & 7), ac & 0o7777, bus)
         } else {
             IotResult::unchanged(ac & 0o7777)
         };
@@ -135,9 +135,9 @@ impl<D: Device> Bench<D> {
     /// Delivers, in order, every event due at or before `t`, each at its own scheduled time,
     /// then sets the clock to `t` (a time in the past leaves the clock where it is).
     pub fn advance_to(&mut self, t: Nanos) {
-        while let Some(event) = self.lines.scheduler.pop_due(t) {
-            let (device, mut bus) = self.parts(event.at);
-            device.event(event.token, &mut bus);
+        while let Some(event) = self.bus.lines.scheduler.pop_due(t) {
+            let (device, bus) = self.parts(event.at);
+            device.event(event.token, bus);
             self.delivered.push(Delivered {
                 at: event.at,
                 token: event.token,
@@ -172,43 +172,43 @@ impl<D: Device> Bench<D> {
     /// The I/O bus initialize pulse, as the machine gives it: drop the device's interrupt
     /// request, cancel its pending events, then call [`Device::initialize`] at `now`.
     pub fn initialize(&mut self) {
-        self.lines.requests.set(self.id, false);
-        self.lines.scheduler.cancel_all(self.id);
-        let (device, mut bus) = self.parts(self.now);
-        device.initialize(&mut bus);
+        self.bus.lines.requests.set(self.id, false);
+        self.bus.lines.scheduler.cancel_all(self.id);
+        let (device, bus) = self.parts(self.now);
+        device.initialize(bus);
     }
 
     /// Runs a host action that needs the bus (queueing typed keys, starting a reader) at `now`,
     /// between instructions, as the machine's host interface will.
     pub fn with_bus<R>(&mut self, f: impl FnOnce(&mut D, &mut Bus<'_>) -> R) -> R {
-        let (device, mut bus) = self.parts(self.now);
-        f(device, &mut bus)
+        let (device, bus) = self.parts(self.now);
+        f(device, bus)
     }
 
     /// Whether the device is requesting an interrupt.
     pub fn interrupt_requested(&self) -> bool {
-        self.lines.requests.is_set(self.id)
+        self.bus.lines.requests.is_set(self.id)
     }
 
     /// All interrupt request lines (only this device's can be set).
     pub fn requests(&self) -> InterruptRequests {
-        self.lines.requests
+        self.bus.lines.requests
     }
 
     /// Whether the device asked the run loop to return to the host, clearing the request.
     pub fn take_stop(&mut self) -> bool {
-        self.lines.stop_device = None;
-        std::mem::take(&mut self.lines.stop_requested)
+        self.bus.lines.stop_device = None;
+        std::mem::take(&mut self.bus.lines.stop_requested)
     }
 
     /// When the device's next event is due, if any.
     pub fn next_event_time(&self) -> Option<Nanos> {
-        self.lines.scheduler.next_due()
+        self.bus.lines.scheduler.next_due()
     }
 
     /// When the device's pending event with `token` is due, if one is pending.
     pub fn due_time(&self, token: u32) -> Option<Nanos> {
-        self.lines.scheduler.due_time(self.id, token)
+        self.bus.lines.scheduler.due_time(self.id, token)
     }
 
     /// Every event delivered so far, in delivery order.
@@ -218,8 +218,8 @@ impl<D: Device> Bench<D> {
 
     /// The device and a bus for it at time `now`, over the bench's scheduler, lines and stop
     /// flag (borrowed apart, so the device can be called with the bus).
-    fn parts(&mut self, now: Nanos) -> (&mut D, Bus<'_>) {
-        let bus = Bus::new(now, self.id, &mut self.lines);
+    fn parts(&mut self, now: Nanos) -> (&mut D, &mut Bus<'static>) {
+        let bus = self.bus.at(now, self.id);
         (&mut self.device, bus)
     }
 }

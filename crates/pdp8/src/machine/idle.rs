@@ -171,12 +171,12 @@ fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Feature
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;
             }
-            if io.lines.changed {
-                io.lines.changed = false;
-                if io.lines.stop_requested || (run.ion && io.lines.requests.any()) {
+            if io.bus.lines.changed {
+                io.bus.lines.changed = false;
+                if io.bus.lines.stop_requested || (run.ion && io.bus.lines.requests.any()) {
                     return Probe::Stop;
                 }
-                run.stop_at = next_stop(io.lines.scheduler.next_due(), run.until);
+                run.stop_at = next_stop(io.bus.lines.scheduler.next_due(), run.until);
             }
             // Issued once now: from here on, would issuing it again with the same AC change
             // nothing (and answer the same)?

@@ -3,7 +3,7 @@
 
 use super::slot::{Extension, FlagKind, Slot};
 use crate::cpu::{Cpu, Features, WORD_MASK};
-use crate::device::{Bus, Device, DeviceId, IotResult, Lines, Pulses};
+use crate::device::{Bus, Device, DeviceId, IotResult, Pulses};
 use crate::model::Model;
 use crate::time::Nanos;
 use std::any::Any;
@@ -46,9 +46,9 @@ pub(crate) struct Io {
     pub(crate) devices: Vec<Slot>,
     /// How each 6-bit device code is reached.
     routes: [Route; 64],
-    /// The event queue, the interrupt request lines and the stop request: what a device's
-    /// [`Bus`] reaches.
-    pub(crate) lines: Lines,
+    /// The bus every device is called with, and in it the event queue, the interrupt request
+    /// lines and the stop request (see [`Bus`]).
+    pub(crate) bus: Bus<'static>,
 }
 
 impl Io {
@@ -60,7 +60,7 @@ impl Io {
                 kind: FlagKind::Absent,
                 index: NO_DEVICE,
             }; 64],
-            lines: Lines::default(),
+            bus: Bus::new(),
         }
     }
 
@@ -117,16 +117,16 @@ impl Io {
             Some(slot) => slot.device_mut(&mut self.extensions[id.0]),
             None => None,
         };
-        f(device, &mut Bus::new(now, id, &mut self.lines))
+        f(device, self.bus.at(now, id))
     }
 
     /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
-        while let Some(event) = self.lines.scheduler.pop_due(now) {
+        while let Some(event) = self.bus.lines.scheduler.pop_due(now) {
             let id = event.device;
-            let mut bus = Bus::new(event.at, id, &mut self.lines);
+            let bus = self.bus.at(event.at, id);
             if let Some(slot) = self.devices.get_mut(id.0) {
-                slot.event(&mut self.extensions[id.0], event.token, &mut bus);
+                slot.event(&mut self.extensions[id.0], event.token, bus);
             }
         }
     }
@@ -155,33 +155,33 @@ impl Io {
             return None;
         }
         self.deliver_due(now);
-        self.lines.changed = false;
-        if self.lines.stop_requested || (ion && self.lines.requests.any()) {
+        self.bus.lines.changed = false;
+        if self.bus.lines.stop_requested || (ion && self.bus.lines.requests.any()) {
             return None;
         }
-        Some(super::next_stop(self.lines.scheduler.next_due(), until))
+        Some(super::next_stop(self.bus.lines.scheduler.next_due(), until))
     }
 
     /// The I/O bus initialize pulse: drops every request, cancels every event, and calls each
     /// device's `initialize`.
     pub(crate) fn initialize(&mut self, now: Nanos) {
-        self.lines.requests.clear_all();
+        self.bus.lines.requests.clear_all();
         for i in 0..self.devices.len() {
             let id = DeviceId(i);
-            self.lines.scheduler.cancel_all(id);
-            self.lines.changed = true;
-            let mut bus = Bus::new(now, id, &mut self.lines);
-            self.devices[i].initialize(&mut self.extensions[i], &mut bus);
+            self.bus.lines.scheduler.cancel_all(id);
+            self.bus.lines.changed = true;
+            let bus = self.bus.at(now, id);
+            self.devices[i].initialize(&mut self.extensions[i], bus);
         }
     }
 
     /// Takes the pending stop request, if any.
     pub(crate) fn take_stop(&mut self) -> Option<DeviceId> {
-        if !self.lines.stop_requested {
+        if !self.bus.lines.stop_requested {
             return None;
         }
-        self.lines.stop_requested = false;
-        self.lines.stop_device.take()
+        self.bus.lines.stop_requested = false;
+        self.bus.lines.stop_device.take()
     }
 
     /// Executes IOT `ir` whose pulses start at `at`.
@@ -211,9 +211,9 @@ impl Io {
         let Some(id) = self.device_for_code(code) else {
             return IotResult::unchanged(ac);
         };
-        let mut bus = Bus::new(at, id, &mut self.lines);
+        let bus = self.bus.at(at, id);
         let result = match self.devices.get_mut(id.0) {
-            Some(slot) => slot.iot(&mut self.extensions[id.0], code, pulses, ac, &mut bus),
+            Some(slot) => slot.iot(&mut self.extensions[id.0], code, pulses, ac, bus),
             None => IotResult::unchanged(ac),
         };
         IotResult {
@@ -239,7 +239,7 @@ impl Io {
     #[inline(always)]
     pub(crate) fn flag_test(&self, (route, _): (Route, u8), ir: u16) -> Option<bool> {
         match route.kind {
-            FlagKind::None | FlagKind::Extension => None,
+            FlagKind::Extension | FlagKind::None => None,
             FlagKind::Absent => Some(false),
             // The device table is reached through an opaque reference, so that the compiler
             // does not hoist its address and length into registers for the whole hot loop
@@ -253,15 +253,19 @@ impl Io {
     }
 
     /// A device IOT (code 01–77, reached by `route`) for the hot loop and the idle probe,
-    /// with AC = `ac`, its pulses at `at`: an extension device is called through its vtable
-    /// from here, inlined into the loop (one virtual call, its box straight from the extension
-    /// table); a standard device's flag test is answered inline ([`Io::flag_test`]); any other
-    /// IOT of a standard device goes to [`Io::standard_iot`], out of line. The extension is
-    /// tested first, so that its IOT pays for one test of the route's kind, not two.
+    /// with L'AC = `lac` (the link in bit 12, see [`crate::cpu::Regs`]), at the end of the
+    /// IOT's time `now`, its pulses having started `pulse_delay` before: an extension device
+    /// is called through its vtable from here, inlined into the loop (one virtual call, its
+    /// box straight from the extension table); a standard device's flag test is answered
+    /// inline ([`Io::flag_test`]); any other IOT of a standard device goes to
+    /// [`Io::standard_iot`], out of line. The extension is tested first, so that its IOT pays
+    /// for one test of the route's kind, not two; AC and the pulse time are worked out inside
+    /// the branches that use them (given to the function ready-made, the compiler computed
+    /// them before the first test, on a flag test's path too).
     ///
     /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
-    /// request) changed is left in `self.lines.changed`: an IOT that only answered leaves it
-    /// alone, so the loop carries on at once.
+    /// request) changed is left in `self.bus.lines.changed`: an IOT that only answered leaves
+    /// it alone, so the loop carries on at once.
     #[inline(always)]
     pub(crate) fn loop_iot(
         &mut self,
@@ -274,8 +278,8 @@ impl Io {
         if route.kind == FlagKind::Extension {
             return LoopIot::Ran(match &mut self.extensions[index] {
                 Some(device) => {
-                    let mut bus = Bus::new(at, DeviceId(index), &mut self.lines);
-                    device.iot(code, Pulses((ir & 7) as u8), ac, &mut bus)
+                    let bus = self.bus.at(at, DeviceId(index));
+                    device.iot(code, Pulses((ir & 7) as u8), ac, bus)
                 }
                 None => IotResult::unchanged(ac),
             });
@@ -355,7 +359,7 @@ impl Io {
                 }
                 3 => {
                     // SRQ: skip if any request is pending.
-                    if self.lines.requests.any() {
+                    if self.bus.lines.requests.any() {
                         cpu.pc = (cpu.pc + 1) & WORD_MASK;
                     }
                 }
@@ -363,7 +367,7 @@ impl Io {
                     // GTF: L to bit 0, request to bit 2, ION to bit 4; GT and the save field
                     // are 0 (no EAE mode B, no memory extension).
                     cpu.ac = (u16::from(cpu.link) << 11)
-                        | (u16::from(self.lines.requests.any()) << 9)
+                        | (u16::from(self.bus.lines.requests.any()) << 9)
                         | (u16::from(cpu.ion) << 7);
                 }
                 5 => {

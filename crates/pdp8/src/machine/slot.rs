@@ -28,14 +28,14 @@ use crate::devices::{HighSpeedPunch, HighSpeedReader, LineClock, Teletype};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 ///
 /// `Extension` is the first variant, 0, so that the hot loop's first test of the kind (is it
-/// an extension device?) is a test for zero.
+/// an extension device?) is a test for zero; the flag kinds come last.
 pub(crate) enum FlagKind {
     /// A device from outside the crate: call its `iot` through its vtable.
     Extension,
-    /// No device on the code: the IOT does nothing.
-    Absent,
     /// A standard device whose skip IOT has side effects (the clock's): run its `iot`.
     None,
+    /// No device on the code: the IOT does nothing.
+    Absent,
     /// The teletype's printer flag (TSF).
     Printer,
     /// The teletype's keyboard flag (KSF).
@@ -364,8 +364,7 @@ mod tests {
         );
         // An extension slot without its entry answers as no device would.
         assert!(other.device(&None).is_none());
-        let mut bus_lines = crate::device::Lines::default();
-        let mut bus = Bus::new(0, crate::device::DeviceId(0), &mut bus_lines);
+        let mut bus = Bus::new();
         let mut vacant = Slot::Extension;
         assert_eq!(
             vacant.iot(&mut None, 0o50, Pulses(1), 0o17, &mut bus),
