@@ -5,8 +5,8 @@
 //! machine delivers it at the first instruction boundary at or after that time, telling the
 //! device the *scheduled* time so that chains of events never drift.
 //!
-//! Few events are ever pending at once (one or two per device), so a small vector searched
-//! linearly is both the simplest and the fastest structure; the earliest due time is cached so
+//! Few events are ever pending at once (one or two per device), so a small vector kept in
+//! order is both the simplest and the fastest structure; the earliest due time is cached so
 //! the CPU's hot loop compares one number per instruction.
 
 use crate::device::DeviceId;
@@ -26,8 +26,15 @@ pub struct Event {
 }
 
 /// Pending device events, ordered by due time and then by scheduling order.
+///
+/// Kept sorted, the latest first, so that the next event is the last one: taking it is a
+/// `pop` and the next due time is the new last one's (the hot loop delivers an event every few
+/// dozen instructions on a polled device, and a search for the earliest at every delivery,
+/// with its copies, was a third of the delivery's host instructions). Scheduling inserts in
+/// order; with one or two events pending that is as cheap as the push it replaces.
 #[derive(Debug, Clone, Default)]
 pub struct Scheduler {
+    /// Sorted by (due time, sequence number), latest first.
     pending: Vec<Event>,
     next_seq: u64,
     next_due: Option<Nanos>,
@@ -42,24 +49,40 @@ impl Scheduler {
     /// Schedules `token` for `device` at `at`, replacing any pending event with the same
     /// device and token (a device re-arming a timer moves it rather than doubling it).
     pub fn schedule(&mut self, device: DeviceId, token: u32, at: Nanos) {
-        self.pending
-            .retain(|e| !(e.device == device && e.token == token));
+        self.remove(device, token);
         let seq = self.next_seq;
         self.next_seq += 1;
-        self.pending.push(Event {
-            at,
-            device,
-            token,
-            seq,
-        });
+        // The new event has the highest sequence number, so it goes after (nearer the front
+        // than) every event due at the same time or earlier, before every one due later.
+        let index = self.pending.partition_point(|e| e.at > at);
+        self.pending.insert(
+            index,
+            Event {
+                at,
+                device,
+                token,
+                seq,
+            },
+        );
         self.refresh();
     }
 
     /// Cancels the pending event of `device` with `token`, if any.
     pub fn cancel(&mut self, device: DeviceId, token: u32) {
-        self.pending
-            .retain(|e| !(e.device == device && e.token == token));
+        self.remove(device, token);
         self.refresh();
+    }
+
+    /// Removes the pending event of `device` with `token` (there is at most one: scheduling
+    /// replaces), keeping the order.
+    fn remove(&mut self, device: DeviceId, token: u32) {
+        if let Some(i) = self
+            .pending
+            .iter()
+            .position(|e| e.device == device && e.token == token)
+        {
+            self.pending.remove(i);
+        }
     }
 
     /// Cancels every pending event of `device`.
@@ -83,29 +106,14 @@ impl Scheduler {
     }
 
     /// Removes and returns the earliest event due at or before `now`, if any.
-    ///
-    /// The test is inline and the search out of line: the machine asks after every event
-    /// whether another is due, and usually none is.
     #[inline]
     pub fn pop_due(&mut self, now: Nanos) -> Option<Event> {
         if self.next_due.is_none_or(|t| t > now) {
             return None;
         }
-        self.pop_earliest()
-    }
-
-    /// Removes and returns the earliest pending event.
-    #[inline(never)]
-    fn pop_earliest(&mut self) -> Option<Event> {
-        let index = self
-            .pending
-            .iter()
-            .enumerate()
-            .min_by_key(|(_, e)| (e.at, e.seq))
-            .map(|(i, _)| i)?;
-        let event = self.pending.swap_remove(index);
+        let event = self.pending.pop();
         self.refresh();
-        Some(event)
+        event
     }
 
     /// How many events are pending.
@@ -118,8 +126,9 @@ impl Scheduler {
         self.pending.is_empty()
     }
 
+    #[inline]
     fn refresh(&mut self) {
-        self.next_due = self.pending.iter().map(|e| e.at).min();
+        self.next_due = self.pending.last().map(|e| e.at);
     }
 }
 
