@@ -267,18 +267,18 @@ impl Machine {
             if let Some(other) = self.io.device_for_code(code) {
                 return Err(MachineError::DeviceCodeClash {
                     code,
-                    existing: self.io.devices[other.0].device().name(),
+                    existing: self.io.device(other).map_or("?", |d| d.name()),
                     new: name,
                 });
             }
         }
-        let id = DeviceId(self.io.devices.len());
         let codes = device.device_codes().to_vec();
-        let slot = slot::Slot::new(device);
-        for code in codes {
-            self.io.claim(code, id, slot.flag_kind(code));
+        let (slot, ext) = slot::Slot::new(device);
+        let kinds: Vec<_> = codes.iter().map(|&code| slot.flag_kind(code)).collect();
+        let id = self.io.add((slot, ext));
+        for (code, kind) in codes.into_iter().zip(kinds) {
+            self.io.claim(code, id, kind);
         }
-        self.io.devices.push(slot);
         Ok(DeviceHandle {
             id,
             _type: PhantomData,
@@ -287,15 +287,17 @@ impl Machine {
 
     /// The device behind `handle`.
     pub fn device<D: Device>(&self, handle: DeviceHandle<D>) -> &D {
-        let any: &dyn Any = self.io.devices[handle.id.0].as_any();
-        any.downcast_ref::<D>()
+        self.io
+            .device_any(handle.id)
+            .and_then(|any| any.downcast_ref::<D>())
             .expect("a DeviceHandle always names a device of its own type")
     }
 
     /// The device behind `handle`, writable.
     pub fn device_mut<D: Device>(&mut self, handle: DeviceHandle<D>) -> &mut D {
-        let any: &mut dyn Any = self.io.devices[handle.id.0].as_any_mut();
-        any.downcast_mut::<D>()
+        self.io
+            .device_any_mut(handle.id)
+            .and_then(|any| any.downcast_mut::<D>())
             .expect("a DeviceHandle always names a device of its own type")
     }
 
@@ -309,9 +311,11 @@ impl Machine {
     ) -> R {
         let now = self.now;
         self.io.with_bus(handle.id, now, |d, bus| {
-            let any: &mut dyn Any = d;
-            let d = any
-                .downcast_mut::<D>()
+            let d = d
+                .and_then(|d| {
+                    let any: &mut dyn Any = d;
+                    any.downcast_mut::<D>()
+                })
                 .expect("a DeviceHandle always names a device of its own type");
             f(d, bus)
         })
@@ -324,7 +328,7 @@ impl Machine {
 
     /// The name of device `id`, if there is one.
     pub fn device_name(&self, id: DeviceId) -> Option<&'static str> {
-        self.io.devices.get(id.0).map(|d| d.device().name())
+        self.io.device(id).map(|d| d.name())
     }
 
     /// The device answering 6-bit `code`, if any.
@@ -334,12 +338,12 @@ impl Machine {
 
     /// The pending device events.
     pub fn scheduler(&self) -> &Scheduler {
-        &self.io.lines.scheduler
+        &self.io.bus.lines.scheduler
     }
 
     /// The interrupt request lines.
     pub fn interrupt_requests(&self) -> InterruptRequests {
-        self.io.lines.requests
+        self.io.bus.lines.requests
     }
 
     // --- state ----------------------------------------------------------------------------------
@@ -485,7 +489,7 @@ impl Machine {
     /// Whether an interrupt would be taken at this boundary.
     #[inline]
     pub(crate) fn interrupt_takeable(&self) -> bool {
-        self.cpu.ion && !self.cpu.ion_delay && self.io.lines.requests.any()
+        self.cpu.ion && !self.cpu.ion_delay && self.io.bus.lines.requests.any()
     }
 
     /// The interrupt cycle (the machine's part: also the lights).
@@ -627,7 +631,7 @@ impl Machine {
                 if self.now >= u {
                     return StopReason::TimeLimit;
                 }
-                match self.io.lines.scheduler.next_due() {
+                match self.io.bus.lines.scheduler.next_due() {
                     Some(t) if t < u => self.now = self.now.max(t),
                     _ => {
                         self.now = u;
@@ -661,7 +665,7 @@ impl Machine {
                 }
                 continue;
             }
-            let stop_at = next_stop(self.io.lines.scheduler.next_due(), until);
+            let stop_at = next_stop(self.io.bus.lines.scheduler.next_due(), until);
             match (count_limit, self.idle_skip) {
                 (Some(c), true) => self.fast_for_model::<true, true>(stop_at, until, c),
                 (Some(c), false) => self.fast_for_model::<true, false>(stop_at, until, c),
@@ -735,6 +739,9 @@ impl Machine {
         // started its pulses: after its fetch. Worked out from the clock rather than kept
         // from before the instruction, which was one more value live in the loop.
         let iot_pulses = |now: Nanos, ir: u16| now - t.iot_time(ir) + t.fetch;
+        // The same for a device IOT ([`Flow::DeviceIot`]), whose time is always `t.iot`:
+        // without the test of the code that `iot_time` makes.
+        let device_delay = t.iot - t.fetch;
         let mut regs = Regs::of(&self.cpu);
         let mut now = self.now;
         let mut count = self.instructions;
@@ -787,19 +794,21 @@ impl Machine {
                         // with AC in, AC and skip out, by value (see `Io::loop_iot`). Only one
                         // that changed the event queue, a request line or the stop request
                         // leaves the inner loop, for the checks below.
-                        Flow::Iot(ir) if ir & 0o770 != 0 => {
-                            if let Some(skip) = io.flag_test(ir) {
-                                if skip {
-                                    regs.pc = crate::cpu::skip(regs.pc);
+                        Flow::DeviceIot(ir) => {
+                            match io.loop_iot(io.route(ir), ir, regs.ac(), now - device_delay) {
+                                io::LoopIot::Answered(skip) => {
+                                    if skip {
+                                        regs.pc = crate::cpu::skip(regs.pc);
+                                    }
                                 }
-                            } else {
-                                let result = io.loop_iot(ir, regs.ac(), iot_pulses(now, ir));
-                                regs.set_ac(result.ac);
-                                if result.skip {
-                                    regs.pc = crate::cpu::skip(regs.pc);
-                                }
-                                if io.lines.changed {
-                                    break flow;
+                                io::LoopIot::Ran(result) => {
+                                    regs.set_ac(result.ac);
+                                    if result.skip {
+                                        regs.pc = crate::cpu::skip(regs.pc);
+                                    }
+                                    if io.bus.lines.changed {
+                                        break flow;
+                                    }
                                 }
                             }
                         }
@@ -883,23 +892,23 @@ impl Machine {
                         }
                     }
                 }
-                Flow::Iot(ir) => {
-                    if ir & 0o770 == 0 {
+                Flow::Iot(ir) | Flow::DeviceIot(ir) => {
+                    if let Flow::Iot(ir) = flow {
                         // Device 00, the interrupt system: on the whole register set.
                         regs.store(cpu);
                         io.iot(cpu, ir, iot_pulses(now, ir), f);
                         regs = Regs::of(cpu);
                     }
                     // A device IOT (run above) that changed something, or device 00.
-                    io.lines.changed = false;
-                    if io.lines.stop_requested
+                    io.bus.lines.changed = false;
+                    if io.bus.lines.stop_requested
                         || cpu.ion_delay
-                        || (cpu.ion && io.lines.requests.any())
+                        || (cpu.ion && io.bus.lines.requests.any())
                     {
                         ended_by = Some(ir);
                         break;
                     }
-                    real_stop = next_stop(io.lines.scheduler.next_due(), until);
+                    real_stop = next_stop(io.bus.lines.scheduler.next_due(), until);
                     stop_at = if seeking {
                         real_stop
                     } else {

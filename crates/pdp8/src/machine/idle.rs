@@ -159,23 +159,24 @@ fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Feature
         let start = run.now;
         let flow = run.regs.step(mem, t, f.model, run.sr, &mut run.now);
         run.count += 1;
-        if let Flow::Iot(ir) = flow {
-            // A device IOT, exactly as the hot loop issues it.
+        if let Flow::DeviceIot(ir) = flow {
+            // A device IOT (`stores_nothing` refused device 00), exactly as the hot loop
+            // issues it.
             let ac = run.regs.ac();
-            let result = match io.flag_test(ir) {
-                Some(skip) => crate::device::IotResult { ac, skip },
-                None => io.loop_iot(ir, ac, start + t.fetch),
+            let result = match io.loop_iot(io.route(ir), ir, ac, start + t.fetch) {
+                super::io::LoopIot::Answered(skip) => crate::device::IotResult { ac, skip },
+                super::io::LoopIot::Ran(result) => result,
             };
             run.regs.set_ac(result.ac);
             if result.skip {
                 run.regs.pc = (run.regs.pc + 1) & WORD_MASK;
             }
-            if io.lines.changed {
-                io.lines.changed = false;
-                if io.lines.stop_requested || (run.ion && io.lines.requests.any()) {
+            if io.bus.lines.changed {
+                io.bus.lines.changed = false;
+                if io.bus.lines.stop_requested || (run.ion && io.bus.lines.requests.any()) {
                     return Probe::Stop;
                 }
-                run.stop_at = next_stop(io.lines.scheduler.next_due(), run.until);
+                run.stop_at = next_stop(io.bus.lines.scheduler.next_due(), run.until);
             }
             // Issued once now: from here on, would issuing it again with the same AC change
             // nothing (and answer the same)?

@@ -1,11 +1,12 @@
 //! The I/O side of the machine: the device table, the event queue, the interrupt requests and
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
-use super::slot::{FlagKind, Slot};
+use super::slot::{Extension, FlagKind, Slot};
 use crate::cpu::{Cpu, Features, WORD_MASK};
-use crate::device::{Bus, Device, DeviceId, IotResult, Lines, Pulses};
+use crate::device::{Bus, Device, DeviceId, IotResult, Pulses};
 use crate::model::Model;
 use crate::time::Nanos;
+use std::any::Any;
 
 /// No device on this code.
 const NO_DEVICE: u8 = u8::MAX;
@@ -14,32 +15,52 @@ const NO_DEVICE: u8 = u8::MAX;
 /// IOP1 alone does there (decided when the device is added). One table, so that an IOT finds
 /// both with one load.
 #[derive(Debug, Clone, Copy)]
-struct Route {
+pub(crate) struct Route {
     kind: FlagKind,
     index: u8,
 }
 
+/// What [`Io::loop_iot`] did.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum LoopIot {
+    /// A flag test answered inline: whether it skips. AC and everything else are unchanged.
+    Answered(bool),
+    /// The device ran: its AC (not masked to 12 bits: the caller's
+    /// [`crate::cpu::Regs::set_ac`] does that, once) and skip.
+    Ran(IotResult),
+}
+
 /// Devices, their codes, events and requests, kept apart from the CPU and memory so the hot
 /// loop can borrow both at once.
+///
+/// `repr(C)` with the extension table first: the table's address is then the `Io`'s own,
+/// which the hot loop holds anyway (otherwise the compiler kept the table's address as one
+/// more value, spilled to the stack and reloaded at every extension IOT).
+#[repr(C)]
 pub(crate) struct Io {
+    /// The extension devices' boxes, at their device index (empty for a standard device and
+    /// beyond the last device). 256 entries, so that a route's `u8` index reaches its entry
+    /// with no bounds test; filled only by [`Io::add`], with the slot.
+    extensions: [Extension; 256],
     /// The devices, the standard ones by value (see [`Slot`]).
     pub(crate) devices: Vec<Slot>,
     /// How each 6-bit device code is reached.
     routes: [Route; 64],
-    /// The event queue, the interrupt request lines and the stop request: what a device's
-    /// [`Bus`] reaches.
-    pub(crate) lines: Lines,
+    /// The bus every device is called with, and in it the event queue, the interrupt request
+    /// lines and the stop request (see [`Bus`]).
+    pub(crate) bus: Bus<'static>,
 }
 
 impl Io {
     pub(crate) fn new() -> Self {
         Self {
             devices: Vec::new(),
+            extensions: [const { None }; 256],
             routes: [Route {
                 kind: FlagKind::Absent,
                 index: NO_DEVICE,
             }; 64],
-            lines: Lines::default(),
+            bus: Bus::new(),
         }
     }
 
@@ -51,6 +72,32 @@ impl Io {
         }
     }
 
+    /// Adds the device `slot` with its extension table entry `ext` (see [`Slot::new`]) as the
+    /// next device (the caller has checked there is room).
+    pub(crate) fn add(&mut self, (slot, ext): (Slot, Extension)) -> DeviceId {
+        let id = DeviceId(self.devices.len());
+        self.devices.push(slot);
+        self.extensions[id.0] = ext;
+        id
+    }
+
+    /// The device `id` as a trait object, if there is one.
+    pub(crate) fn device(&self, id: DeviceId) -> Option<&dyn Device> {
+        self.devices.get(id.0)?.device(&self.extensions[id.0])
+    }
+
+    /// The device `id` as `Any`, for getting it back by its own type.
+    pub(crate) fn device_any(&self, id: DeviceId) -> Option<&dyn Any> {
+        self.devices.get(id.0)?.as_any(&self.extensions[id.0])
+    }
+
+    /// The device `id` as writable `Any`.
+    pub(crate) fn device_any_mut(&mut self, id: DeviceId) -> Option<&mut dyn Any> {
+        self.devices
+            .get_mut(id.0)?
+            .as_any_mut(&mut self.extensions[id.0])
+    }
+
     /// Claims `code` for device `id` (the caller has checked it is free and in range).
     pub(crate) fn claim(&mut self, code: u8, id: DeviceId, kind: FlagKind) {
         self.routes[usize::from(code)] = Route {
@@ -59,23 +106,28 @@ impl Io {
         };
     }
 
-    /// Runs `f` on device `id` with a bus at time `now`.
+    /// Runs `f` on device `id` (`None` if there is none) with a bus at time `now`.
     pub(crate) fn with_bus<R>(
         &mut self,
         id: DeviceId,
         now: Nanos,
-        f: impl FnOnce(&mut dyn Device, &mut Bus<'_>) -> R,
+        f: impl FnOnce(Option<&mut dyn Device>, &mut Bus<'_>) -> R,
     ) -> R {
-        let device = self.devices[id.0].device_mut();
-        f(device, &mut Bus::new(now, id, &mut self.lines))
+        let device = match self.devices.get_mut(id.0) {
+            Some(slot) => slot.device_mut(&mut self.extensions[id.0]),
+            None => None,
+        };
+        f(device, self.bus.at(now, id))
     }
 
     /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
-        while let Some(event) = self.lines.scheduler.pop_due(now) {
+        while let Some(event) = self.bus.lines.scheduler.pop_due(now) {
             let id = event.device;
-            let mut bus = Bus::new(event.at, id, &mut self.lines);
-            self.devices[id.0].event(event.token, &mut bus);
+            let bus = self.bus.at(event.at, id);
+            if let Some(slot) = self.devices.get_mut(id.0) {
+                slot.event(&mut self.extensions[id.0], event.token, bus);
+            }
         }
     }
 
@@ -103,33 +155,33 @@ impl Io {
             return None;
         }
         self.deliver_due(now);
-        self.lines.changed = false;
-        if self.lines.stop_requested || (ion && self.lines.requests.any()) {
+        self.bus.lines.changed = false;
+        if self.bus.lines.stop_requested || (ion && self.bus.lines.requests.any()) {
             return None;
         }
-        Some(super::next_stop(self.lines.scheduler.next_due(), until))
+        Some(super::next_stop(self.bus.lines.scheduler.next_due(), until))
     }
 
     /// The I/O bus initialize pulse: drops every request, cancels every event, and calls each
     /// device's `initialize`.
     pub(crate) fn initialize(&mut self, now: Nanos) {
-        self.lines.requests.clear_all();
+        self.bus.lines.requests.clear_all();
         for i in 0..self.devices.len() {
             let id = DeviceId(i);
-            self.lines.scheduler.cancel_all(id);
-            self.lines.changed = true;
-            let mut bus = Bus::new(now, id, &mut self.lines);
-            self.devices[i].initialize(&mut bus);
+            self.bus.lines.scheduler.cancel_all(id);
+            self.bus.lines.changed = true;
+            let bus = self.bus.at(now, id);
+            self.devices[i].initialize(&mut self.extensions[i], bus);
         }
     }
 
     /// Takes the pending stop request, if any.
     pub(crate) fn take_stop(&mut self) -> Option<DeviceId> {
-        if !self.lines.stop_requested {
+        if !self.bus.lines.stop_requested {
             return None;
         }
-        self.lines.stop_requested = false;
-        self.lines.stop_device.take()
+        self.bus.lines.stop_requested = false;
+        self.bus.lines.stop_device.take()
     }
 
     /// Executes IOT `ir` whose pulses start at `at`.
@@ -159,23 +211,35 @@ impl Io {
         let Some(id) = self.device_for_code(code) else {
             return IotResult::unchanged(ac);
         };
-        let mut bus = Bus::new(at, id, &mut self.lines);
-        let result = self.devices[id.0].iot(code, pulses, ac, &mut bus);
+        let bus = self.bus.at(at, id);
+        let result = match self.devices.get_mut(id.0) {
+            Some(slot) => slot.iot(&mut self.extensions[id.0], code, pulses, ac, bus),
+            None => IotResult::unchanged(ac),
+        };
         IotResult {
             ac: result.ac & WORD_MASK,
             skip: result.skip,
         }
     }
 
-    /// If device IOT `ir` (code 01–77) only tests a flag of a standard device (TSF, RSF, PSF,
-    /// KSF with the flag up: see [`Slot::flag_test`]), or goes to no device at all, whether it
-    /// skips: it changes nothing, so the hot loop answers it inline and calls no device.
-    /// `None`: run it by [`Io::loop_iot`].
+    /// How device IOT `ir` reaches its device, and its code (01–77): one look-up, used by
+    /// both [`Io::flag_test`] and [`Io::loop_iot`] (the route was looked up twice, once for
+    /// the flag kind and once for the device), and the code worked out once for the look-up
+    /// and the device's `iot`.
     #[inline(always)]
-    pub(crate) fn flag_test(&self, ir: u16) -> Option<bool> {
-        let route = self.routes[usize::from((ir >> 3) & 0o77)];
+    pub(crate) fn route(&self, ir: u16) -> (Route, u8) {
+        let code = (ir >> 3) & 0o77;
+        (self.routes[usize::from(code)], code as u8)
+    }
+
+    /// If device IOT `ir` (code 01–77, reached by `route`) only tests a flag of a standard
+    /// device (TSF, RSF, PSF, KSF with the flag up: see [`Slot::flag_test`]), or goes to no
+    /// device at all, whether it skips: it changes nothing, so the hot loop answers it inline
+    /// and calls no device. `None`: run it by [`Io::loop_iot`].
+    #[inline(always)]
+    pub(crate) fn flag_test(&self, (route, _): (Route, u8), ir: u16) -> Option<bool> {
         match route.kind {
-            FlagKind::None | FlagKind::Extension => None,
+            FlagKind::Extension | FlagKind::None => None,
             FlagKind::Absent => Some(false),
             // The device table is reached through an opaque reference, so that the compiler
             // does not hoist its address and length into registers for the whole hot loop
@@ -188,30 +252,41 @@ impl Io {
         }
     }
 
-    /// A device IOT (code 01–77) for the hot loop, after [`Io::flag_test`] declined it, with
-    /// AC = `ac`, its pulses at `at`. An extension device is called through its vtable from
-    /// here, inlined into the loop (one virtual call); a standard device by
-    /// [`Io::standard_iot`], out of line.
+    /// A device IOT (code 01–77, reached by `route`) for the hot loop and the idle probe,
+    /// with L'AC = `lac` (the link in bit 12, see [`crate::cpu::Regs`]), at the end of the
+    /// IOT's time `now`, its pulses having started `pulse_delay` before: an extension device
+    /// is called through its vtable from here, inlined into the loop (one virtual call, its
+    /// box straight from the extension table); a standard device's flag test is answered
+    /// inline ([`Io::flag_test`]); any other IOT of a standard device goes to
+    /// [`Io::standard_iot`], out of line. The extension is tested first, so that its IOT pays
+    /// for one test of the route's kind, not two; AC and the pulse time are worked out inside
+    /// the branches that use them (given to the function ready-made, the compiler computed
+    /// them before the first test, on a flag test's path too).
     ///
     /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
-    /// request) changed is left in `self.lines.changed`: an IOT that only answered leaves it
-    /// alone, so the loop carries on at once.
+    /// request) changed is left in `self.bus.lines.changed`: an IOT that only answered leaves
+    /// it alone, so the loop carries on at once.
     #[inline(always)]
-    pub(crate) fn loop_iot(&mut self, ir: u16, ac: u16, at: Nanos) -> IotResult {
-        let code = (ir >> 3) & 0o77;
-        let index = self.routes[usize::from(code)].index;
-        match self.devices.get_mut(usize::from(index)) {
-            None => IotResult::unchanged(ac),
-            Some(Slot::Extension(device)) => {
-                let id = DeviceId(usize::from(index));
-                let mut bus = Bus::new(at, id, &mut self.lines);
-                let result = device.iot(code as u8, Pulses((ir & 7) as u8), ac, &mut bus);
-                IotResult {
-                    ac: result.ac & WORD_MASK,
-                    skip: result.skip,
+    pub(crate) fn loop_iot(
+        &mut self,
+        (route, code): (Route, u8),
+        ir: u16,
+        ac: u16,
+        at: Nanos,
+    ) -> LoopIot {
+        let index = usize::from(route.index);
+        if route.kind == FlagKind::Extension {
+            return LoopIot::Ran(match &mut self.extensions[index] {
+                Some(device) => {
+                    let bus = self.bus.at(at, DeviceId(index));
+                    device.iot(code, Pulses((ir & 7) as u8), ac, bus)
                 }
-            }
-            Some(_) => self.standard_iot(ir, ac, at),
+                None => IotResult::unchanged(ac),
+            });
+        }
+        match self.flag_test((route, code), ir) {
+            Some(skip) => LoopIot::Answered(skip),
+            None => LoopIot::Ran(self.standard_iot(ir, ac, at)),
         }
     }
 
@@ -228,7 +303,12 @@ impl Io {
     pub(crate) fn is_pure_poll(&self, ir: u16, ac: u16) -> bool {
         let code = ((ir >> 3) & 0o77) as u8;
         match self.device_for_code(code) {
-            Some(id) => self.devices[id.0].is_pure_poll(code, Pulses((ir & 7) as u8), ac),
+            Some(id) => self.devices[id.0].is_pure_poll(
+                &self.extensions[id.0],
+                code,
+                Pulses((ir & 7) as u8),
+                ac,
+            ),
             None => true,
         }
     }
@@ -279,7 +359,7 @@ impl Io {
                 }
                 3 => {
                     // SRQ: skip if any request is pending.
-                    if self.lines.requests.any() {
+                    if self.bus.lines.requests.any() {
                         cpu.pc = (cpu.pc + 1) & WORD_MASK;
                     }
                 }
@@ -287,7 +367,7 @@ impl Io {
                     // GTF: L to bit 0, request to bit 2, ION to bit 4; GT and the save field
                     // are 0 (no EAE mode B, no memory extension).
                     cpu.ac = (u16::from(cpu.link) << 11)
-                        | (u16::from(self.lines.requests.any()) << 9)
+                        | (u16::from(self.bus.lines.requests.any()) << 9)
                         | (u16::from(cpu.ion) << 7);
                 }
                 5 => {
