@@ -312,7 +312,7 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
 }
 
 /// The execution's test image on today's planner (docs/chapter5.md): the whole planner, part
-/// 2 where it is, the hooks SPATH, XCMD and XRDY by text, and `ch5exec.pa` alone on the page
+/// 2 where it is, and `ch5exec.pa` alone on the page
 /// 7000 (Chapter V's planning pages are where part 2 still is; the words it names are defined
 /// as in `ch5dw.pa` and `ch5sw.pa`, SW's on-page ones as 7777). The tests write a plan's units
 /// into UL and start EXRUN, as DW, SW and TK do after typing the plan.
@@ -329,7 +329,7 @@ pub fn assemble_exec() -> pal8::Assembly {
             .collect()
     };
     for (name, text) in SOURCES {
-        let text = with_exec_hooks(name, text);
+        let text = text.to_string();
         if *name == "end.pa" {
             let mut defs = equates(CH5[0].1);
             defs.push_str(&equates(
@@ -337,40 +337,12 @@ pub fn assemble_exec() -> pal8::Assembly {
             ));
             defs.push_str("SA=7777\nSB=7777\n");
             sources.push(pal8::Source::new("ch5-words.pa", defs));
-            let exec = without_xrdy(&CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1));
+            let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
             sources.push(pal8::Source::new(CH5_EXEC.0, exec));
         }
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
-}
-
-/// Whether the planner has the hook XRDY (a page-0 word CMD calls before READY). Until it
-/// has, the execution's images point CMD's `(CMDHK)` literal at EXHK instead.
-fn planner_has_xrdy() -> bool {
-    SOURCES
-        .iter()
-        .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,"))
-}
-
-/// A planner source as the execution's images need it: CMD's hook before READY at EXHK in
-/// the place of CMDHK while the planner has no XRDY (the same literal: pages 0 and 1 have no
-/// word to spare for XRDY yet).
-fn with_exec_hooks(name: &str, text: &str) -> String {
-    if name == "cmdint.pa" && !planner_has_xrdy() {
-        text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
-    } else {
-        text.to_string()
-    }
-}
-
-/// `ch5exec.pa`'s assembly-time XRDY := EXHK left out while the planner has no XRDY (CMD's
-/// literal points to EXHK instead).
-fn without_xrdy(text: &str) -> String {
-    if planner_has_xrdy() {
-        return text.to_string();
-    }
-    text.replace("*XRDY\n        EXHK\n", "")
 }
 
 /// A session of the execution's test image on `scenario`.
@@ -409,18 +381,17 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
         if *name == "est.pa" {
             continue;
         }
-        let text = with_exec_hooks(name, text);
+        let text = text.to_string();
         if *name == "end.pa" {
             let mut ours = Vec::new();
             for (file, from, to) in moved {
-                let t = without_xrdy(
-                    &CH5.iter()
-                        .chain(std::iter::once(&CH5_EXEC))
-                        .find(|(n, _)| n == file)
-                        .expect("a Chapter V source")
-                        .1
-                        .replacen(from, to, 1),
-                );
+                let t = CH5
+                    .iter()
+                    .chain(std::iter::once(&CH5_EXEC))
+                    .find(|(n, _)| n == file)
+                    .expect("a Chapter V source")
+                    .1
+                    .replacen(from, to, 1);
                 kept.extend(labels(&t));
                 ours.push(pal8::Source::new(*file, t));
             }
