@@ -147,6 +147,26 @@ pub fn assemble(options: &[(&str, &str)]) -> pal8::Assembly {
     pal8::assemble(&sources, &pal8::Options::default())
 }
 
+/// Whether `name` is one of Chapter V's sources (`ch5*.pa`, docs/chapter5.md): what goes
+/// beyond the thesis, assembled after the planner in 5200-7577.
+pub fn is_chapter5(name: &str) -> bool {
+    name.starts_with("ch5")
+}
+
+/// Assembles the planner alone, the thesis's program: [`SOURCES`] without Chapter V's, with
+/// `options` placed just before `end.pa`. What the memory map and the hooks are about: an
+/// extension assembled after the planner (Chapter V, a test's) sets the hooks itself.
+pub fn assemble_planner(options: &[(&str, &str)]) -> pal8::Assembly {
+    let mut sources: Vec<pal8::Source> = Vec::new();
+    for (name, text) in SOURCES.iter().filter(|(n, _)| !is_chapter5(n)) {
+        if *name == "end.pa" {
+            sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
+        }
+        sources.push(pal8::Source::new(*name, *text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
 /// The state index the firmware uses for grid point (x, y), 1-based: 15(y-1) + (x-1).
 pub fn index(x: i32, y: i32) -> usize {
     usize::try_from(15 * (y - 1) + (x - 1)).unwrap_or(usize::MAX)
@@ -375,7 +395,16 @@ impl Session {
         options: &[(&str, &str)],
         rig_options: RigOptions,
     ) -> Self {
-        let asm = assemble(options);
+        Self::with_assembly(scenario, assemble(options), rig_options)
+    }
+
+    /// The planner alone ([`assemble_planner`], with `options`) on `scenario`, started at 5000.
+    pub fn planner_alone(scenario: &Scenario, options: &[(&str, &str)]) -> Self {
+        Self::with_assembly(scenario, assemble_planner(options), RigOptions::default())
+    }
+
+    /// The image `asm` (which must have assembled cleanly) on `scenario`, started at 5000.
+    fn with_assembly(scenario: &Scenario, asm: pal8::Assembly, rig_options: RigOptions) -> Self {
         assert!(!asm.has_errors(), "the planner assembles");
         let table = Table::new(scenario).expect("the scenario builds");
         let mut sys = RigSystem::new(table, rig_options);

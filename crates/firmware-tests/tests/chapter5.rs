@@ -387,6 +387,7 @@ fn chapter5_pages_are_the_documents() {
     assert!(!plan.has_errors());
     let exec = chapter5_common::assemble_exec();
     assert!(!exec.has_errors());
+    let built_in = chapter5_common::built_in();
     let pages: [(&str, String); 9] = [
         ("ch5dw.pa", per_page(&plan, 0o25).to_string()),
         ("ch5tree.pa", per_page(&plan, 0o26).to_string()),
@@ -399,7 +400,10 @@ fn chapter5_pages_are_the_documents() {
             "ch5sw.pa",
             format!("{} + {}", per_page(&plan, 0o34), per_page(&plan, 0o35)),
         ),
-        ("ch5exec.pa", per_page(&exec, 0o34).to_string()),
+        (
+            "ch5exec.pa",
+            per_page(&exec, if built_in { 0o36 } else { 0o34 }).to_string(),
+        ),
     ];
     let doc = include_str!("../../../docs/chapter5.md");
     for (file, words) in &pages {
@@ -413,4 +417,53 @@ fn chapter5_pages_are_the_documents() {
             "docs/chapter5.md's row for {file} is not {words}:\n{line}"
         );
     }
+}
+
+/// Chapter V beside the planner (docs/chapter5.md, "Where Chapter V lives"): every word it adds
+/// lies in 5200-7577 (never in the loaders' page, 7600-7777), and of the planner's words it
+/// changes only the hooks it sets at assembly time, XCMD and XRDY; SPATH stays Ford's until
+/// AS. Checked on the image with the execution: the built-in planner once Chapter V is in
+/// `order.txt`, before that the execution's test image (the planner as it is, `ch5exec.pa` on
+/// page 34).
+#[test]
+fn chapter5_adds_words_only_in_5200_7577_and_sets_only_its_hooks() {
+    let planner = firmware_tests::assemble_planner(&[]);
+    let with = chapter5_common::assemble_exec();
+    assert!(!planner.has_errors() && !with.has_errors());
+    let at = |name: &str| with.symbol(name).map(|s| s.value).expect(name);
+    let hooks = [at("XCMD"), at("XRDY")];
+    let mut ours = 0;
+    for (l, w) in with.image.iter() {
+        let a = l.address;
+        match planner.image.get(0, a) {
+            Some(p) if p == w => {}
+            Some(_) if hooks.contains(&a) => {}
+            Some(p) => panic!("the planner's word at {a:04o} changed: {p:04o} to {w:04o}"),
+            None => {
+                assert!(
+                    (0o5200..=0o7577).contains(&a),
+                    "Chapter V's word at {a:04o} is outside 5200-7577"
+                );
+                ours += 1;
+            }
+        }
+    }
+    for (l, _) in planner.image.iter() {
+        assert!(
+            with.image.get(0, l.address).is_some(),
+            "{:04o} lost",
+            l.address
+        );
+    }
+    assert_eq!(with.image.get(0, at("XRDY")), Some(at("EXHK")));
+    assert_eq!(with.image.get(0, at("SPATH")), Some(at("ALGRTM")));
+    if chapter5_common::built_in() {
+        assert_eq!(with.image.get(0, at("XCMD")), Some(at("CH5CMD")));
+        let total = format!("{} {:03} words in all", ours / 1000, ours % 1000);
+        assert!(
+            include_str!("../../../docs/chapter5.md").contains(&total),
+            "docs/chapter5.md does not say {total}"
+        );
+    }
+    println!("{ours} words of Chapter V");
 }

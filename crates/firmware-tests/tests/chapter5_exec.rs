@@ -226,16 +226,9 @@ fn dw_typed_is_planned_and_executed() {
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
     s.sys.machine_mut().set_switches(0);
-    // DW entered as CMDINT enters a command (the line typed, a new line, AC clear).
-    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
-        s.sys.run_for(1000);
-    }
-    let dw = s.symbol("DW");
-    let cpu = s.sys.machine_mut().cpu_mut();
-    cpu.pc = dw;
-    cpu.ac = 0;
     let t0 = s.sys.now();
     let before = s.text().len();
+    chapter5_common::enter(&mut s, "DW");
     let lines = ["A1", "11,13", "13,12", "B1 B2", "12,04 03,13 10,04"];
     assert!(s.converse(&lines, &mut |_| "NX".to_string(), 1800 * S));
     // (READY comes back once, when the execution is over: converse waits for it.)
@@ -298,14 +291,8 @@ fn tk_typed_is_planned_and_executed() {
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
     s.sys.machine_mut().set_switches(0);
-    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
-        s.sys.run_for(1000);
-    }
-    let tk = s.symbol("TK");
-    let cpu = s.sys.machine_mut().cpu_mut();
-    cpu.pc = tk;
-    cpu.ac = 0;
     let before = s.text().len();
+    chapter5_common::enter(&mut s, "TK");
     let ok = s.converse(
         &["A1", "10,03", "01,01"],
         &mut |_| "NX".to_string(),

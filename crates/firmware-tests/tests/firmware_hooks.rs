@@ -1,8 +1,9 @@
 //! The two page-0 hooks an extension assembled outside the map uses (docs/firmware.md, "Hooks
 //! for extensions"): SPATH, through which every planning calls the shortest-path routine, and
-//! XCMD, where a command not in CMDTAB goes.
+//! XCMD, where a command not in CMDTAB goes. On the planner alone: Chapter V, built in after
+//! it, is such an extension and sets them itself (docs/chapter5.md).
 
-use firmware_tests::{Session, assemble};
+use firmware_tests::{Session, assemble_planner};
 use pdp8::time::{Nanos, SECOND};
 use rig::SessionStop;
 use table::Scenario;
@@ -37,7 +38,7 @@ MZZ,    TEXT /ZZ DONE#/
 fn one_block() -> Session {
     let toml = "[jaws]\ngrid = [5, 2]\nopening = 0.0\n[[block]]\nname = \"A\"\ngrid = [5, 5]\n";
     let scenario = Scenario::from_toml(toml, "one block").expect("scenario");
-    Session::with_scenario(&scenario, &[("hooks.pa", EXTENSION)])
+    Session::planner_alone(&scenario, &[("hooks.pa", EXTENSION)])
 }
 
 fn say(s: &mut Session, lines: &[&str]) {
@@ -48,12 +49,15 @@ fn say(s: &mut Session, lines: &[&str]) {
 
 #[test]
 fn the_hooks_hold_ford_and_the_error_path_by_default() {
-    let asm = assemble(&[]);
+    let asm = assemble_planner(&[]);
     let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
     let word = |a: u16| asm.image.get(0, a).expect("loaded");
     assert!(at("SPATH") < 0o200 && at("XCMD") < 0o200, "both on page 0");
     assert_eq!(word(at("SPATH")), at("ALGRTM"));
     assert_eq!(word(at("XCMD")), at("ERROR"));
+    // XRDY, CMD's hook before READY, holds CMDHK (a word of CMDINT's page: page 0 is full).
+    assert_eq!(word(at("XRDY")), at("CMDHK"));
+    assert!(at("XRDY") >> 7 <= 1, "XRDY on page 0 or 1");
     // No JMS I of the planner reaches ALGRTM but through SPATH: any other pointer to it
     // would bypass an extension's shortest-path routine.
     let algrtm = at("ALGRTM");

@@ -67,6 +67,12 @@ const PART2_OUTSIDE: &[(&str, (&str, &str))] = &[
 /// ULPUT keeping nothing. It goes after EST on page 36.
 const EXEC_LEFT_OUT: &str = "ULPUT,  0\n        CLA\n        JMP I ULPUT\n";
 
+/// Whether Chapter V is in the built-in planner: its sources in `order.txt` (so in
+/// [`SOURCES`]), between the planner's and `end.pa`. Then every image here is that one.
+pub fn built_in() -> bool {
+    SOURCES.iter().any(|(name, _)| name.starts_with("ch5"))
+}
+
 /// Whether the planner's own sources still use 5200-7577 (issue 11 not finished).
 pub fn part2_outside() -> bool {
     SOURCES
@@ -101,6 +107,9 @@ pub fn assemble() -> pal8::Assembly {
 /// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before Chapter V's
 /// sources.
 pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(options);
+    }
     let mut sources = Vec::new();
     let outside = part2_outside();
     for (name, text) in SOURCES {
@@ -317,6 +326,9 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
 /// as in `ch5dw.pa` and `ch5sw.pa`, SW's on-page ones as 7777). The tests write a plan's units
 /// into UL and start EXRUN, as DW, SW and TK do after typing the plan.
 pub fn assemble_exec() -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(&[]);
+    }
     let mut sources = Vec::new();
     let equates = |text: &str| -> String {
         text.lines()
@@ -356,6 +368,9 @@ pub fn exec_session(scenario: &Scenario) -> Session {
 /// 31, 33–36); A*, SW and Chapter V's command table left out (their labels 7777: the tests
 /// enter TK or DW as CMDINT would, AC clear, the next line read by the command).
 pub fn assemble_typed_exec() -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(&[]);
+    }
     // Pages 31 and 33 are free since issue 11 (part 2 keeps 25, 26, 27, 30, 32); EST's page
     // 26 is given up (a collision is not estimated in this image).
     let moved: &[(&str, &str, &str)] = &[
@@ -408,6 +423,25 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// Starts Chapter V's command `command` (TK, DW, SW) in `s` at READY: typed, when the image
+/// has Chapter V's command table (C5TAB); in the typed execution's test image, which has none,
+/// entered as CMDINT enters a command (the line typed, a new line, AC clear: the PC at the
+/// command's routine).
+pub fn enter(s: &mut Session, command: &str) {
+    assert!(s.at_ready(), "{}", s.text());
+    if s.asm.symbol("C5TAB").is_some() {
+        s.sys.script_lines([command]);
+        return;
+    }
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let at = s.symbol(command);
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = at;
+    cpu.ac = 0;
 }
 
 /// A session of [`assemble_typed_exec`] on `scenario`.
