@@ -426,12 +426,13 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
 }
 
 /// Starts Chapter V's command `command` (TK, DW, SW) in `s` at READY: typed, when the image
-/// has Chapter V's command table (C5TAB); in the typed execution's test image, which has none,
+/// has Chapter V's command table (C5TAB loaded); in the typed execution's test image, which has none,
 /// entered as CMDINT enters a command (the line typed, a new line, AC clear: the PC at the
 /// command's routine).
 pub fn enter(s: &mut Session, command: &str) {
     assert!(s.at_ready(), "{}", s.text());
-    if s.asm.symbol("C5TAB").is_some() {
+    let table = s.asm.symbol("C5TAB").map(|t| t.value);
+    if table.is_some_and(|t| s.asm.image.get(0, t).is_some()) {
         s.sys.script_lines([command]);
         return;
     }
