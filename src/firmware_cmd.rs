@@ -35,7 +35,9 @@ fn planner_tables() -> Result<Vec<std::ops::Range<u16>>> {
 
 /// The planner's budget table (docs/firmware.md, "Words per page").
 pub fn planner_budget() -> Result<String> {
-    Ok(Budget::of(PLANNER_IMAGE, &planner_tables()?).render())
+    // Chapter V built in (its command table in the listing): 5200–7577 is its.
+    let chapter5 = listed_symbol(PLANNER_LIST, "C5TAB").is_some();
+    Ok(Budget::of(PLANNER_IMAGE, &planner_tables()?, chapter5).render())
 }
 
 /// Writes the files asked for, or prints the budget.

@@ -8,6 +8,9 @@ use std::fmt::Write as _;
 const GRAPH: std::ops::RangeInclusive<u16> = 0o2000..=0o2777;
 /// The path, 3300–3377.
 const PATH: std::ops::RangeInclusive<u16> = 0o3300..=0o3377;
+/// Where what goes beyond the thesis is assembled after the planner (Chapter V,
+/// docs/chapter5.md): 5200–7577, below the loaders' page.
+pub const EXTENSION: std::ops::RangeInclusive<u16> = 0o5200..=0o7577;
 
 /// Whether `address` lies inside the thesis's map: 0000–1777 or 3000–5177, the path excepted.
 pub fn inside_map(address: u16) -> bool {
@@ -34,12 +37,16 @@ pub struct Budget {
     pub inside: usize,
     /// Words loaded into the zeroed tables and rings (not program or constants).
     pub tables: usize,
+    /// Words of the extension (Chapter V) in [`EXTENSION`], when the image has it: not the
+    /// planner's, so not counted in its totals.
+    pub extension: Option<usize>,
 }
 
 impl Budget {
     /// Counts `image` ((address, word) pairs); `tables` are the address ranges of the zeroed
-    /// tables and rings (OBTABL, WALTBL, the keyboard and printer rings).
-    pub fn of(image: &[(u16, u16)], tables: &[std::ops::Range<u16>]) -> Budget {
+    /// tables and rings (OBTABL, WALTBL, the keyboard and printer rings). With `extension`
+    /// the image holds Chapter V, and every word in [`EXTENSION`] is its.
+    pub fn of(image: &[(u16, u16)], tables: &[std::ops::Range<u16>], extension: bool) -> Budget {
         let mut counts = [0usize; 32];
         let mut inside = 0;
         let mut in_tables = 0;
@@ -59,17 +66,25 @@ impl Budget {
                 words: counts[usize::from(page)],
             })
             .collect();
+        let extension =
+            extension.then(|| image.iter().filter(|(a, _)| EXTENSION.contains(a)).count());
         Budget {
             pages,
             loaded: image.len(),
             inside,
             tables: in_tables,
+            extension,
         }
     }
 
-    /// Program and constants: everything loaded but the zeroed tables and rings.
+    /// The planner's words: everything loaded but the extension's.
+    pub fn planner(&self) -> usize {
+        self.loaded - self.extension.unwrap_or(0)
+    }
+
+    /// The planner's program and constants: its words but the zeroed tables and rings.
     pub fn program(&self) -> usize {
-        self.loaded - self.tables
+        self.planner() - self.tables
     }
 
     /// The table as Markdown (page, addresses, words, free), then the totals.
@@ -84,6 +99,8 @@ impl Budget {
             let free = usable.saturating_sub(p.words);
             let place = if (first..first + 0o200).all(inside_map) {
                 ""
+            } else if self.extension.is_some() && EXTENSION.contains(&first) {
+                " (Chapter V)"
             } else if (first..first + 0o200).any(inside_map) {
                 " (path above 3300)"
             } else {
@@ -102,13 +119,20 @@ impl Budget {
             .expect("string write");
         }
         let graph = self.pages.iter().any(|p| GRAPH.contains(&(p.page << 7)));
+        let (whose, extension) = match self.extension {
+            Some(n) => (
+                " of the planner",
+                format!(" Chapter V (docs/chapter5.md): {n} more in 5200–7577."),
+            ),
+            None => ("", String::new()),
+        };
         writeln!(
             out,
-            "\n{} words loaded, {} inside the map (0000–1777, 3000–5177 but 3300–3377), {} outside; \
-             {} of program and constants ({} in the zeroed tables and rings){}.",
-            self.loaded,
+            "\n{} words{whose} loaded, {} inside the map (0000–1777, 3000–5177 but 3300–3377), {} outside; \
+             {} of program and constants ({} in the zeroed tables and rings){}.{extension}",
+            self.planner(),
             self.inside,
-            self.loaded - self.inside,
+            self.planner() - self.inside,
             self.program(),
             self.tables,
             if graph { "; WORDS IN THE GRAPH 2000–2777" } else { "" }
@@ -145,7 +169,7 @@ mod tests {
     fn pages_and_totals_are_counted() {
         let image = [(0o0, 1), (0o1, 2), (0o200, 3), (0o3600, 0), (0o5200, 4)];
         let tables = [0o3600..0o4000, 0o3200..0o3200];
-        let b = Budget::of(&image, &tables);
+        let b = Budget::of(&image, &tables, false);
         assert_eq!(b.loaded, 5);
         assert_eq!(b.inside, 4);
         assert_eq!(b.tables, 1);
@@ -158,6 +182,36 @@ mod tests {
             text.contains("| 25 | 5200–5377 | 1 | 127 (outside the map) |"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn an_extensions_words_are_counted_apart_from_the_planners() {
+        let image = [(0o0, 1), (0o200, 3), (0o5000, 2), (0o5200, 4), (0o7577, 5)];
+        let b = Budget::of(&image, &[], true);
+        assert_eq!((b.loaded, b.inside, b.extension), (5, 3, Some(2)));
+        assert_eq!((b.planner(), b.program()), (3, 3));
+        let text = b.render();
+        assert!(
+            text.contains("| 25 | 5200–5377 | 1 | 127 (Chapter V) |"),
+            "{text}"
+        );
+        assert!(
+            text.contains("| 36 | 7400–7577 | 1 | 127 (Chapter V) |"),
+            "{text}"
+        );
+        assert!(
+            text.contains("3 words of the planner loaded, 3 inside the map")
+                && text.contains(", 0 outside; 3 of program")
+                && text.ends_with("Chapter V (docs/chapter5.md): 2 more in 5200–7577.\n"),
+            "{text}"
+        );
+        // Without it, the same words are the planner's, outside the map.
+        let text = Budget::of(&image, &[], false).render();
+        assert!(
+            text.contains("| 25 | 5200–5377 | 1 | 127 (outside the map) |"),
+            "{text}"
+        );
+        assert!(text.contains("5 words loaded, 3 inside the map"), "{text}");
     }
 
     #[test]
