@@ -153,3 +153,90 @@ fn sw_refuses_bad_input() {
     assert_eq!(s.word(0o3601), 0o104);
     assert_eq!(s.word(0o3603), 0o304);
 }
+
+/// SW typed with all SR switches down (the built-in planner: SW, the execution and part 2 in
+/// one image): eq. 6's answer typed, then executed stage by stage as the operator would type
+/// it (PK, CY, the jaws to the branch's y(j), three times): A1 and B1 trade places, the jaws
+/// end on y(j), nothing held, no collision, no pulse lost.
+#[test]
+#[ignore = "Chapter V is not in the built-in planner until issue 11 frees 5200-7577 (docs/chapter5.md)"]
+fn sw_typed_is_planned_and_executed() {
+    let sc = scenario();
+    let mut s = session_on(&sc);
+    s.sys.machine_mut().set_switches(0);
+    let w = World::from_scenario(&sc);
+    let mut lines = vec!["IS".to_string(), "03,02".to_string()];
+    for k in 0..225 {
+        if w.wall[k] {
+            let (x, y) = table::formal::point(k);
+            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
+        }
+    }
+    lines.extend(["NM", "04,04", "A1", "NM", "12,04", "B1"].map(String::from));
+    say(&mut s, &lines);
+    let xs = [(8, 9), (6, 1), (10, 10)];
+    let ys = [(1, 1), (13, 12)];
+    let host = switch(
+        &w,
+        &Situation {
+            objects: vec![index((4, 4)), index((12, 4))],
+            jaws: index((3, 2)),
+        },
+        0,
+        1,
+        &xs.map(index),
+        &ys.map(index),
+    );
+    let (cost, i, j) = host.best.expect("a switch on this table");
+    let t0 = s.sys.now();
+    let before = s.text().len();
+    say(
+        &mut s,
+        &["SW", "A1", "B1", "08,09 06,01 10,10", "01,01 13,12"],
+    );
+    let text = s.text()[before..].to_string();
+    println!("{text}");
+    assert!(
+        text.contains(&format!(
+            "PUT A1 IN X{}\nPUT B1 IN Z\nPUT A1 IN U\nJAWS IN Y{}\nCOST={cost:02}\n",
+            i + 1,
+            j + 1
+        )),
+        "{text}"
+    );
+    assert!(
+        !text.contains("NO PATH") && !text.contains("COLLISION") && !text.contains('?'),
+        "{text}"
+    );
+    assert_eq!(s.var("EXP"), 0, "the execution is over");
+    let t = s.sys.plant().truth();
+    let at = |name: &str| {
+        let b = t.blocks.iter().find(|b| b.name == name).expect("the block");
+        (b.x_in, b.y_in)
+    };
+    for (name, (x, y)) in [("A", (12.0, 4.0)), ("B", (4.0, 4.0))] {
+        let (bx, by) = at(name);
+        assert!(
+            (bx - (x - 0.5)).abs() <= 0.015 && (by - (y - 0.5)).abs() <= 0.015,
+            "{name} at ({bx}, {by})"
+        );
+    }
+    let (jx, jy) = ys[j];
+    assert_eq!(
+        (t.jaws.x_pulses, t.jaws.y_pulses),
+        (100 * jx - 50, 100 * jy - 50),
+        "the jaws on y(j)"
+    );
+    assert!(t.grasped.is_none());
+    assert_eq!(
+        (t.lost_pulses.x, t.lost_pulses.y, t.lost_pulses.jaw),
+        (0, 0, 0)
+    );
+    // The tables say so: A1 at (12,4), B1 at (4,4).
+    assert_eq!(s.word(0o3601), 0o304);
+    assert_eq!(s.word(0o3603), 0o104);
+    println!(
+        "SW typed, planned and executed: {:.1} s emulated from the command to READY",
+        (s.sys.now() - t0) as f64 / 1e9
+    );
+}
