@@ -31,7 +31,8 @@ pub enum Command {
     Run(RunCmdArgs),
     /// Show the thesis's film: the planner on the `film` table plays the film's dialogue
     /// (grasp, carry, collisions, walls), in the operator's console at a terminal, at ten times
-    /// real time. `--echo`: the console-teletype echo demonstration.
+    /// real time. `--doorway`: Chapter V's blocked doorway (DW on `figure13`, typed and
+    /// executed). `--echo`: the console-teletype echo demonstration.
     Demo(DemoArgs),
     /// Write the built-in planner's paper tape (BIN) and listing, to load it elsewhere (SIMH, a
     /// real PDP-8/I with this rig) or to read it.
@@ -232,6 +233,11 @@ pub struct DemoArgs {
     /// what is typed).
     #[arg(long, conflicts_with_all = ["speed", "realtime", "no_tui"])]
     pub echo: bool,
+    /// Chapter V's blocked doorway instead (docs/chapter5.md): the planner on the `figure13`
+    /// table, its walls known, plays firmware/scripts/figure13-dw.txt (the blocks named, IS,
+    /// DW): the Pick-Put answer typed, then executed with PK and CY.
+    #[arg(long, conflicts_with = "echo")]
+    pub doorway: bool,
 }
 
 /// A two-position switch on the rig's panel.

@@ -9,6 +9,10 @@
 //! `manip8 run --scenario film --script firmware/scripts/film.txt` prints, and at a terminal it
 //! is the same operator's console as `manip8 run --tui`.
 //!
+//! `--doorway` is Chapter V's blocked doorway the same way: `manip8 run --scenario figure13
+//! --walls-known --script firmware/scripts/figure13-dw.txt --end-quiet 60` (the blocks named, IS,
+//! DW with Figure 13's places: the answer typed, then executed; docs/chapter5.md).
+//!
 //! The echo demonstration is PAL-8 source in `firmware/demo/`, assembled by pal8 when manip8 is
 //! built and embedded in the binary: a banner at ten characters a second, then an echo of what
 //! is typed, all in emulated 1968 time.
@@ -16,7 +20,7 @@
 use std::io::IsTerminal;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use pdp8::machine::MachineOptions;
 use pdp8::system::System;
 
@@ -32,6 +36,11 @@ const DEMO_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/demo_image
 const DEMO_START: u16 = include!(concat!(env!("OUT_DIR"), "/demo_start.rs"));
 /// The film's dialogue: the operator's lines, one a line.
 pub(crate) const FILM_SCRIPT: &str = include_str!("../firmware/scripts/film.txt");
+/// Chapter V's blocked doorway on `figure13`: the operator's lines.
+const DOORWAY_SCRIPT: &str = include_str!("../firmware/scripts/figure13-dw.txt");
+/// How long the doorway's run waits, quiet, before it ends: DW's search is about 39 s of PDP-8
+/// time with nothing typed (docs/chapter5.md), so the default 5 s would end it mid-search.
+const DOORWAY_END_QUIET: pdp8::time::Nanos = 60 * pdp8::time::SECOND;
 
 /// Runs `manip8 demo`.
 pub fn run(args: &DemoArgs) -> Result<ExitCode> {
@@ -39,10 +48,34 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
 }
 
 /// The film: `manip8 run` with its defaults (the planner on `film`), the embedded script, at
-/// the chosen speed, in the console when standard output is a terminal.
+/// the chosen speed, in the console when standard output is a terminal; with `--doorway` the
+/// same for Chapter V's blocked doorway on `figure13`.
 #[allow(clippy::print_stderr)]
 fn film(args: &DemoArgs) -> Result<ExitCode> {
     let mut run = RunCmdArgs::defaults();
+    let (script, what) = if args.doorway {
+        if !crate::firmware_cmd::planner_has_chapter5() {
+            bail!(
+                "--doorway: this build's planner has no Chapter V (its sources are not in \
+                 firmware/planner/order.txt until the planner fits the thesis's map; \
+                 docs/chapter5.md)"
+            );
+        }
+        run.scenario = "figure13".to_string();
+        run.walls_known = true;
+        run.end_quiet = DOORWAY_END_QUIET;
+        (
+            DOORWAY_SCRIPT,
+            "Whitney's planner with Chapter V on the figure13 table types and executes the \
+             blocked doorway (firmware/scripts/figure13-dw.txt)",
+        )
+    } else {
+        (
+            FILM_SCRIPT,
+            "Whitney's planner on the film table plays the film's dialogue \
+             (firmware/scripts/film.txt)",
+        )
+    };
     let speed = if args.fast {
         None
     } else if args.realtime {
@@ -62,15 +95,12 @@ fn film(args: &DemoArgs) -> Result<ExitCode> {
                 format!("at {n}× real time")
             }
         });
-        say!(
-            "manip8 demo: Whitney's planner on the film table plays the film's dialogue \
-             (firmware/scripts/film.txt) {pace}."
-        );
+        say!("manip8 demo: {what} {pace}.");
     }
     run_with(
         &run,
         Operator {
-            script: Some(FILM_SCRIPT.to_string()),
+            script: Some(script.to_string()),
             console_speed: Some(speed.map_or(Speed::Max, Speed::Times)),
         },
     )

@@ -33,10 +33,16 @@ fn planner_tables() -> Result<Vec<std::ops::Range<u16>>> {
     ])
 }
 
+/// Whether the built-in planner has Chapter V (docs/chapter5.md): its command table, C5TAB, in
+/// the listing (`ch5*.pa` in `order.txt`).
+pub fn planner_has_chapter5() -> bool {
+    listed_symbol(PLANNER_LIST, "C5TAB").is_some()
+}
+
 /// The planner's budget table (docs/firmware.md, "Words per page").
 pub fn planner_budget() -> Result<String> {
-    // Chapter V built in (its command table in the listing): 5200–7577 is its.
-    let chapter5 = listed_symbol(PLANNER_LIST, "C5TAB").is_some();
+    // Chapter V built in: 5200–7577 is its.
+    let chapter5 = planner_has_chapter5();
     Ok(Budget::of(PLANNER_IMAGE, &planner_tables()?, chapter5).render())
 }
 

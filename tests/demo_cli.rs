@@ -81,6 +81,68 @@ fn the_demo_prints_the_films_transcript_as_manip8_run_does() {
     );
 }
 
+/// `manip8 demo --doorway --fast` is `manip8 run --scenario figure13 --walls-known --script
+/// firmware/scripts/figure13-dw.txt --end-quiet 60`: DW's answer typed (docs/chapter5.md),
+/// then executed (three grasps), READY at the end, the same text and the same stop.
+#[test]
+#[ignore = "Chapter V is not in the built-in planner until issue 11 frees 5200-7577 (docs/chapter5.md)"]
+fn the_doorway_demo_is_dw_on_figure13() {
+    let demo = manip8(&["demo", "--doorway", "--fast"], b"");
+    assert_eq!(demo.status.code(), Some(0), "{}", stderr(&demo));
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/firmware/scripts/figure13-dw.txt"
+    );
+    let run = manip8(
+        &[
+            "run",
+            "--scenario",
+            "figure13",
+            "--walls-known",
+            "--script",
+            script,
+            "--end-quiet",
+            "60",
+            "--limit-time",
+            "600",
+        ],
+        b"",
+    );
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let text = String::from_utf8_lossy(&demo.stdout).replace('\r', "");
+    assert!(
+        text.contains("PUT B2 IN L2\nPUT B1 IN L3\nPUT A1 IN X\nCOST=113\n"),
+        "{text}"
+    );
+    assert!(
+        text.ends_with("WIDTH=0.75 IN\nWIDTH=0.75 IN\nWIDTH=0.75 IN\nREADY\n"),
+        "{text}"
+    );
+    assert_eq!(demo.stdout, run.stdout);
+    assert_eq!(stop_line(&demo), stop_line(&run));
+    assert!(
+        stderr(&demo).starts_with("manip8 demo: Whitney's planner with Chapter V"),
+        "{}",
+        stderr(&demo)
+    );
+}
+
+/// `--doorway` needs Chapter V in the built-in planner (`manip8 firmware --budget` lists its
+/// pages then): without it, bad input (exit 2) saying so, no run.
+#[test]
+fn the_doorway_demo_needs_chapter5_in_the_planner() {
+    let budget = manip8(&["firmware", "--budget"], b"");
+    let built_in = String::from_utf8_lossy(&budget.stdout).contains("(Chapter V)");
+    let demo = manip8(&["demo", "--doorway", "--fast", "--no-tui"], b"");
+    if built_in {
+        assert_eq!(demo.status.code(), Some(0), "{}", stderr(&demo));
+    } else {
+        assert_eq!(demo.status.code(), Some(2), "{}", stderr(&demo));
+        assert!(stderr(&demo).contains("no Chapter V"), "{}", stderr(&demo));
+        assert!(demo.stdout.is_empty());
+    }
+}
+
 /// Pacing to the wall clock changes only when the host looks in, never what the machine does:
 /// at a million times real time (10 ms slices instead of 1 s ones) the same text, the same end.
 #[test]
