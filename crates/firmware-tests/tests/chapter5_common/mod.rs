@@ -67,6 +67,12 @@ const PART2_OUTSIDE: &[(&str, (&str, &str))] = &[
 /// ULPUT keeping nothing. It goes after EST on page 36.
 const EXEC_LEFT_OUT: &str = "ULPUT,  0\n        CLA\n        JMP I ULPUT\n";
 
+/// Whether Chapter V is in the built-in planner: its sources in `order.txt` (so in
+/// [`SOURCES`]), between the planner's and `end.pa`. Then every image here is that one.
+pub fn built_in() -> bool {
+    SOURCES.iter().any(|(name, _)| name.starts_with("ch5"))
+}
+
 /// Whether the planner's own sources still use 5200-7577 (issue 11 not finished).
 pub fn part2_outside() -> bool {
     SOURCES
@@ -101,6 +107,9 @@ pub fn assemble() -> pal8::Assembly {
 /// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before Chapter V's
 /// sources.
 pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(options);
+    }
     let mut sources = Vec::new();
     let outside = part2_outside();
     for (name, text) in SOURCES {
@@ -312,11 +321,14 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
 }
 
 /// The execution's test image on today's planner (docs/chapter5.md): the whole planner, part
-/// 2 where it is, the hooks SPATH, XCMD and XRDY by text, and `ch5exec.pa` alone on the page
+/// 2 where it is, and `ch5exec.pa` alone on the page
 /// 7000 (Chapter V's planning pages are where part 2 still is; the words it names are defined
 /// as in `ch5dw.pa` and `ch5sw.pa`, SW's on-page ones as 7777). The tests write a plan's units
 /// into UL and start EXRUN, as DW, SW and TK do after typing the plan.
 pub fn assemble_exec() -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(&[]);
+    }
     let mut sources = Vec::new();
     let equates = |text: &str| -> String {
         text.lines()
@@ -329,7 +341,7 @@ pub fn assemble_exec() -> pal8::Assembly {
             .collect()
     };
     for (name, text) in SOURCES {
-        let text = with_exec_hooks(name, text);
+        let text = text.to_string();
         if *name == "end.pa" {
             let mut defs = equates(CH5[0].1);
             defs.push_str(&equates(
@@ -337,40 +349,12 @@ pub fn assemble_exec() -> pal8::Assembly {
             ));
             defs.push_str("SA=7777\nSB=7777\n");
             sources.push(pal8::Source::new("ch5-words.pa", defs));
-            let exec = without_xrdy(&CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1));
+            let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
             sources.push(pal8::Source::new(CH5_EXEC.0, exec));
         }
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
-}
-
-/// Whether the planner has the hook XRDY (a page-0 word CMD calls before READY). Until it
-/// has, the execution's images point CMD's `(CMDHK)` literal at EXHK instead.
-fn planner_has_xrdy() -> bool {
-    SOURCES
-        .iter()
-        .any(|(n, t)| *n == "page0.pa" && t.contains("\nXRDY,"))
-}
-
-/// A planner source as the execution's images need it: CMD's hook before READY at EXHK in
-/// the place of CMDHK while the planner has no XRDY (the same literal: pages 0 and 1 have no
-/// word to spare for XRDY yet).
-fn with_exec_hooks(name: &str, text: &str) -> String {
-    if name == "cmdint.pa" && !planner_has_xrdy() {
-        text.replace("JMS I (CMDHK)", "JMS I (EXHK)")
-    } else {
-        text.to_string()
-    }
-}
-
-/// `ch5exec.pa`'s assembly-time XRDY := EXHK left out while the planner has no XRDY (CMD's
-/// literal points to EXHK instead).
-fn without_xrdy(text: &str) -> String {
-    if planner_has_xrdy() {
-        return text.to_string();
-    }
-    text.replace("*XRDY\n        EXHK\n", "")
 }
 
 /// A session of the execution's test image on `scenario`.
@@ -384,6 +368,9 @@ pub fn exec_session(scenario: &Scenario) -> Session {
 /// 31, 33–36); A*, SW and Chapter V's command table left out (their labels 7777: the tests
 /// enter TK or DW as CMDINT would, AC clear, the next line read by the command).
 pub fn assemble_typed_exec() -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble(&[]);
+    }
     // Pages 31 and 33 are free since issue 11 (part 2 keeps 25, 26, 27, 30, 32); EST's page
     // 26 is given up (a collision is not estimated in this image).
     let moved: &[(&str, &str, &str)] = &[
@@ -409,18 +396,17 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
         if *name == "est.pa" {
             continue;
         }
-        let text = with_exec_hooks(name, text);
+        let text = text.to_string();
         if *name == "end.pa" {
             let mut ours = Vec::new();
             for (file, from, to) in moved {
-                let t = without_xrdy(
-                    &CH5.iter()
-                        .chain(std::iter::once(&CH5_EXEC))
-                        .find(|(n, _)| n == file)
-                        .expect("a Chapter V source")
-                        .1
-                        .replacen(from, to, 1),
-                );
+                let t = CH5
+                    .iter()
+                    .chain(std::iter::once(&CH5_EXEC))
+                    .find(|(n, _)| n == file)
+                    .expect("a Chapter V source")
+                    .1
+                    .replacen(from, to, 1);
                 kept.extend(labels(&t));
                 ours.push(pal8::Source::new(*file, t));
             }
@@ -437,6 +423,26 @@ pub fn assemble_typed_exec() -> pal8::Assembly {
         sources.push(pal8::Source::new(*name, text));
     }
     pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// Starts Chapter V's command `command` (TK, DW, SW) in `s` at READY: typed, when the image
+/// has Chapter V's command table (C5TAB loaded); in the typed execution's test image, which has none,
+/// entered as CMDINT enters a command (the line typed, a new line, AC clear: the PC at the
+/// command's routine).
+pub fn enter(s: &mut Session, command: &str) {
+    assert!(s.at_ready(), "{}", s.text());
+    let table = s.asm.symbol("C5TAB").map(|t| t.value);
+    if table.is_some_and(|t| s.asm.image.get(0, t).is_some()) {
+        s.sys.script_lines([command]);
+        return;
+    }
+    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
+        s.sys.run_for(1000);
+    }
+    let at = s.symbol(command);
+    let cpu = s.sys.machine_mut().cpu_mut();
+    cpu.pc = at;
+    cpu.ac = 0;
 }
 
 /// A session of [`assemble_typed_exec`] on `scenario`.
