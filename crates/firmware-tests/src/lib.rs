@@ -167,6 +167,21 @@ pub fn assemble_planner(options: &[(&str, &str)]) -> pal8::Assembly {
     pal8::assemble(&sources, &pal8::Options::default())
 }
 
+/// Every `JMS I` in `asm`'s image, as (its address, the address of the pointer it calls
+/// through: page 0's or its own page's word). What the hooks tests walk to prove that a routine
+/// is reached only through its hook.
+pub fn jms_i_calls(asm: &pal8::Assembly) -> Vec<(u16, u16)> {
+    asm.image
+        .iter()
+        .filter(|(_, w)| w >> 9 == 4 && w & 0o400 != 0)
+        .map(|(location, w)| {
+            let a = location.address;
+            let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
+            (a, page | (w & 0o177))
+        })
+        .collect()
+}
+
 /// The state index the firmware uses for grid point (x, y), 1-based: 15(y-1) + (x-1).
 pub fn index(x: i32, y: i32) -> usize {
     usize::try_from(15 * (y - 1) + (x - 1)).unwrap_or(usize::MAX)
@@ -438,6 +453,37 @@ impl Session {
             self.sys.run_for(10 * pdp8::time::MILLISECOND);
         }
         false
+    }
+
+    /// After bad input of any kind: types `X` (bad input at every prompt) until the command
+    /// loop is back at `READY` and waiting, at least once and at most `tries` times, giving the
+    /// program `wait` each time to finish what it may be doing (planning, motion); then `PC`,
+    /// and checks that it answered `PASSES=` and `READY`. Returns the `PASSES=` line, or what
+    /// went wrong with the printout.
+    pub fn back_to_ready_then_pc(&mut self, wait: Nanos, tries: u32) -> Result<String, String> {
+        let mut typed = 0;
+        while !(self.until_ready(wait) && self.sys.console().input_wanted()) || typed == 0 {
+            if typed == tries {
+                return Err(format!("never back to READY:\n{}", self.text()));
+            }
+            if self.dialogue(["X"], 300 * pdp8::time::SECOND) != SessionStop::ScriptDone {
+                return Err(format!("X was not taken:\n{}", self.text()));
+            }
+            typed += 1;
+        }
+        if self.dialogue(["PC"], 300 * pdp8::time::SECOND) != SessionStop::ScriptDone
+            || !self.until_ready(10 * pdp8::time::SECOND)
+        {
+            return Err(format!("PC was not answered:\n{}", self.text()));
+        }
+        let text = self.text();
+        let tail: Vec<&str> = text.lines().rev().take(4).collect();
+        match tail[..] {
+            ["READY", passes, "PC", "READY"] if passes.starts_with("PASSES=") => {
+                Ok(passes.to_string())
+            }
+            _ => Err(format!("not READY, PC, PASSES=, READY at the end:\n{text}")),
+        }
     }
 
     /// Whether the printout ends with `READY` and the printer has finished it: the command

@@ -69,22 +69,6 @@ proptest! {
         prop_assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
         // Whatever prompt it is at (a command may be planning or executing: give it time),
         // an X is bad input there.
-        let mut tries = 0;
-        while !(s.until_ready(600 * S) && s.sys.console().input_wanted()) || tries == 0 {
-            prop_assert!(tries < 6, "never back to READY:\n{}", s.text());
-            let stop = s.dialogue(["X"], 300 * S);
-            prop_assert_eq!(stop, SessionStop::ScriptDone);
-            tries += 1;
-        }
-        prop_assert!(s.text().ends_with("READY\n"));
-        let stop = s.dialogue(["PC"], 300 * S);
-        prop_assert_eq!(stop, SessionStop::ScriptDone);
-        prop_assert!(s.until_ready(10 * S));
-        let text = s.text();
-        let tail: Vec<&str> = text.lines().rev().take(4).collect();
-        prop_assert_eq!(tail[0], "READY", "{}", text);
-        prop_assert!(tail[1].starts_with("PASSES="), "{}", text);
-        prop_assert_eq!(tail[2], "PC", "{}", text);
-        prop_assert_eq!(tail[3], "READY", "{}", text);
+        s.back_to_ready_then_pc(600 * S, 6).map_err(TestCaseError::fail)?;
     }
 }

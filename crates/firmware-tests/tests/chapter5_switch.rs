@@ -35,14 +35,9 @@ fn scenario() -> Scenario {
     Scenario::from_toml(SWITCH, "switch").unwrap()
 }
 
-/// The firmware's SW types eq. 6's answer as the host computes it: the cheapest x(i) and y(j),
-/// the cost, every Take priced; the tables as they were.
-#[test]
-fn sw_is_eq6() {
-    let sc = scenario();
-    let mut s = session_on(&sc);
-    s.sys.machine_mut().set_switches(PLAN_ONLY);
-    let w = World::from_scenario(&sc);
+/// Types the start state (03,02), every wall of `w` (NM … W) and the two blocks' names, as the
+/// operator tells the planner what is on the table before SW.
+fn tell_the_table(s: &mut firmware_tests::Session, w: &World) {
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
     for k in 0..225 {
         if w.wall[k] {
@@ -51,7 +46,18 @@ fn sw_is_eq6() {
         }
     }
     lines.extend(["NM", "04,04", "A1", "NM", "12,04", "B1"].map(String::from));
-    say(&mut s, &lines);
+    say(s, &lines);
+}
+
+/// The firmware's SW types eq. 6's answer as the host computes it: the cheapest x(i) and y(j),
+/// the cost, every Take priced; the tables as they were.
+#[test]
+fn sw_is_eq6() {
+    let sc = scenario();
+    let mut s = session_on(&sc);
+    s.sys.machine_mut().set_switches(PLAN_ONLY);
+    let w = World::from_scenario(&sc);
+    tell_the_table(&mut s, &w);
     let xs = [(8, 9), (6, 1), (10, 10)];
     let ys = [(1, 1), (13, 12)];
     let list = |p: &[(i32, i32)]| {
@@ -165,15 +171,7 @@ fn sw_typed_is_planned_and_executed() {
     let mut s = session_on(&sc);
     s.sys.machine_mut().set_switches(0);
     let w = World::from_scenario(&sc);
-    let mut lines = vec!["IS".to_string(), "03,02".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
-    lines.extend(["NM", "04,04", "A1", "NM", "12,04", "B1"].map(String::from));
-    say(&mut s, &lines);
+    tell_the_table(&mut s, &w);
     let xs = [(8, 9), (6, 1), (10, 10)];
     let ys = [(1, 1), (13, 12)];
     let host = switch(

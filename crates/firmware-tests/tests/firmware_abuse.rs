@@ -55,22 +55,7 @@ proptest! {
         let stop = s.dialogue(lines.iter().cloned(), 300 * S);
         prop_assert_eq!(stop, SessionStop::ScriptDone, "{}", s.text());
         // Whatever prompt it is at, an X is bad input there.
-        let mut tries = 0;
-        while !(s.until_ready(60 * S) && s.sys.console().input_wanted()) || tries == 0 {
-            prop_assert!(tries < 4, "never back to READY:\n{}", s.text());
-            let stop = s.dialogue(["X"], 300 * S);
-            prop_assert_eq!(stop, SessionStop::ScriptDone);
-            tries += 1;
-        }
-        prop_assert!(s.text().ends_with("READY\n"));
-        let stop = s.dialogue(["PC"], 300 * S);
-        prop_assert_eq!(stop, SessionStop::ScriptDone);
-        prop_assert!(s.until_ready(10 * S));
-        let text = s.text();
-        let tail: Vec<&str> = text.lines().rev().take(4).collect();
-        prop_assert_eq!(tail[0], "READY", "{}", text);
-        prop_assert!(tail[1].starts_with("PASSES=") && tail[1].len() == 9, "{}", text);
-        prop_assert_eq!(tail[2], "PC", "{}", text);
-        prop_assert_eq!(tail[3], "READY", "{}", text);
+        let passes = s.back_to_ready_then_pc(60 * S, 4).map_err(TestCaseError::fail)?;
+        prop_assert_eq!(passes.len(), 9, "{}", passes);
     }
 }

@@ -3,7 +3,7 @@
 //! XCMD, where a command not in CMDTAB goes. On the planner alone: Chapter V, built in after
 //! it, is such an extension and sets them itself (docs/chapter5.md).
 
-use firmware_tests::{Session, assemble_planner};
+use firmware_tests::{Session, assemble_planner, jms_i_calls};
 use pdp8::time::{Nanos, SECOND};
 use rig::SessionStop;
 use table::Scenario;
@@ -55,19 +55,13 @@ fn the_hooks_hold_ford_and_the_error_path_by_default() {
     assert!(at("SPATH") < 0o200 && at("XCMD") < 0o200, "both on page 0");
     assert_eq!(word(at("SPATH")), at("ALGRTM"));
     assert_eq!(word(at("XCMD")), at("ERROR"));
-    // XRDY, CMD's hook before READY, holds CMDHK (a word of CMDINT's page: page 0 is full).
+    // XRDY, CMD's hook before READY, holds CMDHK (firmware_map.rs checks CMD's call of it).
     assert_eq!(word(at("XRDY")), at("CMDHK"));
-    assert!(at("XRDY") >> 7 <= 1, "XRDY on page 0 or 1");
+    assert!(at("XRDY") < 0o200, "XRDY on page 0");
     // No JMS I of the planner reaches ALGRTM but through SPATH: any other pointer to it
     // would bypass an extension's shortest-path routine.
     let algrtm = at("ALGRTM");
-    for (location, w) in asm.image.iter() {
-        let a = location.address;
-        if w >> 9 != 4 || w & 0o400 == 0 {
-            continue; // not a JMS I
-        }
-        let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
-        let pointer = page | (w & 0o177);
+    for (a, pointer) in jms_i_calls(&asm) {
         if asm.image.get(0, pointer) == Some(algrtm) {
             assert_eq!(
                 pointer,

@@ -1,6 +1,8 @@
 //! The assembled planner against the memory map of Appendix III's Table I.
 
-use firmware_tests::{MAZE, ORDER, SOURCES, Session, addr, assemble, maze_cells, walls_option};
+use firmware_tests::{
+    MAZE, ORDER, SOURCES, Session, addr, assemble, jms_i_calls, maze_cells, walls_option,
+};
 use pdp8::time::SECOND;
 use rig::SessionStop;
 use table::Scenario;
@@ -164,18 +166,11 @@ fn cmd_calls_cmdhk_through_the_page_zero_hook_xrdy() {
         .collect();
     assert_eq!(calls.len(), 1, "CMD calls XRDY once");
     // No other JMS of the planner reaches CMDHK: the hook is the only way.
-    let mut direct = Vec::new();
-    for (location, w) in asm.image.iter() {
-        let a = location.address;
-        if w >> 9 != 4 || w & 0o400 == 0 {
-            continue; // not a JMS I
-        }
-        let page = if w & 0o200 == 0 { 0 } else { a & 0o7600 };
-        let pointer = page | (w & 0o177);
-        if pointer != xrdy && asm.image.get(0, pointer) == Some(cmdhk) {
-            direct.push(format!("{a:04o}"));
-        }
-    }
+    let direct: Vec<String> = jms_i_calls(&asm)
+        .into_iter()
+        .filter(|&(_, pointer)| pointer != xrdy && asm.image.get(0, pointer) == Some(cmdhk))
+        .map(|(a, _)| format!("{a:04o}"))
+        .collect();
     assert!(
         direct.is_empty(),
         "JMS I to CMDHK not through XRDY at {direct:?}"
