@@ -35,6 +35,25 @@ fn scenario() -> Scenario {
     Scenario::from_toml(SWITCH, "switch").unwrap()
 }
 
+/// The operator's places for A, {x(i)}, and for the jaws, {y(j)}, in both SW tests.
+const XS: [(i32, i32); 3] = [(8, 9), (6, 1), (10, 10)];
+const YS: [(i32, i32); 2] = [(1, 1), (13, 12)];
+
+/// Eq. 6 on the host for A1 at (4,4), B1 at (12,4), the jaws at (3,2) and [`XS`], [`YS`].
+fn host_switch(w: &World) -> table::formal::Switch {
+    switch(
+        w,
+        &Situation {
+            objects: vec![index((4, 4)), index((12, 4))],
+            jaws: index((3, 2)),
+        },
+        0,
+        1,
+        &XS.map(index),
+        &YS.map(index),
+    )
+}
+
 /// Types the start state (03,02), every wall of `w` (NM … W) and the two blocks' names, as the
 /// operator tells the planner what is on the table before SW.
 fn tell_the_table(s: &mut firmware_tests::Session, w: &World) {
@@ -58,29 +77,17 @@ fn sw_is_eq6() {
     s.sys.machine_mut().set_switches(PLAN_ONLY);
     let w = World::from_scenario(&sc);
     tell_the_table(&mut s, &w);
-    let xs = [(8, 9), (6, 1), (10, 10)];
-    let ys = [(1, 1), (13, 12)];
     let list = |p: &[(i32, i32)]| {
         p.iter()
             .map(|(x, y)| format!("{x:02},{y:02}"))
             .collect::<Vec<_>>()
             .join(" ")
     };
-    let (xl, yl) = (list(&xs), list(&ys));
+    let (xl, yl) = (list(&XS), list(&YS));
     let marks = [(s.symbol("SWS"), s.symbol("SWRES"))];
     let t = timed(&mut s, &["SW", "A1", "B1", &xl, &yl], &marks);
     println!("{}", t.text);
-    let host = switch(
-        &w,
-        &Situation {
-            objects: vec![index((4, 4)), index((12, 4))],
-            jaws: index((3, 2)),
-        },
-        0,
-        1,
-        &xs.map(index),
-        &ys.map(index),
-    );
+    let host = host_switch(&w);
     let (cost, i, j) = host.best.expect("a switch on this table");
     let want = format!(
         "PUT A1 IN X{}\nPUT B1 IN Z\nPUT A1 IN U\nJAWS IN Y{}\nCOST={cost:02}\n{:02} PICK-PUT CALCULATIONS\nREADY\n",
@@ -172,19 +179,7 @@ fn sw_typed_is_planned_and_executed() {
     s.sys.machine_mut().set_switches(0);
     let w = World::from_scenario(&sc);
     tell_the_table(&mut s, &w);
-    let xs = [(8, 9), (6, 1), (10, 10)];
-    let ys = [(1, 1), (13, 12)];
-    let host = switch(
-        &w,
-        &Situation {
-            objects: vec![index((4, 4)), index((12, 4))],
-            jaws: index((3, 2)),
-        },
-        0,
-        1,
-        &xs.map(index),
-        &ys.map(index),
-    );
+    let host = host_switch(&w);
     let (cost, i, j) = host.best.expect("a switch on this table");
     let t0 = s.sys.now();
     let before = s.text().len();
@@ -219,7 +214,7 @@ fn sw_typed_is_planned_and_executed() {
             "{name} at ({bx}, {by})"
         );
     }
-    let (jx, jy) = ys[j];
+    let (jx, jy) = YS[j];
     assert_eq!(
         (t.jaws.x_pulses, t.jaws.y_pulses),
         (100 * jx - 50, 100 * jy - 50),
