@@ -281,12 +281,7 @@ fn tk_typed_is_planned_and_executed() {
     let mut s = chapter5_common::typed_exec_session(&sc);
     let w = table::formal::World::from_scenario(&sc);
     let mut script = vec!["CL".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
+    script.extend(chapter5_common::wall_naming(&w));
     script.extend(["NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02"].map(String::from));
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));

@@ -58,12 +58,7 @@ fn host_switch(w: &World) -> table::formal::Switch {
 /// operator tells the planner what is on the table before SW.
 fn tell_the_table(s: &mut firmware_tests::Session, w: &World) {
     let mut lines = vec!["IS".to_string(), "03,02".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            lines.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
+    lines.extend(chapter5_common::wall_naming(w));
     lines.extend(["NM", "04,04", "A1", "NM", "12,04", "B1"].map(String::from));
     say(s, &lines);
 }

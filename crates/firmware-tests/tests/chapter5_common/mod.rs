@@ -469,18 +469,26 @@ pub fn figure13_host() -> table::formal::Doorway {
     .unwrap()
 }
 
+/// NM, the point and W for every wall point of `w`, in index order: the lines by which an
+/// operator tells the planner the walls before a Chapter V command.
+#[allow(dead_code)] // Each test binary uses its own part of this module.
+pub fn wall_naming(w: &table::formal::World) -> Vec<String> {
+    (0..225)
+        .filter(|&k| w.wall[k])
+        .flat_map(|k| {
+            let (x, y) = table::formal::point(k);
+            ["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]
+        })
+        .collect()
+}
+
 /// The lines that tell the planner where `sc`'s walls and Figure 13's blocks are (CL, then NM
 /// for every wall point, B1, B2 and A1, then IS at (3,2)), as an operator would type them.
 #[allow(dead_code)] // Each test binary uses its own part of this module.
 pub fn figure13_naming(sc: &Scenario) -> Vec<String> {
     let w = table::formal::World::from_scenario(sc);
     let mut script = vec!["CL".to_string()];
-    for k in 0..225 {
-        if w.wall[k] {
-            let (x, y) = table::formal::point(k);
-            script.extend(["NM".to_string(), format!("{x:02},{y:02}"), "W".to_string()]);
-        }
-    }
+    script.extend(wall_naming(&w));
     script.extend(
         [
             "NM", "07,08", "B1", "NM", "07,10", "B2", "NM", "04,04", "A1", "IS", "03,02",

@@ -25,10 +25,10 @@ use crate::devices::{HighSpeedPunch, HighSpeedReader, LineClock, Teletype};
 
 /// What IOP1 alone (the skip IOT) does on one device code, for the hot loop's inline answer
 /// ([`Slot::flag_test`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 ///
 /// `Extension` is the first variant, 0, so that the hot loop's first test of the kind (is it
 /// an extension device?) is a test for zero; the flag kinds come last.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum FlagKind {
     /// A device from outside the crate: call its `iot` through its vtable.
     Extension,
