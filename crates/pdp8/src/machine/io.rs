@@ -237,7 +237,7 @@ impl Io {
     /// device at all, whether it skips: it changes nothing, so the hot loop answers it inline
     /// and calls no device. `None`: run it by [`Io::loop_iot`].
     #[inline(always)]
-    pub(crate) fn flag_test(&self, (route, _): (Route, u8), ir: u16) -> Option<bool> {
+    pub(crate) fn flag_test(&self, route: Route, ir: u16) -> Option<bool> {
         match route.kind {
             FlagKind::Extension | FlagKind::None => None,
             FlagKind::Absent => Some(false),
@@ -253,15 +253,11 @@ impl Io {
     }
 
     /// A device IOT (code 01–77, reached by `route`) for the hot loop and the idle probe,
-    /// with L'AC = `lac` (the link in bit 12, see [`crate::cpu::Regs`]), at the end of the
-    /// IOT's time `now`, its pulses having started `pulse_delay` before: an extension device
-    /// is called through its vtable from here, inlined into the loop (one virtual call, its
-    /// box straight from the extension table); a standard device's flag test is answered
-    /// inline ([`Io::flag_test`]); any other IOT of a standard device goes to
-    /// [`Io::standard_iot`], out of line. The extension is tested first, so that its IOT pays
-    /// for one test of the route's kind, not two; AC and the pulse time are worked out inside
-    /// the branches that use them (given to the function ready-made, the compiler computed
-    /// them before the first test, on a flag test's path too).
+    /// with AC = `ac`, its pulses at `at`: an extension device is called through its vtable
+    /// from here, inlined into the loop (one virtual call, its box straight from the extension
+    /// table); a standard device's flag test is answered inline ([`Io::flag_test`]); any other
+    /// IOT of a standard device goes to [`Io::standard_iot`], out of line. The extension is
+    /// tested first, so that its IOT pays for one test of the route's kind, not two.
     ///
     /// Whether anything the loop must re-check (the next event, an interrupt request, a stop
     /// request) changed is left in `self.bus.lines.changed`: an IOT that only answered leaves
@@ -284,7 +280,7 @@ impl Io {
                 None => IotResult::unchanged(ac),
             });
         }
-        match self.flag_test((route, code), ir) {
+        match self.flag_test(route, ir) {
             Some(skip) => LoopIot::Answered(skip),
             None => LoopIot::Ran(self.standard_iot(ir, ac, at)),
         }
