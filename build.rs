@@ -135,10 +135,11 @@ fn embed_program(sources: &[PathBuf], start_label: &str, out: &Path, name: &str)
 }
 
 /// The symbols `manip8`'s console looks up in an embedded program (src/tui/belief.rs): the
-/// tables it draws, and the dialogue's state it explains a refused command by.
-const CONSOLE_SYMBOLS: [&str; 12] = [
+/// tables it draws, the dialogue's state it explains a refused command by, and whether the
+/// program has Chapter V's commands (C5TAB, docs/chapter5.md).
+const CONSOLE_SYMBOLS: [&str; 14] = [
     "PATH", "OBTABL", "WALTBL", "OBCNT", "WALCNT", "STRTK", "PATHOK", "EQOK", "HASPTH", "STOPPD",
-    "JAWS", "HELD",
+    "JAWS", "HELD", "LASTXY", "C5TAB",
 ];
 
 /// The symbols `manip8 run --svg-passes` stops Ford's algorithm at and reads its sweep state

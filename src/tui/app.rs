@@ -49,6 +49,8 @@ pub enum HelpPage {
     Keys,
     /// The planner's commands (the thesis's Appendix III).
     Planner,
+    /// Chapter V's commands (docs/chapter5.md), when the planner has them.
+    Chapter5,
 }
 
 /// What the loop should do after a key.
@@ -166,7 +168,8 @@ impl App {
                 self.help = match self.help {
                     None => Some(HelpPage::Keys),
                     Some(HelpPage::Keys) => Some(HelpPage::Planner),
-                    Some(HelpPage::Planner) => None,
+                    Some(HelpPage::Planner) if self.addresses.chapter5 => Some(HelpPage::Chapter5),
+                    Some(HelpPage::Planner | HelpPage::Chapter5) => None,
                 }
             }
             KeyCode::Char('b' | 'B') if ctrl => self.belief_layer = !self.belief_layer,

@@ -38,6 +38,10 @@ pub struct Addresses {
     pub jaws: u16,
     /// HELD: 16x + y of the object held, 0 for none (0044).
     pub held: u16,
+    /// LASTXY: 16x + y of the state the jaws last occupied, 0 when none is known.
+    pub lastxy: Option<u16>,
+    /// Whether the planner has Chapter V's commands (its table C5TAB: docs/chapter5.md).
+    pub chapter5: bool,
 }
 
 impl Addresses {
@@ -62,6 +66,8 @@ impl Addresses {
             stoppd: look("STOPPD"),
             jaws: look("JAWS").unwrap_or(0o0043),
             held: look("HELD").unwrap_or(0o0044),
+            lastxy: look("LASTXY"),
+            chapter5: look("C5TAB").is_some(),
         }
     }
 }

@@ -87,7 +87,7 @@ pub fn draw(frame: &mut Frame<'_>, app: &App, rs: &RigSystem<Table>) {
         super::ford_view::draw(frame, page, &app.ford_view, app.ford.as_ref());
     }
     if let Some(page) = app.help {
-        draw_help(frame, area, page);
+        draw_help(frame, area, page, app.addresses.chapter5);
     }
 }
 
@@ -534,10 +534,27 @@ pub const HELP_PLANNER: &[&str] = &[
     "IS, GO without a path, CY with empty jaws, …), the panel's border says.",
 ];
 
-fn draw_help(frame: &mut Frame<'_>, area: Rect, page: HelpPage) {
+/// The help's third page, when the planner has them: Chapter V's commands (docs/chapter5.md),
+/// what each prompts for and what it answers.
+pub const HELP_CHAPTER5: &[&str] = &[
+    "Chapter V's commands (beyond 1968: docs/chapter5.md)",
+    "  TK  NAME= A, CARRY TO (X, FINAL STATE=(L0   Take: A to X, the jaws to L0",
+    "  DW  as TK, then B= 1-3 blockers, L= 1-4 places xx,yy (spaces between):",
+    "      A to X through a blocked doorway: PUT B2 IN L2 ... PUT A1 IN X",
+    "  SW  NAME= A, B= B, X= 1-4 places for A, Y= 1-4 for the jaws:",
+    "      A and B trade places by the cheapest branch of eq. 6",
+    "  AS FO  plan by A* / by Ford's algorithm (the default) from now on",
+    "Each types its plan, COST= and its Pick-Put calculations (PC: the",
+    "passes). With every switch-register switch down the plan is then",
+    "executed by PK, CY and GO (collisions recovered); else only typed.",
+];
+
+fn draw_help(frame: &mut Frame<'_>, area: Rect, page: HelpPage, chapter5: bool) {
     let (lines, footer) = match page {
         HelpPage::Keys => (HELP_KEYS, " ^K: the planner's commands  Esc: close "),
+        HelpPage::Planner if chapter5 => (HELP_PLANNER, " ^K: Chapter V's  Esc: close "),
         HelpPage::Planner => (HELP_PLANNER, " ^K or Esc: close "),
+        HelpPage::Chapter5 => (HELP_CHAPTER5, " ^K or Esc: close "),
     };
     let w = area.width.min(76);
     let h = area.height.min(lines.len() as u16 + 2);

@@ -426,7 +426,11 @@ fn at_80_by_24_the_quit_hint_and_every_help_line_fit() {
         row(&b, 19)
     );
     // Both help pages, each line whole on its row of the screen (no line wraps or is cut).
-    for page in [draw::HELP_KEYS, draw::HELP_PLANNER] {
+    let mut pages = vec![draw::HELP_KEYS, draw::HELP_PLANNER];
+    if app.addresses.chapter5 {
+        pages.push(draw::HELP_CHAPTER5);
+    }
+    for page in pages {
         app.key(ctrl('k'), &mut rs);
         let b = frame(&app, &rs, 80, 24);
         let rows: Vec<String> = (0..24).map(|y| row(&b, y)).collect();
@@ -460,8 +464,21 @@ fn at_80_by_24_the_quit_hint_and_every_help_line_fit() {
         assert!(planner.contains(prompt), "{prompt}");
     }
     assert!(planner.contains("rest of the line is thrown away"));
+    // Chapter V's page, when the planner has it, lists its commands and their prompts.
+    let chapter5 = draw::HELP_CHAPTER5.join("\n");
+    for word in super::refusal::CHAPTER5_COMMANDS.iter().chain(&[
+        "NAME=",
+        "CARRY TO (",
+        "FINAL STATE=(",
+        "B=",
+        "L=",
+        "X=",
+        "Y=",
+    ]) {
+        assert!(chapter5.contains(word), "{word} is not in Chapter V's help");
+    }
     app.key(ctrl('k'), &mut rs);
-    assert_eq!(app.help, None, "the third Ctrl-K closes the help");
+    assert_eq!(app.help, None, "the last Ctrl-K closes the help");
 }
 
 #[test]
