@@ -16,6 +16,10 @@ use table::{Scenario, Table};
 pub const SOURCES: &[(&str, &str)] = &[
     ("defs.pa", include_str!("../../../firmware/planner/defs.pa")),
     (
+        "optdefs.pa",
+        include_str!("../../../firmware/planner/optdefs.pa"),
+    ),
+    (
         "page0.pa",
         include_str!("../../../firmware/planner/page0.pa"),
     ),
@@ -73,6 +77,10 @@ pub const SOURCES: &[(&str, &str)] = &[
     (
         "pathed.pa",
         include_str!("../../../firmware/planner/pathed.pa"),
+    ),
+    (
+        "option.pa",
+        include_str!("../../../firmware/planner/option.pa"),
     ),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
@@ -159,6 +167,36 @@ pub fn is_chapter5(name: &str) -> bool {
 pub fn assemble_planner(options: &[(&str, &str)]) -> pal8::Assembly {
     let mut sources: Vec<pal8::Source> = Vec::new();
     for (name, text) in SOURCES.iter().filter(|(n, _)| !is_chapter5(n)) {
+        if *name == "end.pa" {
+            sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
+        }
+        sources.push(pal8::Source::new(*name, *text));
+    }
+    pal8::assemble(&sources, &pal8::Options::default())
+}
+
+/// The option of ours (docs/firmware.md, "The option page"): its switch, assembled first, and
+/// its page, 7400-7577, assembled last. The built-in planner has both; the thesis-map build
+/// neither.
+pub const OPTION_FILES: [&str; 2] = ["optdefs.pa", "option.pa"];
+
+/// The option's page: 7400-7577 (page 36), outside the thesis's map.
+pub const OPTION_PAGE: std::ops::RangeInclusive<u16> = 0o7400..=0o7577;
+
+/// Whether `name` is one of the option's two files ([`OPTION_FILES`]).
+pub fn is_option(name: &str) -> bool {
+    OPTION_FILES.contains(&name)
+}
+
+/// Assembles the thesis-map build: the planner alone ([`assemble_planner`]) without the option
+/// of ours, with `options` (such as [`MAZE`]) placed just before `end.pa`. Everything it loads
+/// lies inside the thesis's map (tests/firmware_map.rs).
+pub fn assemble_thesis_map(options: &[(&str, &str)]) -> pal8::Assembly {
+    let mut sources: Vec<pal8::Source> = Vec::new();
+    for (name, text) in SOURCES
+        .iter()
+        .filter(|(n, _)| !is_chapter5(n) && !is_option(n))
+    {
         if *name == "end.pa" {
             sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
         }
@@ -416,6 +454,16 @@ impl Session {
     /// The planner alone ([`assemble_planner`], with `options`) on `scenario`, started at 5000.
     pub fn planner_alone(scenario: &Scenario, options: &[(&str, &str)]) -> Self {
         Self::with_assembly(scenario, assemble_planner(options), RigOptions::default())
+    }
+
+    /// The thesis-map build ([`assemble_thesis_map`], with `options`) on `scenario`, started
+    /// at 5000: the planner without the option of ours.
+    pub fn thesis_map(scenario: &Scenario, options: &[(&str, &str)]) -> Self {
+        Self::with_assembly(
+            scenario,
+            assemble_thesis_map(options),
+            RigOptions::default(),
+        )
     }
 
     /// The image `asm` (which must have assembled cleanly) on `scenario`, started at 5000.
