@@ -47,7 +47,23 @@ fn main() {
         .map(|l| planner.join(l))
         .collect();
     embed_program(&planner_sources, "START", &out, "planner");
+    // The thesis-map build (docs/firmware.md, "The option page"): the same sources without the
+    // option of ours (its switch and its page), every word inside the thesis's map.
+    let thesis_sources: Vec<PathBuf> = planner_sources
+        .iter()
+        .filter(|p| {
+            !p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| PLANNER_OPTION.contains(&n))
+        })
+        .cloned()
+        .collect();
+    embed_program(&thesis_sources, "START", &out, "planner_thesis");
 }
+
+/// The option of ours: its switch (assembled first) and its page (7400–7577), the two files
+/// the thesis-map build leaves out.
+const PLANNER_OPTION: [&str; 2] = ["optdefs.pa", "option.pa"];
 
 /// Assembles `sources` (one program, in order) and writes `<name>_image.rs` (a
 /// `&[(address, word)]` literal),

@@ -84,6 +84,12 @@ pub struct FirmwareArgs {
     /// Print the planner's words per page against the thesis's memory map (docs/firmware.md).
     #[arg(long)]
     pub budget: bool,
+    /// The thesis-map build instead: the planner without the option of ours (page 7400–7577:
+    /// EST's lateral estimate, the width typed after a grip, TOUCHED WITH SENSORS OFF, RETREAT
+    /// BLOCKED), every word inside the thesis's map. For --bin, --list and --budget; run the
+    /// tape with `manip8 run --firmware FILE.bin`.
+    #[arg(long)]
+    pub no_option: bool,
 }
 
 /// The processor model to emulate.

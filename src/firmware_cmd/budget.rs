@@ -12,6 +12,10 @@ const PATH: std::ops::RangeInclusive<u16> = 0o3300..=0o3377;
 /// docs/chapter5.md): 5200–7577, below the loaders' page.
 pub const EXTENSION: std::ops::RangeInclusive<u16> = 0o5200..=0o7577;
 
+/// The option of ours (docs/firmware.md, "The option page"): refinements the thesis does not
+/// name, assembled on this one page outside the map; the thesis-map build leaves it out.
+pub const OPTION: std::ops::RangeInclusive<u16> = 0o7400..=0o7577;
+
 /// Whether `address` lies inside the thesis's map: 0000–1777 or 3000–5177, the path excepted.
 pub fn inside_map(address: u16) -> bool {
     (address <= 0o1777 || (0o3000..=0o5177).contains(&address)) && !PATH.contains(&address)
@@ -37,16 +41,26 @@ pub struct Budget {
     pub inside: usize,
     /// Words loaded into the zeroed tables and rings (not program or constants).
     pub tables: usize,
-    /// Words of the extension (Chapter V) in [`EXTENSION`], when the image has it: not the
-    /// planner's, so not counted in its totals.
+    /// Words of the extension (Chapter V) in [`EXTENSION`] but not on [`OPTION`]'s page, when
+    /// the image has it: not the planner's, so not counted in its totals.
     pub extension: Option<usize>,
+    /// Words of the option of ours on [`OPTION`]'s page, when the image has it: the planner's
+    /// (loaded, outside the map), but not its program proper.
+    pub option: Option<usize>,
 }
 
 impl Budget {
     /// Counts `image` ((address, word) pairs); `tables` are the address ranges of the zeroed
     /// tables and rings (OBTABL, WALTBL, the keyboard and printer rings). With `extension`
-    /// the image holds Chapter V, and every word in [`EXTENSION`] is its.
-    pub fn of(image: &[(u16, u16)], tables: &[std::ops::Range<u16>], extension: bool) -> Budget {
+    /// the image holds Chapter V, and every word in [`EXTENSION`] is its but those on the
+    /// option's page when `option`; with `option` the image holds the option of ours, every
+    /// word on [`OPTION`]'s page.
+    pub fn of(
+        image: &[(u16, u16)],
+        tables: &[std::ops::Range<u16>],
+        extension: bool,
+        option: bool,
+    ) -> Budget {
         let mut counts = [0usize; 32];
         let mut inside = 0;
         let mut in_tables = 0;
@@ -66,25 +80,33 @@ impl Budget {
                 words: counts[usize::from(page)],
             })
             .collect();
-        let extension =
-            extension.then(|| image.iter().filter(|(a, _)| EXTENSION.contains(a)).count());
+        let on_option = |a: &u16| option && OPTION.contains(a);
+        let extension = extension.then(|| {
+            image
+                .iter()
+                .filter(|(a, _)| EXTENSION.contains(a) && !on_option(a))
+                .count()
+        });
+        let option = option.then(|| image.iter().filter(|(a, _)| on_option(a)).count());
         Budget {
             pages,
             loaded: image.len(),
             inside,
             tables: in_tables,
             extension,
+            option,
         }
     }
 
-    /// The planner's words: everything loaded but the extension's.
+    /// The planner's words: everything loaded but the extension's (the option's included).
     pub fn planner(&self) -> usize {
         self.loaded - self.extension.unwrap_or(0)
     }
 
-    /// The planner's program and constants: its words but the zeroed tables and rings.
+    /// The planner proper's program and constants: its words but the zeroed tables and rings
+    /// and the option's.
     pub fn program(&self) -> usize {
-        self.planner() - self.tables
+        self.planner() - self.tables - self.option.unwrap_or(0)
     }
 
     /// The table as Markdown (page, addresses, words, free), then the totals.
@@ -99,6 +121,8 @@ impl Budget {
             let free = usable.saturating_sub(p.words);
             let place = if (first..first + 0o200).all(inside_map) {
                 ""
+            } else if self.option.is_some() && OPTION.contains(&first) {
+                " (the option of ours)"
             } else if self.extension.is_some() && EXTENSION.contains(&first) {
                 " (Chapter V)"
             } else if (first..first + 0o200).any(inside_map) {
@@ -126,10 +150,17 @@ impl Budget {
             ),
             None => ("", String::new()),
         };
+        let (proper, option) = match self.option {
+            Some(n) => (
+                " of the planner proper",
+                format!("; {n} words of the option of ours on 7400–7577"),
+            ),
+            None => ("", String::new()),
+        };
         writeln!(
             out,
-            "\n{} words{whose} loaded, {} inside the map (0000–1777, 3000–5177 but 3300–3377), {} outside; \
-             {} of program and constants ({} in the zeroed tables and rings){}.{extension}",
+            "\n{} words{whose} loaded, {} inside the map (0000–1777, 3000–5177 but 3300–3377), {} outside{option}; \
+             {} of program and constants{proper} ({} in the zeroed tables and rings){}.{extension}",
             self.planner(),
             self.inside,
             self.planner() - self.inside,
@@ -169,7 +200,7 @@ mod tests {
     fn pages_and_totals_are_counted() {
         let image = [(0o0, 1), (0o1, 2), (0o200, 3), (0o3600, 0), (0o5200, 4)];
         let tables = [0o3600..0o4000, 0o3200..0o3200];
-        let b = Budget::of(&image, &tables, false);
+        let b = Budget::of(&image, &tables, false, false);
         assert_eq!(b.loaded, 5);
         assert_eq!(b.inside, 4);
         assert_eq!(b.tables, 1);
@@ -187,7 +218,7 @@ mod tests {
     #[test]
     fn an_extensions_words_are_counted_apart_from_the_planners() {
         let image = [(0o0, 1), (0o200, 3), (0o5000, 2), (0o5200, 4), (0o7577, 5)];
-        let b = Budget::of(&image, &[], true);
+        let b = Budget::of(&image, &[], true, false);
         assert_eq!((b.loaded, b.inside, b.extension), (5, 3, Some(2)));
         assert_eq!((b.planner(), b.program()), (3, 3));
         let text = b.render();
@@ -206,12 +237,35 @@ mod tests {
             "{text}"
         );
         // Without it, the same words are the planner's, outside the map.
-        let text = Budget::of(&image, &[], false).render();
+        let text = Budget::of(&image, &[], false, false).render();
         assert!(
             text.contains("| 25 | 5200–5377 | 1 | 127 (outside the map) |"),
             "{text}"
         );
         assert!(text.contains("5 words loaded, 3 inside the map"), "{text}");
+    }
+
+    #[test]
+    fn the_options_words_are_counted_apart_from_the_planner_propers() {
+        let image = [(0o0, 1), (0o200, 3), (0o5000, 2), (0o7400, 4), (0o7577, 5)];
+        let b = Budget::of(&image, &[], false, true);
+        assert_eq!((b.loaded, b.inside, b.option), (5, 3, Some(2)));
+        assert_eq!((b.planner(), b.program()), (5, 3));
+        let text = b.render();
+        assert!(
+            text.contains("| 36 | 7400–7577 | 2 | 126 (the option of ours) |"),
+            "{text}"
+        );
+        assert!(
+            text.contains("5 words loaded, 3 inside the map")
+                && text.contains(", 2 outside; 2 words of the option of ours on 7400–7577; 3 of program and constants of the planner proper"),
+            "{text}"
+        );
+        // With Chapter V too, the option's page is not Chapter V's.
+        let image = [(0o0, 1), (0o5200, 3), (0o7400, 4)];
+        let b = Budget::of(&image, &[], true, true);
+        assert_eq!((b.extension, b.option), (Some(1), Some(1)));
+        assert_eq!((b.planner(), b.program()), (2, 1));
     }
 
     #[test]

@@ -1,16 +1,21 @@
 //! The assembled planner against the memory map of Appendix III's Table I.
 
 use firmware_tests::{
-    MAZE, ORDER, SOURCES, Session, addr, assemble, jms_i_calls, maze_cells, walls_option,
+    MAZE, OPTION_PAGE, ORDER, SOURCES, Session, addr, assemble, assemble_planner,
+    assemble_thesis_map, jms_i_calls, maze_cells, walls_option,
 };
 use pdp8::time::SECOND;
 use rig::SessionStop;
 use table::Scenario;
 
-/// Ceilings on what issue 11 has won so far (docs/firmware.md, words per page).
-const PROGRAM_CEILING: usize = 2021;
-/// Words outside the map at most.
-const OUTSIDE_CEILING: usize = 185;
+/// Ceilings on what issue 11 has won (docs/firmware.md, words per page): the planner proper's
+/// program and constants with the option of ours assembled in (the built-in image: the hooks
+/// cost it two words) and without it (the thesis-map build).
+const PROGRAM_CEILING: usize = 1913;
+/// The thesis-map build's program and constants at most.
+const THESIS_MAP_CEILING: usize = 1911;
+/// The option's words at most (all on 7400-7577; issue 11 allows one page, 128).
+const OPTION_CEILING: usize = 119;
 
 /// Inside the thesis's map (Appendix III): 0000-1777 and 3000-5177, but not the path
 /// (3300-3377), which the program fills at run time; nor the graph (2000-2777).
@@ -19,10 +24,9 @@ fn inside_map(address: u16) -> bool {
         && !(0o3300..=0o3377).contains(&address)
 }
 
+/// Where the built-in planner may load a word: inside the map, or on the option's page.
 fn allowed(address: u16) -> bool {
-    // Inside the map, or part 2's remaining overflow in 5200-7577 (docs/firmware.md: issue 11
-    // is not met yet); never the graph, the path or 7600-7777 (the loaders).
-    inside_map(address) || (0o5200..=0o7577).contains(&address)
+    inside_map(address) || OPTION_PAGE.contains(&address)
 }
 
 /// The words of program and constants: everything loaded but the zeroed tables (OBTABL and
@@ -34,7 +38,17 @@ fn program_words(asm: &pal8::Assembly) -> usize {
     let tables = [obtabl..walend, kbuf..kbuf + 0o20, pbuf..pbuf + 0o40];
     asm.image
         .iter()
-        .filter(|(l, _)| !tables.iter().any(|r| r.contains(&l.address)))
+        .filter(|(l, _)| {
+            !tables.iter().any(|r| r.contains(&l.address)) && !OPTION_PAGE.contains(&l.address)
+        })
+        .count()
+}
+
+/// The words the option of ours loads (all on its page, [`allowed`]).
+fn option_words(asm: &pal8::Assembly) -> usize {
+    asm.image
+        .iter()
+        .filter(|(l, _)| OPTION_PAGE.contains(&l.address))
         .count()
 }
 
@@ -64,10 +78,11 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
         );
         words += 1;
     }
-    // The thesis: about 2000 words of program. Ours is larger (docs/firmware.md reports it
-    // page by page, `manip8 firmware --budget`); these ceilings keep what issue 11 has won
+    // The thesis: about 2000 words of program. These ceilings keep what issue 11 has won
     // (2751 words of program and 1053 outside the map before it, 2527 and 664 at the start
-    // of its third round, 2363 and 462 at the start of its fourth, 2099 and 189 of its sixth).
+    // of its third round, 2363 and 462 at the start of its fourth, 2099 and 189 of its sixth,
+    // 2021 and 185 after it; since its seventh the planner proper is inside the map and only
+    // the option of ours, on its own page, is outside).
     let program = program_words(&asm);
     let outside = asm
         .image
@@ -75,9 +90,10 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
         .filter(|(l, _)| !inside_map(l.address))
         .count();
     assert!(program <= PROGRAM_CEILING, "{program} words of program");
+    assert_eq!(outside, option_words(&asm), "words outside the map not the option's");
     assert!(
-        outside <= OUTSIDE_CEILING,
-        "{outside} words outside the map"
+        (1..=OPTION_CEILING).contains(&outside),
+        "{outside} words of the option"
     );
     assert!(words >= 1000, "{words} words: the planner is not all there");
     // The rings lie below the path on page 15, the tables on page 17.
@@ -86,19 +102,86 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
     assert_eq!(asm.symbol("START").map(|s| s.value), Some(addr::START));
 }
 
-/// Issue 11's target: every word inside the map, at most 2000 of program and constants.
+/// Issue 11's target: the planner without the option of ours (the thesis-map build), every word
+/// inside the map, at most 2000 of program and constants.
 #[test]
-#[ignore = "issue 11 not met yet: docs/firmware.md, words per page"]
 fn the_planner_fits_the_thesiss_memory_map() {
-    let asm = assemble(&[]);
+    let asm = assemble_thesis_map(&[]);
+    let messages: Vec<String> = asm.diagnostics.iter().map(|d| d.render()).collect();
+    assert!(messages.is_empty(), "{}", messages.join("\n"));
     let outside: Vec<String> = asm
         .image
         .iter()
-        .filter(|(l, _)| !inside_map(l.address))
-        .map(|(l, _)| format!("{:04o}", l.address))
+        .filter(|(l, _)| l.field != 0 || !inside_map(l.address))
+        .map(|(l, _)| format!("{:o}:{:04o}", l.field, l.address))
         .collect();
-    assert!(outside.is_empty(), "{} words outside", outside.len());
-    assert!(program_words(&asm) <= 2000);
+    assert!(outside.is_empty(), "{} words outside: {outside:?}", outside.len());
+    let program = program_words(&asm);
+    assert!(program <= 2000, "{program} words of program");
+    assert!(
+        program <= THESIS_MAP_CEILING,
+        "{program} words of program (the ceiling won: {THESIS_MAP_CEILING})"
+    );
+    // Nothing of the option is there: its routines are not assembled, the hooks neither.
+    for name in ["OPTPG", "ELAT", "TYPWID", "RTBM", "MTCH", "LTAB"] {
+        assert!(asm.symbol(name).is_none(), "{name} in the thesis-map build");
+    }
+    // The routines the thesis names are all there, on Table I's pages where it names one.
+    let page = |name: &str| asm.symbol(name).map(|s| s.value >> 7);
+    for (name, p) in [
+        ("CMD", 0o1),
+        ("ALGRTM", 0o2),
+        ("GTPATH", 0o6),
+        ("IS", 0o3),
+        ("GO", 0o4),
+        ("ISR", 0o5),
+        ("SETGR", 0o14),
+        ("MESAGE", 0o16),
+        ("PK", 0o21),
+        ("CY", 0o21),
+        ("PLAN", 0o21),
+        ("OP", 0o22),
+        ("START", 0o24),
+        ("EST", 0o24),
+        ("CMDHK", 0o3),
+    ] {
+        assert_eq!(page(name), Some(p), "{name}");
+    }
+}
+
+/// With the option of ours (the built-in image) the planner proper is the same size but for the
+/// hooks, and the only words beyond the thesis-map build's are the option's, on 7400-7577: as
+/// many as docs/firmware.md's budget (`manip8 firmware --budget`) says.
+#[test]
+fn the_option_is_one_page_and_the_budget_counts_it() {
+    let with = assemble(&[]);
+    let without = assemble_thesis_map(&[]);
+    assert!(!with.has_errors() && !without.has_errors());
+    let beyond: Vec<u16> = with
+        .image
+        .iter()
+        .map(|(l, _)| l.address)
+        .filter(|&a| !inside_map(a))
+        .collect();
+    assert!(
+        beyond.iter().all(|a| OPTION_PAGE.contains(a)),
+        "outside the map and off the option's page: {beyond:?}"
+    );
+    let option = option_words(&with);
+    assert_eq!(beyond.len(), option);
+    assert!(option <= 128 && option <= OPTION_CEILING, "{option} words");
+    // The hooks: what the option costs the planner proper inside the map.
+    let hooks = program_words(&with) as isize - program_words(&without) as isize;
+    assert!((0..=4).contains(&hooks), "{hooks} words of hooks");
+    // The budget line of docs/firmware.md (checked against the command by the manip8 crate's
+    // own test) says the same: "... N words of the option on 7400–7577".
+    let doc = include_str!("../../../docs/firmware.md");
+    let said = format!("{option} words of the option of ours on 7400–7577");
+    assert!(doc.contains(&said), "docs/firmware.md does not say: {said}");
+    // The thesis-map build is the planner alone less the option's two files: the same
+    // sources the built-in planner has, the option left out.
+    let alone = assemble_planner(&[]);
+    assert_eq!(option_words(&alone), option);
 }
 
 #[test]
@@ -138,6 +221,8 @@ fn the_documented_addresses_are_where_the_labels_are() {
     assert_eq!(page("OP"), Some(0o22));
     assert_eq!(page("CL"), Some(0o22));
     assert_eq!(page("START"), Some(0o24));
+    assert_eq!(page("EST"), Some(0o24), "contact sensor interpretation");
+    assert_eq!(page("PLAN"), Some(0o21), "PK and CY's planning");
     // The defaults: criterion 64, orthogonal 2, diagonal 3, 200 pulses/s, 100 per step.
     let word = |a: u16| asm.image.get(0, a);
     assert_eq!(word(addr::CRIT), Some(64));
