@@ -220,3 +220,30 @@ fn a_blocked_retreat_ends_at_ready_and_rt_finishes_it() {
     assert_eq!(s.jaws(), (850, 150), "at (9, 2) after the retreat and the new path");
     assert_eq!(lost(&s), (0, 0, 0));
 }
+
+/// Wide-open jaws at (8, 8) going north one step, an unknown block on (9, 9): only the east
+/// finger's north end meets it. The built-in planner's lateral estimate (the option's ELAT:
+/// one finger's end alone, H + 40 toward that finger) names the block's point (9, 9)
+/// (`firmware_review.rs`); without it EST takes the centre in line with the jaws, (8, 9). The
+/// collision procedure is the same: undone exactly, the name asked for and entered there, the
+/// goal (8, 9) now held: NO PATH.
+#[test]
+fn without_the_lateral_estimate_a_finger_ends_contact_is_taken_in_line() {
+    let mut s = thesis_map(
+        "[jaws]\ngrid = [8, 8]\nopening = 1.50\n[[block]]\nname = \"B\"\nat = [8.500, 8.500]\n",
+    );
+    assert!(s.converse(
+        &["IS", "08,08", "FS", "08,09", "GO"],
+        &mut |_| "B1".to_string(),
+        120 * S
+    ));
+    let text = s.text();
+    assert!(
+        text.ends_with("GO\nCOLLISION\nOBJECT AT (08,09)\nNAME=B1\nNO PATH\nREADY\n"),
+        "{text}"
+    );
+    assert_eq!(s.word(addr::OBTABL + 1), xy(8, 9));
+    assert_eq!((s.var("LASTXY"), s.var("PART")), (xy(8, 8), 0));
+    assert_eq!(s.jaws(), (750, 750));
+    assert_eq!(lost(&s), (0, 0, 0));
+}
