@@ -23,8 +23,7 @@ const THESIS_BIN: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/planner_thes
 /// The thesis-map build's listing.
 const THESIS_LIST: &str = include_str!(concat!(env!("OUT_DIR"), "/planner_thesis.lst"));
 /// The thesis-map build's memory image.
-const THESIS_IMAGE: &[(u16, u16)] =
-    include!(concat!(env!("OUT_DIR"), "/planner_thesis_image.rs"));
+const THESIS_IMAGE: &[(u16, u16)] = include!(concat!(env!("OUT_DIR"), "/planner_thesis_image.rs"));
 
 /// One of the two built-in builds of the planner: its tape, listing and image.
 #[derive(Debug, Clone, Copy)]
@@ -118,7 +117,8 @@ mod tests {
             .split("### Words per page")
             .nth(nth)
             .expect("docs/firmware.md has the budget section");
-        let numbered = |l: &&str| l.starts_with("| ") && l.as_bytes().get(2).is_some_and(u8::is_ascii_digit);
+        let numbered =
+            |l: &&str| l.starts_with("| ") && l.as_bytes().get(2).is_some_and(u8::is_ascii_digit);
         let doc_rows: Vec<&str> = section
             .lines()
             .skip_while(|l| !l.starts_with("| page"))
@@ -142,7 +142,11 @@ mod tests {
     fn the_documents_budget_tables_are_the_commands() {
         let doc = include_str!("../docs/firmware.md");
         check_table(doc, 1, &planner_budget(false).expect("the budget"));
-        check_table(doc, 2, &planner_budget(true).expect("the thesis-map budget"));
+        check_table(
+            doc,
+            2,
+            &planner_budget(true).expect("the thesis-map budget"),
+        );
     }
 
     /// The thesis-map build has nothing outside the map and no option; the built-in one has

@@ -90,7 +90,11 @@ fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
         .filter(|(l, _)| !inside_map(l.address))
         .count();
     assert!(program <= PROGRAM_CEILING, "{program} words of program");
-    assert_eq!(outside, option_words(&asm), "words outside the map not the option's");
+    assert_eq!(
+        outside,
+        option_words(&asm),
+        "words outside the map not the option's"
+    );
     assert!(
         (1..=OPTION_CEILING).contains(&outside),
         "{outside} words of the option"
@@ -115,7 +119,11 @@ fn the_planner_fits_the_thesiss_memory_map() {
         .filter(|(l, _)| l.field != 0 || !inside_map(l.address))
         .map(|(l, _)| format!("{:o}:{:04o}", l.field, l.address))
         .collect();
-    assert!(outside.is_empty(), "{} words outside: {outside:?}", outside.len());
+    assert!(
+        outside.is_empty(),
+        "{} words outside: {outside:?}",
+        outside.len()
+    );
     let program = program_words(&asm);
     assert!(program <= 2000, "{program} words of program");
     assert!(

@@ -168,7 +168,10 @@ fn with_the_sensors_off_the_jaws_push_and_nothing_is_said() {
         60 * S
     ));
     let text = s.text();
-    assert!(text.ends_with("FS\nFINAL STATE=(05,08)\nREADY\nGO\nREADY\n"), "{text}");
+    assert!(
+        text.ends_with("FS\nFINAL STATE=(05,08)\nREADY\nGO\nREADY\n"),
+        "{text}"
+    );
     assert!(!text.contains("TOUCHED"));
     assert!(!on_point(&s, "A", (5.0, 5.0)), "A was pushed");
     assert!(s.var("TOUCHD") >= 1, "the contact was noted, not reported");
@@ -198,7 +201,10 @@ fn a_blocked_retreat_ends_at_ready_and_rt_finishes_it() {
     s.sys.type_text("H");
     assert!(s.until_ready(10 * S), "{}", s.text());
     let (x, _) = s.jaws();
-    assert!((551..650).contains(&x), "part of the way into the second step: {x}");
+    assert!(
+        (551..650).contains(&x),
+        "part of the way into the second step: {x}"
+    );
     let face = f64::from(x - 25) / 100.0;
     s.sys
         .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
@@ -217,7 +223,11 @@ fn a_blocked_retreat_ends_at_ready_and_rt_finishes_it() {
         .expect("room for A");
     assert!(s.converse(&["RT"], &mut |_| unreachable!(), 60 * S));
     assert!(s.text().ends_with("RT\nREADY\n"), "{}", s.text());
-    assert_eq!(s.jaws(), (850, 150), "at (9, 2) after the retreat and the new path");
+    assert_eq!(
+        s.jaws(),
+        (850, 150),
+        "at (9, 2) after the retreat and the new path"
+    );
     assert_eq!(lost(&s), (0, 0, 0));
 }
 
