@@ -177,7 +177,9 @@ fn the_option_is_one_page_and_the_budget_counts_it() {
     );
     let option = option_words(&with);
     assert_eq!(beyond.len(), option);
-    assert!(option <= 128 && option <= OPTION_CEILING, "{option} words");
+    // One page at most (issue 11's limit, 128), and no more than this round's.
+    const { assert!(OPTION_CEILING <= 128) };
+    assert!(option <= OPTION_CEILING, "{option} words");
     // The hooks: what the option costs the planner proper inside the map.
     let hooks = program_words(&with) as isize - program_words(&without) as isize;
     assert!((0..=4).contains(&hooks), "{hooks} words of hooks");
