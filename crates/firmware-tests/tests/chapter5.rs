@@ -370,9 +370,8 @@ fn ford_time_per_point_pair_is_the_thesis_order() {
     }
 }
 
-/// The words each Chapter V page holds, as docs/chapter5.md's table says (the planning test
-/// image has pages 25-35 as the built-in image will; the execution's page from its own image,
-/// where it sits alone on page 34).
+/// The words each Chapter V page holds, as docs/chapter5.md's table says (the test image has
+/// pages 25-35 as the built-in image will), and the page 36 they leave free.
 #[test]
 fn chapter5_pages_are_the_documents() {
     let per_page = |asm: &pal8::Assembly, page: u16| {
@@ -385,28 +384,23 @@ fn chapter5_pages_are_the_documents() {
     };
     let plan = chapter5_common::assemble();
     assert!(!plan.has_errors());
-    let exec = chapter5_common::assemble_exec();
-    assert!(!exec.has_errors());
-    let built_in = chapter5_common::built_in();
-    let pages: [(&str, String); 9] = [
-        ("ch5dw.pa", per_page(&plan, 0o25).to_string()),
-        ("ch5tree.pa", per_page(&plan, 0o26).to_string()),
-        ("ch5stack.pa", per_page(&plan, 0o27).to_string()),
-        ("ch5take.pa", per_page(&plan, 0o30).to_string()),
-        ("ch5astar.pa", per_page(&plan, 0o31).to_string()),
-        ("ch5res.pa", per_page(&plan, 0o32).to_string()),
-        ("ch5cmd.pa", per_page(&plan, 0o33).to_string()),
-        (
-            "ch5sw.pa",
-            format!("{} + {}", per_page(&plan, 0o34), per_page(&plan, 0o35)),
-        ),
-        (
-            "ch5exec.pa",
-            per_page(&exec, if built_in { 0o36 } else { 0o34 }).to_string(),
-        ),
+    let files = [
+        "ch5dw.pa",
+        "ch5tree.pa",
+        "ch5stack.pa",
+        "ch5take.pa",
+        "ch5astar.pa",
+        "ch5res.pa",
+        "ch5cmd.pa",
+        "ch5sw.pa",
+        "ch5exec.pa",
     ];
     let doc = include_str!("../../../docs/chapter5.md");
-    for (file, words) in &pages {
+    for (file, page) in files
+        .iter()
+        .zip([0o25, 0o26, 0o27, 0o30, 0o31, 0o32, 0o33, 0o34, 0o35])
+    {
+        let words = per_page(&plan, page);
         println!("{file}: {words}");
         let line = doc
             .lines()
@@ -420,15 +414,14 @@ fn chapter5_pages_are_the_documents() {
 }
 
 /// Chapter V beside the planner (docs/chapter5.md, "Where Chapter V lives"): every word it adds
-/// lies in 5200-7577 (never in the loaders' page, 7600-7777), and of the planner's words it
-/// changes only the hooks it sets at assembly time, XCMD and XRDY; SPATH stays Ford's until
-/// AS. Checked on the image with the execution: the built-in planner once Chapter V is in
-/// `order.txt`, before that the execution's test image (the planner as it is, `ch5exec.pa` on
-/// page 34).
+/// lies in 5200-7377 (pages 25-35: page 36, 7400-7577, is left to the planner's option page,
+/// issue 11), and of the planner's words it changes only the hooks it sets at assembly time,
+/// XCMD and XRDY; SPATH stays Ford's until AS. Checked on the test image against the planner
+/// placed as there (the built-in planner once Chapter V is in `order.txt`).
 #[test]
-fn chapter5_adds_words_only_in_5200_7577_and_sets_only_its_hooks() {
-    let planner = firmware_tests::assemble_planner(&[]);
-    let with = chapter5_common::assemble_exec();
+fn chapter5_adds_words_only_in_5200_7377_and_sets_only_its_hooks() {
+    let planner = chapter5_common::assemble_planner_placed();
+    let with = chapter5_common::assemble();
     assert!(!planner.has_errors() && !with.has_errors());
     let at = |name: &str| with.symbol(name).map(|s| s.value).expect(name);
     let hooks = [at("XCMD"), at("XRDY")];
@@ -441,8 +434,8 @@ fn chapter5_adds_words_only_in_5200_7577_and_sets_only_its_hooks() {
             Some(p) => panic!("the planner's word at {a:04o} changed: {p:04o} to {w:04o}"),
             None => {
                 assert!(
-                    (0o5200..=0o7577).contains(&a),
-                    "Chapter V's word at {a:04o} is outside 5200-7577"
+                    (0o5200..=0o7377).contains(&a),
+                    "Chapter V's word at {a:04o} is outside 5200-7377"
                 );
                 ours += 1;
             }
@@ -456,14 +449,12 @@ fn chapter5_adds_words_only_in_5200_7577_and_sets_only_its_hooks() {
         );
     }
     assert_eq!(with.image.get(0, at("XRDY")), Some(at("EXHK")));
+    assert_eq!(with.image.get(0, at("XCMD")), Some(at("CH5CMD")));
     assert_eq!(with.image.get(0, at("SPATH")), Some(at("ALGRTM")));
-    if chapter5_common::built_in() {
-        assert_eq!(with.image.get(0, at("XCMD")), Some(at("CH5CMD")));
-        let total = format!("{} {:03} words in all", ours / 1000, ours % 1000);
-        assert!(
-            include_str!("../../../docs/chapter5.md").contains(&total),
-            "docs/chapter5.md does not say {total}"
-        );
-    }
+    let total = format!("{} {:03} words in all", ours / 1000, ours % 1000);
+    assert!(
+        include_str!("../../../docs/chapter5.md").contains(&total),
+        "docs/chapter5.md does not say {total}"
+    );
     println!("{ours} words of Chapter V");
 }

@@ -12,7 +12,7 @@ use table::{Scenario, Table};
 pub const S: Nanos = SECOND;
 
 /// Chapter V's sources (docs/chapter5.md, "Where Chapter V lives"), assembled after the
-/// planner's and before `end.pa`, each on its own page of 5200-6777.
+/// planner's and before `end.pa`, each on its own page of 5200-7377 (pages 25-35).
 pub const CH5: &[(&str, &str)] = &[
     (
         "ch5dw.pa",
@@ -46,26 +46,20 @@ pub const CH5: &[(&str, &str)] = &[
         "ch5sw.pa",
         include_str!("../../../../firmware/planner/ch5sw.pa"),
     ),
+    (
+        "ch5exec.pa",
+        include_str!("../../../../firmware/planner/ch5exec.pa"),
+    ),
 ];
-
-/// The execution of TK, SW and DW (PK, CY and plain paths from the units of a plan): only in
-/// an image with part 2 (PLAN, SENSE, PDONE), so not in the test image of today's planner.
-pub const CH5_EXEC: (&str, &str) = (
-    "ch5exec.pa",
-    include_str!("../../../../firmware/planner/ch5exec.pa"),
-);
 
 /// The planner's sources that still sit in 5200-7577 (issue 11 has moved all of part 2 into the
 /// thesis's map but EST, page 26, and PLAN, page 27), and where the test image puts them: above
-/// Chapter V, in 7400-7777 (pages 36 and 37; nothing of the test image uses the loaders' page).
+/// Chapter V (5200-7377), on pages 36 and 37 (PLAN's 71 words stay clear of the tests' driver
+/// at 7770; nothing else of the test image uses the loaders' page).
 const PART2_OUTSIDE: &[(&str, (&str, &str))] = &[
     ("est.pa", ("\n*5400", "\n*7400")),
     ("pkcy.pa", ("\n*5600", "\n*7600")),
 ];
-
-/// What the test image has of `ch5exec.pa` (no execution in it): the words SW's answer names,
-/// ULPUT keeping nothing. It goes after EST on page 36.
-const EXEC_LEFT_OUT: &str = "ULPUT,  0\n        CLA\n        JMP I ULPUT\n";
 
 /// Whether Chapter V is in the built-in planner: its sources in `order.txt` (so in
 /// [`SOURCES`]), between the planner's and `end.pa`. Then every image here is that one.
@@ -80,28 +74,38 @@ pub fn part2_outside() -> bool {
         .any(|(name, text)| *name == "est.pa" && text.contains("\n*5400"))
 }
 
-/// The labels a source defines (`NAME,` or `NAME=` at a line's start).
-fn labels(text: &str) -> Vec<String> {
-    text.lines()
-        .filter_map(|l| {
-            let end = l.find([',', '='])?;
-            let name = &l[..end];
-            (!name.is_empty()
-                && name.starts_with(|c: char| c.is_ascii_uppercase())
-                && name
-                    .chars()
-                    .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit()))
-            .then(|| name.to_string())
-        })
-        .collect()
-}
-
 /// The planner with Chapter V. While part of the planner is still outside the thesis's map
 /// this is the **test image** of docs/chapter5.md: EST and PLAN moved above Chapter V
-/// ([`PART2_OUTSIDE`]) and no execution. Once the planner is inside the map, it is the
-/// built-in image's sources as they are, with the execution.
+/// ([`PART2_OUTSIDE`]), everything else as it will be built in — the whole planner (collision
+/// recovery included) and all of Chapter V, the execution too. Once the planner is inside the
+/// map, it is the built-in image's sources as they are.
 pub fn assemble() -> pal8::Assembly {
     assemble_with(&[])
+}
+
+/// The planner's sources as the test image has them ([`PART2_OUTSIDE`] applied), with
+/// `options` and (if `chapter5`) Chapter V's sources before `end.pa`.
+fn sources(options: &[(&str, &str)], chapter5: bool) -> Vec<pal8::Source> {
+    let mut sources = Vec::new();
+    let outside = part2_outside();
+    for (name, text) in SOURCES {
+        let mut text = text.to_string();
+        if outside && let Some((_, (from, to))) = PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
+            text = text.replacen(from, to, 1);
+        }
+        if *name == "end.pa" {
+            for (n, t) in options {
+                sources.push(pal8::Source::new(*n, *t));
+            }
+            if chapter5 {
+                for (n, t) in CH5 {
+                    sources.push(pal8::Source::new(*n, *t));
+                }
+            }
+        }
+        sources.push(pal8::Source::new(*name, text));
+    }
+    sources
 }
 
 /// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before Chapter V's
@@ -110,37 +114,16 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
     if built_in() {
         return firmware_tests::assemble(options);
     }
-    let mut sources = Vec::new();
-    let outside = part2_outside();
-    for (name, text) in SOURCES {
-        let mut text = text.to_string();
-        if outside && let Some((_, (from, to))) = PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
-            text = text.replacen(from, to, 1);
-            if *name == "est.pa" {
-                text.push_str(EXEC_LEFT_OUT);
-            }
-        }
-        if *name == "end.pa" {
-            if outside {
-                // No execution in this image: a plan is only typed.
-                sources.push(pal8::Source::new(
-                    "exec-left-out.pa",
-                    "EXGO=NEWGR\nEXRUN=NEWGR\nUL=2741\nEDST=MPTR\nEJW=BPTR\n",
-                ));
-            }
-            for (n, t) in options {
-                sources.push(pal8::Source::new(*n, *t));
-            }
-            for (n, t) in CH5 {
-                sources.push(pal8::Source::new(*n, *t));
-            }
-            if !outside {
-                sources.push(pal8::Source::new(CH5_EXEC.0, CH5_EXEC.1));
-            }
-        }
-        sources.push(pal8::Source::new(*name, text));
+    pal8::assemble(&sources(options, true), &pal8::Options::default())
+}
+
+/// The planner alone, placed as in the test image (EST and PLAN where [`assemble`] puts them,
+/// no Chapter V): what Chapter V's words are compared with.
+pub fn assemble_planner_placed() -> pal8::Assembly {
+    if built_in() {
+        return firmware_tests::assemble_planner(&[]);
     }
-    pal8::assemble(&sources, &pal8::Options::default())
+    pal8::assemble(&sources(&[], false), &pal8::Options::default())
 }
 
 /// A session of the planner with Chapter V on a built-in scenario, started at 5000.
@@ -320,138 +303,28 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
     }
 }
 
-/// The execution's test image on today's planner (docs/chapter5.md): the whole planner, part
-/// 2 where it is, and `ch5exec.pa` alone on the page
-/// 7000 (Chapter V's planning pages are where part 2 still is; the words it names are defined
-/// as in `ch5dw.pa` and `ch5sw.pa`, SW's on-page ones as 7777). The tests write a plan's units
-/// into UL and start EXRUN, as DW, SW and TK do after typing the plan.
+/// The execution's image: the test image itself ([`assemble`]; Chapter V fits in 5200-7377
+/// beside EST and PLAN on pages 36 and 37), collision recovery included. The tests write a
+/// plan's units into UL and start EXRUN, as DW, SW and TK do after typing the plan.
 pub fn assemble_exec() -> pal8::Assembly {
-    if built_in() {
-        return firmware_tests::assemble(&[]);
-    }
-    let mut sources = Vec::new();
-    let equates = |text: &str| -> String {
-        text.lines()
-            .take_while(|l| !l.starts_with('*'))
-            .filter(|l| {
-                l.split_once('=')
-                    .is_some_and(|(n, _)| !n.is_empty() && !n.contains([' ', '/', '"']))
-            })
-            .map(|l| format!("{l}\n"))
-            .collect()
-    };
-    for (name, text) in SOURCES {
-        let text = text.to_string();
-        if *name == "end.pa" {
-            let mut defs = equates(CH5[0].1);
-            defs.push_str(&equates(
-                CH5.iter().find(|(n, _)| *n == "ch5sw.pa").unwrap().1,
-            ));
-            defs.push_str("SA=7777\nSB=7777\n");
-            sources.push(pal8::Source::new("ch5-words.pa", defs));
-            let exec = CH5_EXEC.1.replacen("\n*7400", "\n*7000", 1);
-            sources.push(pal8::Source::new(CH5_EXEC.0, exec));
-        }
-        sources.push(pal8::Source::new(*name, text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
+    assemble()
 }
 
-/// A session of the execution's test image on `scenario`.
+/// A session of the execution's image on `scenario`.
 pub fn exec_session(scenario: &Scenario) -> Session {
     started("the execution's test image", assemble_exec(), scenario)
 }
 
-/// The typed commands' execution test image on today's planner: the whole planner but EST
-/// (page 26: a collision is not estimated in it, so its tests meet none — every wall named),
-/// and the pages of TK and DW with the execution, moved by text to the pages left free (26,
-/// 31, 33–36); A*, SW and Chapter V's command table left out (their labels 7777: the tests
-/// enter TK or DW as CMDINT would, AC clear, the next line read by the command).
-pub fn assemble_typed_exec() -> pal8::Assembly {
-    if built_in() {
-        return firmware_tests::assemble(&[]);
-    }
-    // Pages 31 and 33 are free since issue 11 (part 2 keeps 25, 26, 27, 30, 32); EST's page
-    // 26 is given up (a collision is not estimated in this image).
-    let moved: &[(&str, &str, &str)] = &[
-        ("ch5dw.pa", "\n*5200", "\n*6200"),
-        ("ch5tree.pa", "\n*5400", "\n*5400"),
-        ("ch5stack.pa", "\n*5600", "\n*6600"),
-        ("ch5take.pa", "\n*6000", "\n*7000"),
-        ("ch5res.pa", "\n*6400", "\n*7200"),
-        ("ch5exec.pa", "\n*7400", "\n*7400"),
-    ];
-    let left_out: Vec<String> = SOURCES
-        .iter()
-        .filter(|(n, _)| *n == "est.pa")
-        .chain(
-            CH5.iter()
-                .filter(|(n, _)| *n == "ch5astar.pa" || *n == "ch5cmd.pa" || *n == "ch5sw.pa"),
-        )
-        .flat_map(|(_, t)| labels(t))
-        .collect();
-    let mut kept = Vec::new();
-    let mut sources = Vec::new();
-    for (name, text) in SOURCES {
-        if *name == "est.pa" {
-            continue;
-        }
-        let text = text.to_string();
-        if *name == "end.pa" {
-            let mut ours = Vec::new();
-            for (file, from, to) in moved {
-                let t = CH5
-                    .iter()
-                    .chain(std::iter::once(&CH5_EXEC))
-                    .find(|(n, _)| n == file)
-                    .expect("a Chapter V source")
-                    .1
-                    .replacen(from, to, 1);
-                kept.extend(labels(&t));
-                ours.push(pal8::Source::new(*file, t));
-            }
-            let dummies: String = left_out
-                .iter()
-                .filter(|l| !kept.contains(*l))
-                .map(|l| format!("{l}=7777\n"))
-                .collect();
-            sources.push(pal8::Source::new("left-out.pa", dummies));
-            sources.extend(ours);
-        } else {
-            kept.extend(labels(&text));
-        }
-        sources.push(pal8::Source::new(*name, text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
-}
-
-/// Starts Chapter V's command `command` (TK, DW, SW) in `s` at READY: typed, when the image
-/// has Chapter V's command table (C5TAB loaded); in the typed execution's test image, which has none,
-/// entered as CMDINT enters a command (the line typed, a new line, AC clear: the PC at the
-/// command's routine).
+/// Types Chapter V's command `command` (TK, DW, SW) in `s` at READY.
 pub fn enter(s: &mut Session, command: &str) {
     assert!(s.at_ready(), "{}", s.text());
-    let table = s.asm.symbol("C5TAB").map(|t| t.value);
-    if table.is_some_and(|t| s.asm.image.get(0, t).is_some()) {
-        s.sys.script_lines([command]);
-        return;
-    }
-    while s.sys.machine().next_major_state() != pdp8::model::MajorState::Fetch {
-        s.sys.run_for(1000);
-    }
-    let at = s.symbol(command);
-    let cpu = s.sys.machine_mut().cpu_mut();
-    cpu.pc = at;
-    cpu.ac = 0;
+    s.sys.script_lines([command]);
 }
 
-/// A session of [`assemble_typed_exec`] on `scenario`.
+/// A session of the test image ([`assemble`]) on `scenario`, for the commands typed and
+/// executed.
 pub fn typed_exec_session(scenario: &Scenario) -> Session {
-    started(
-        "the typed execution's test image",
-        assemble_typed_exec(),
-        scenario,
-    )
+    started("the test image", assemble(), scenario)
 }
 
 /// The thesis's Figure 13 as the host's eq. 9 sees it (`figure13` scenario): A to (11,13), the
