@@ -32,7 +32,7 @@ pub enum Command {
     /// Show the thesis's film: the planner on the `film` table plays the film's dialogue
     /// (grasp, carry, collisions, walls), in the operator's console at a terminal, at ten times
     /// real time. `--doorway`: Chapter V's blocked doorway (DW on `figure13`, typed and
-    /// executed; not in this build yet). `--echo`: the console-teletype echo demonstration.
+    /// executed). `--echo`: the console-teletype echo demonstration.
     Demo(DemoArgs),
     /// Write the built-in planner's paper tape (BIN) and listing, to load it elsewhere (SIMH, a
     /// real PDP-8/I with this rig) or to read it.
@@ -241,9 +241,8 @@ pub struct DemoArgs {
     pub echo: bool,
     /// Chapter V's blocked doorway instead (docs/chapter5.md): the planner on the `figure13`
     /// table, its walls known, plays firmware/scripts/figure13-dw.txt (the blocks named, IS,
-    /// DW): the Pick-Put answer typed, then executed with PK and CY. Not in this build yet:
-    /// the built-in planner gets Chapter V once it fits the thesis's map (issue 11), and until
-    /// then this says so and exits with status 2.
+    /// DW): the Pick-Put answer typed, then executed with PK and CY (about 93 s of PDP-8 time,
+    /// 39 s of it the silent search).
     #[arg(long, conflicts_with = "echo")]
     pub doorway: bool,
 }

@@ -57,8 +57,7 @@ fn film(args: &DemoArgs) -> Result<ExitCode> {
         if !crate::firmware_cmd::planner_has_chapter5() {
             bail!(
                 "--doorway: this build's planner has no Chapter V (its sources are not in \
-                 firmware/planner/order.txt until the planner fits the thesis's map; \
-                 docs/chapter5.md)"
+                 firmware/planner/order.txt; docs/chapter5.md)"
             );
         }
         run.scenario = "figure13".to_string();

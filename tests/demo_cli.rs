@@ -85,7 +85,6 @@ fn the_demo_prints_the_films_transcript_as_manip8_run_does() {
 /// firmware/scripts/figure13-dw.txt --end-quiet 60`: DW's answer typed (docs/chapter5.md),
 /// then executed (three grasps), READY at the end, the same text and the same stop.
 #[test]
-#[ignore = "Chapter V is not in the built-in planner until issue 11 frees 5200-7577 (docs/chapter5.md)"]
 fn the_doorway_demo_is_dw_on_figure13() {
     let demo = manip8(&["demo", "--doorway", "--fast"], b"");
     assert_eq!(demo.status.code(), Some(0), "{}", stderr(&demo));

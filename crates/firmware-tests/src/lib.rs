@@ -82,6 +82,42 @@ pub const SOURCES: &[(&str, &str)] = &[
         "option.pa",
         include_str!("../../../firmware/planner/option.pa"),
     ),
+    (
+        "ch5dw.pa",
+        include_str!("../../../firmware/planner/ch5dw.pa"),
+    ),
+    (
+        "ch5tree.pa",
+        include_str!("../../../firmware/planner/ch5tree.pa"),
+    ),
+    (
+        "ch5stack.pa",
+        include_str!("../../../firmware/planner/ch5stack.pa"),
+    ),
+    (
+        "ch5take.pa",
+        include_str!("../../../firmware/planner/ch5take.pa"),
+    ),
+    (
+        "ch5astar.pa",
+        include_str!("../../../firmware/planner/ch5astar.pa"),
+    ),
+    (
+        "ch5res.pa",
+        include_str!("../../../firmware/planner/ch5res.pa"),
+    ),
+    (
+        "ch5cmd.pa",
+        include_str!("../../../firmware/planner/ch5cmd.pa"),
+    ),
+    (
+        "ch5sw.pa",
+        include_str!("../../../firmware/planner/ch5sw.pa"),
+    ),
+    (
+        "ch5exec.pa",
+        include_str!("../../../firmware/planner/ch5exec.pa"),
+    ),
     ("end.pa", include_str!("../../../firmware/planner/end.pa")),
 ];
 

@@ -1,8 +1,8 @@
 //! The assembled planner against the memory map of Appendix III's Table I.
 
 use firmware_tests::{
-    MAZE, OPTION_PAGE, ORDER, SOURCES, Session, addr, assemble, assemble_planner,
-    assemble_thesis_map, jms_i_calls, maze_cells, walls_option,
+    MAZE, OPTION_PAGE, ORDER, SOURCES, Session, addr, assemble_planner, assemble_thesis_map,
+    jms_i_calls, maze_cells, walls_option,
 };
 use pdp8::time::SECOND;
 use rig::SessionStop;
@@ -65,7 +65,7 @@ fn the_sources_are_assembled_in_the_order_of_order_txt() {
 
 #[test]
 fn the_planner_assembles_cleanly_inside_the_memory_map_and_the_budget() {
-    let asm = assemble(&[]);
+    let asm = assemble_planner(&[]);
     let messages: Vec<String> = asm.diagnostics.iter().map(|d| d.render()).collect();
     assert!(messages.is_empty(), "{}", messages.join("\n"));
     let mut words = 0;
@@ -162,7 +162,7 @@ fn the_planner_fits_the_thesiss_memory_map() {
 /// many as docs/firmware.md's budget (`manip8 firmware --budget`) says.
 #[test]
 fn the_option_is_one_page_and_the_budget_counts_it() {
-    let with = assemble(&[]);
+    let with = assemble_planner(&[]);
     let without = assemble_thesis_map(&[]);
     assert!(!with.has_errors() && !without.has_errors());
     let beyond: Vec<u16> = with
@@ -196,7 +196,7 @@ fn the_option_is_one_page_and_the_budget_counts_it() {
 
 #[test]
 fn the_documented_addresses_are_where_the_labels_are() {
-    let asm = assemble(&[]);
+    let asm = assemble_planner(&[]);
     let at = |name: &str| asm.symbol(name).map(|s| s.value);
     assert_eq!(at("PASSES"), Some(addr::PASSES));
     assert_eq!(at("CRIT"), Some(addr::CRIT));
@@ -249,7 +249,7 @@ fn the_documented_addresses_are_where_the_labels_are() {
 /// assembled after the planner (Chapter V's EXHK) can run first by setting the word.
 #[test]
 fn cmd_calls_cmdhk_through_the_page_zero_hook_xrdy() {
-    let asm = assemble(&[]);
+    let asm = assemble_planner(&[]);
     let at = |name: &str| asm.symbol(name).map(|s| s.value).expect(name);
     let (xrdy, cmd, cmdhk) = (at("XRDY"), at("CMD"), at("CMDHK"));
     assert!(xrdy < 0o200, "XRDY at {xrdy:04o} is not on page 0");
@@ -274,7 +274,7 @@ fn cmd_calls_cmdhk_through_the_page_zero_hook_xrdy() {
 
 #[test]
 fn the_maze_option_preloads_walltbl_with_the_scenarios_cells() {
-    let asm = assemble(&[MAZE]);
+    let asm = assemble_planner(&[MAZE]);
     assert!(!asm.has_errors());
     let cells = maze_cells();
     assert_eq!(cells.len(), 96);
