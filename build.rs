@@ -48,13 +48,14 @@ fn main() {
         .collect();
     embed_program(&planner_sources, "START", &out, "planner");
     // The thesis-map build (docs/firmware.md, "The option page"): the same sources without the
-    // option of ours (its switch and its page), every word inside the thesis's map.
+    // option of ours (its switch and its page) and without Chapter V (`ch5*.pa`, beyond the
+    // thesis: docs/chapter5.md), every word inside the thesis's map.
     let thesis_sources: Vec<PathBuf> = planner_sources
         .iter()
         .filter(|p| {
             !p.file_name()
                 .and_then(|n| n.to_str())
-                .is_some_and(|n| PLANNER_OPTION.contains(&n))
+                .is_some_and(|n| PLANNER_OPTION.contains(&n) || n.starts_with("ch5"))
         })
         .cloned()
         .collect();

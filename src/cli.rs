@@ -86,7 +86,8 @@ pub struct FirmwareArgs {
     pub budget: bool,
     /// The thesis-map build instead: the planner without the option of ours (page 7400–7577:
     /// EST's lateral estimate, the width typed after a grip, TOUCHED WITH SENSORS OFF, RETREAT
-    /// BLOCKED), every word inside the thesis's map. For --bin, --list and --budget; run the
+    /// BLOCKED) and without Chapter V (5200–7377), every word inside the thesis's map. For
+    /// --bin, --list and --budget; run the
     /// tape with `manip8 run --firmware FILE.bin`.
     #[arg(long)]
     pub no_option: bool,
