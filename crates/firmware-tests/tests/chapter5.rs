@@ -396,12 +396,12 @@ fn chapter5_pages_are_the_documents() {
         "ch5exec.pa",
     ];
     let doc = include_str!("../../../docs/chapter5.md");
-    for (file, page) in files
-        .iter()
-        .zip([0o25, 0o26, 0o27, 0o30, 0o31, 0o32, 0o33, 0o34, 0o35])
-    {
-        let words = per_page(&plan, page);
+    let pages = [0o25, 0o26, 0o27, 0o30, 0o31, 0o32, 0o33, 0o34, 0o35];
+    let words: Vec<usize> = pages.iter().map(|&p| per_page(&plan, p)).collect();
+    for (file, words) in files.iter().zip(&words) {
         println!("{file}: {words}");
+    }
+    for (file, words) in files.iter().zip(&words) {
         let line = doc
             .lines()
             .find(|l| l.starts_with("| ") && l.contains(&format!("`{file}`")))
@@ -411,6 +411,25 @@ fn chapter5_pages_are_the_documents() {
             "docs/chapter5.md's row for {file} is not {words}:\n{line}"
         );
     }
+    // The free words, page by page, as the text under the table gives them.
+    let free: Vec<String> = pages
+        .iter()
+        .zip(&words)
+        .map(|(p, w)| format!("{} on {p:o}", 128 - w))
+        .collect();
+    let free = format!(
+        "{} free ({})",
+        128 * pages.len() - words.iter().sum::<usize>(),
+        free.join(", ")
+    );
+    println!("{free}");
+    assert!(
+        doc.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .contains(&free),
+        "docs/chapter5.md does not say {free}"
+    );
 }
 
 /// Chapter V beside the planner (docs/chapter5.md, "Where Chapter V lives"): every word it adds
