@@ -11,7 +11,7 @@ const SCRIPT: &str = concat!(
 );
 
 #[test]
-#[ignore = "Chapter V is not in the built-in planner until issue 11 frees 5200-7577 (docs/chapter5.md)"]
+#[ignore = "Chapter V is not in the built-in planner until issue 11 frees 5200-7377 (docs/chapter5.md)"]
 fn dw_on_figure13_from_the_command_line_is_planned_and_executed() {
     let dir = std::env::temp_dir().join(format!("manip8-chapter5-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch dir");
