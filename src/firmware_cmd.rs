@@ -149,8 +149,9 @@ mod tests {
         );
     }
 
-    /// The thesis-map build has nothing outside the map and no option; the built-in one has
-    /// the option's page and nothing else outside.
+    /// The thesis-map build has nothing outside the map, no option and no Chapter V; the
+    /// built-in one has the option's page and Chapter V's pages (5200–7377) outside, and
+    /// nothing else.
     #[test]
     fn the_two_builds_differ_by_the_option() {
         let with = planner_budget(false).expect("the budget");
@@ -159,11 +160,11 @@ mod tests {
         assert!(!without.contains("option"), "{without}");
         assert!(without.contains(", 0 outside;"), "{without}");
         assert!(THESIS_IMAGE.iter().all(|&(a, _)| budget::inside_map(a)));
-        assert!(
-            PLANNER_IMAGE
-                .iter()
-                .all(|&(a, _)| budget::inside_map(a) || budget::OPTION.contains(&a))
-        );
+        assert!(PLANNER_IMAGE.iter().all(|&(a, _)| budget::inside_map(a)
+            || budget::OPTION.contains(&a)
+            || budget::EXTENSION.contains(&a)));
+        assert!(planner_has_chapter5());
+        assert!(listed_symbol(THESIS_LIST, "C5TAB").is_none());
         assert!(THESIS_BIN.len() < PLANNER_BIN.len());
     }
 }

@@ -435,8 +435,8 @@ fn chapter5_pages_are_the_documents() {
 /// Chapter V beside the planner (docs/chapter5.md, "Where Chapter V lives"): every word it adds
 /// lies in 5200-7377 (pages 25-35: page 36, 7400-7577, is left to the planner's option page,
 /// issue 11), and of the planner's words it changes only the hooks it sets at assembly time,
-/// XCMD and XRDY; SPATH stays Ford's until AS. Checked on the test image against the planner
-/// placed as there (the built-in planner once Chapter V is in `order.txt`).
+/// XCMD and XRDY; SPATH stays Ford's until AS. Checked on the built-in planner against the
+/// same sources without `ch5*.pa`.
 #[test]
 fn chapter5_adds_words_only_in_5200_7377_and_sets_only_its_hooks() {
     let planner = chapter5_common::assemble_planner_placed();

@@ -11,119 +11,26 @@ use table::{Scenario, Table};
 /// One second of emulated time.
 pub const S: Nanos = SECOND;
 
-/// Chapter V's sources (docs/chapter5.md, "Where Chapter V lives"), assembled after the
-/// planner's and before `end.pa`, each on its own page of 5200-7377 (pages 25-35).
-pub const CH5: &[(&str, &str)] = &[
-    (
-        "ch5dw.pa",
-        include_str!("../../../../firmware/planner/ch5dw.pa"),
-    ),
-    (
-        "ch5tree.pa",
-        include_str!("../../../../firmware/planner/ch5tree.pa"),
-    ),
-    (
-        "ch5stack.pa",
-        include_str!("../../../../firmware/planner/ch5stack.pa"),
-    ),
-    (
-        "ch5take.pa",
-        include_str!("../../../../firmware/planner/ch5take.pa"),
-    ),
-    (
-        "ch5astar.pa",
-        include_str!("../../../../firmware/planner/ch5astar.pa"),
-    ),
-    (
-        "ch5res.pa",
-        include_str!("../../../../firmware/planner/ch5res.pa"),
-    ),
-    (
-        "ch5cmd.pa",
-        include_str!("../../../../firmware/planner/ch5cmd.pa"),
-    ),
-    (
-        "ch5sw.pa",
-        include_str!("../../../../firmware/planner/ch5sw.pa"),
-    ),
-    (
-        "ch5exec.pa",
-        include_str!("../../../../firmware/planner/ch5exec.pa"),
-    ),
-];
-
-/// The planner's sources that still sit in 5200-7577 (issue 11 has moved all of part 2 into the
-/// thesis's map but EST, page 26, and PLAN, page 27), and where the test image puts them: above
-/// Chapter V (5200-7377), on pages 36 and 37 (PLAN's 71 words stay clear of the tests' driver
-/// at 7770; nothing else of the test image uses the loaders' page).
-const PART2_OUTSIDE: &[(&str, (&str, &str))] = &[
-    ("est.pa", ("\n*5400", "\n*7400")),
-    ("pkcy.pa", ("\n*5600", "\n*7600")),
-];
-
-/// Whether Chapter V is in the built-in planner: its sources in `order.txt` (so in
-/// [`SOURCES`]), between the planner's and `end.pa`. Then every image here is that one.
-pub fn built_in() -> bool {
-    SOURCES.iter().any(|(name, _)| name.starts_with("ch5"))
-}
-
-/// Whether the planner's own sources still use 5200-7577 (issue 11 not finished).
-pub fn part2_outside() -> bool {
-    SOURCES
-        .iter()
-        .any(|(name, text)| *name == "est.pa" && text.contains("\n*5400"))
-}
-
-/// The planner with Chapter V. While part of the planner is still outside the thesis's map
-/// this is the **test image** of docs/chapter5.md: EST and PLAN moved above Chapter V
-/// ([`PART2_OUTSIDE`]), everything else as it will be built in — the whole planner (collision
-/// recovery included) and all of Chapter V, the execution too. Once the planner is inside the
-/// map, it is the built-in image's sources as they are.
+/// The built-in planner, Chapter V included (its `ch5*.pa` are in `order.txt`, so in
+/// [`SOURCES`], between the planner's and `end.pa`: docs/chapter5.md, "Where Chapter V
+/// lives"). Every Chapter V test runs on this image.
 pub fn assemble() -> pal8::Assembly {
     assemble_with(&[])
 }
 
-/// The planner's sources as the test image has them ([`PART2_OUTSIDE`] applied), with
-/// `options` and (if `chapter5`) Chapter V's sources before `end.pa`.
-fn sources(options: &[(&str, &str)], chapter5: bool) -> Vec<pal8::Source> {
-    let mut sources = Vec::new();
-    let outside = part2_outside();
-    for (name, text) in SOURCES {
-        let mut text = text.to_string();
-        if outside && let Some((_, (from, to))) = PART2_OUTSIDE.iter().find(|(n, _)| n == name) {
-            text = text.replacen(from, to, 1);
-        }
-        if *name == "end.pa" {
-            for (n, t) in options {
-                sources.push(pal8::Source::new(*n, *t));
-            }
-            if chapter5 {
-                for (n, t) in CH5 {
-                    sources.push(pal8::Source::new(*n, *t));
-                }
-            }
-        }
-        sources.push(pal8::Source::new(*name, text));
-    }
-    sources
-}
-
-/// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before Chapter V's
-/// sources.
+/// [`assemble`] with assembly-time options (`maze.pa`, a walls option) before `end.pa`.
 pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
-    if built_in() {
-        return firmware_tests::assemble(options);
-    }
-    pal8::assemble(&sources(options, true), &pal8::Options::default())
+    assert!(
+        SOURCES.iter().any(|(name, _)| name.starts_with("ch5")),
+        "Chapter V is in order.txt"
+    );
+    firmware_tests::assemble(options)
 }
 
-/// The planner alone, placed as in the test image (EST and PLAN where [`assemble`] puts them,
-/// no Chapter V): what Chapter V's words are compared with.
+/// The same planner without Chapter V's sources (`firmware_tests::assemble_planner`): what
+/// Chapter V's words are compared with.
 pub fn assemble_planner_placed() -> pal8::Assembly {
-    if built_in() {
-        return firmware_tests::assemble_planner(&[]);
-    }
-    pal8::assemble(&sources(&[], false), &pal8::Options::default())
+    firmware_tests::assemble_planner(&[])
 }
 
 /// A session of the planner with Chapter V on a built-in scenario, started at 5000.
