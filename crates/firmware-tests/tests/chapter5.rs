@@ -370,8 +370,8 @@ fn ford_time_per_point_pair_is_the_thesis_order() {
     }
 }
 
-/// The words each Chapter V page holds, as docs/chapter5.md's table says (the test image has
-/// pages 25-35 as the built-in image will), and the page 36 they leave free.
+/// The words each Chapter V page holds in the built-in planner, as docs/chapter5.md's table
+/// says, and the free words the text under it gives.
 #[test]
 fn chapter5_pages_are_the_documents() {
     let per_page = |asm: &pal8::Assembly, page: u16| {

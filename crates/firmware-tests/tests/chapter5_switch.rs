@@ -162,8 +162,8 @@ fn sw_refuses_bad_input() {
     assert_eq!(s.word(0o3603), 0o304);
 }
 
-/// SW typed with all SR switches down (SW, the execution and part 2 in one image: the test
-/// image, the built-in planner once Chapter V is in it): eq. 6's answer typed, then executed stage by stage as the operator would type
+/// SW typed with all SR switches down (the built-in planner: SW, the execution and part 2 in
+/// one image): eq. 6's answer typed, then executed stage by stage as the operator would type
 /// it (PK, CY, the jaws to the branch's y(j), three times): A1 and B1 trade places, the jaws
 /// end on y(j), nothing held, no collision, no pulse lost.
 #[test]
