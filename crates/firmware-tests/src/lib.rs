@@ -179,7 +179,8 @@ pub const DIRS: [(i32, i32); 8] = [
 /// The firmware's default costs of the eight moves (orthogonal 2, diagonal 3).
 pub const DEFAULT_COSTS: [u32; 8] = [2, 3, 2, 3, 2, 3, 2, 3];
 
-/// Assembles the planner, with `options` (such as [`MAZE`]) placed just before `end.pa`.
+/// Assembles the built-in planner (the option of ours and Chapter V included: all of
+/// [`SOURCES`]), with `options` (such as [`MAZE`]) placed just before `end.pa`.
 pub fn assemble(options: &[(&str, &str)]) -> pal8::Assembly {
     let mut sources: Vec<pal8::Source> = Vec::new();
     for (name, text) in SOURCES {
@@ -192,13 +193,13 @@ pub fn assemble(options: &[(&str, &str)]) -> pal8::Assembly {
 }
 
 /// Whether `name` is one of Chapter V's sources (`ch5*.pa`, docs/chapter5.md): what goes
-/// beyond the thesis, assembled after the planner in 5200-7577.
+/// beyond the thesis, assembled after the planner in 5200-7377.
 pub fn is_chapter5(name: &str) -> bool {
     name.starts_with("ch5")
 }
 
-/// Assembles the planner alone, the thesis's program: [`SOURCES`] without Chapter V's, with
-/// `options` placed just before `end.pa`. What the memory map and the hooks are about: an
+/// Assembles the planner alone, the option of ours included: [`SOURCES`] without Chapter V's,
+/// with `options` placed just before `end.pa`. What the memory map and the hooks are about: an
 /// extension assembled after the planner (Chapter V, a test's) sets the hooks itself.
 pub fn assemble_planner(options: &[(&str, &str)]) -> pal8::Assembly {
     let mut sources: Vec<pal8::Source> = Vec::new();

@@ -318,7 +318,7 @@ fn as_and_fo_select_the_routine_and_unknown_commands_are_refused() {
     assert_eq!(s.word(spath), ford, "Ford by default");
     say(&mut s, &["AS"]);
     assert_eq!(s.word(spath), astar);
-    // (PC is part 2's, not in this test image: PASSES read from memory.)
+    // (PASSES read from memory, the word PC would type.)
     say(&mut s, &["IS", "01,01"]);
     assert_eq!(s.word(addr::PASSES), 225, "A*: every state expanded");
     say(&mut s, &["FO", "IS", "01,01"]);

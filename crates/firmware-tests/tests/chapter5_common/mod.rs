@@ -1,5 +1,5 @@
-//! What the Chapter V tests share (docs/chapter5.md): the image with Chapter V's sources, the
-//! scripted dialogues, breakpoint timing.
+//! What the Chapter V tests share (docs/chapter5.md): the built-in planner, Chapter V's
+//! sources included, the scripted dialogues, breakpoint timing.
 
 #![allow(dead_code, clippy::print_stdout)]
 
@@ -210,16 +210,16 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
     }
 }
 
-/// The execution's image: the test image itself ([`assemble`]; Chapter V fits in 5200-7377
-/// beside EST and PLAN on pages 36 and 37), collision recovery included. The tests write a
-/// plan's units into UL and start EXRUN, as DW, SW and TK do after typing the plan.
+/// The execution's image: the built-in planner ([`assemble`]), collision recovery included.
+/// The tests write a plan's units into UL and start EXRUN, as DW, SW and TK do after typing
+/// the plan.
 pub fn assemble_exec() -> pal8::Assembly {
     assemble()
 }
 
 /// A session of the execution's image on `scenario`.
 pub fn exec_session(scenario: &Scenario) -> Session {
-    started("the execution's test image", assemble_exec(), scenario)
+    started("the execution's image", assemble_exec(), scenario)
 }
 
 /// Types Chapter V's command `command` (TK, DW, SW) in `s` at READY.
@@ -228,10 +228,10 @@ pub fn enter(s: &mut Session, command: &str) {
     s.sys.script_lines([command]);
 }
 
-/// A session of the test image ([`assemble`]) on `scenario`, for the commands typed and
+/// A session of the built-in planner ([`assemble`]) on `scenario`, for the commands typed and
 /// executed.
 pub fn typed_exec_session(scenario: &Scenario) -> Session {
-    started("the test image", assemble(), scenario)
+    started("the built-in planner", assemble(), scenario)
 }
 
 /// The thesis's Figure 13 as the host's eq. 9 sees it (`figure13` scenario): A to (11,13), the
