@@ -35,7 +35,8 @@ pub enum Command {
     /// executed). `--echo`: the console-teletype echo demonstration.
     Demo(DemoArgs),
     /// Write the built-in planner's paper tape (BIN) and listing, to load it elsewhere (SIMH, a
-    /// real PDP-8/I with this rig) or to read it.
+    /// real PDP-8/I with this rig) or to read it, or print its words per page (`--budget`);
+    /// `--no-option`: the thesis-map build's.
     Firmware(FirmwareArgs),
     /// Run an experiment on the emulated apparatus (`delay`: the operator at a distance,
     /// supervisory against rate control under transmission delay; docs/delay.md).
@@ -215,8 +216,8 @@ pub struct TapeArgs {
     pub run: RunArgs,
 }
 
-/// The default of `manip8 demo --speed`: ten times real time (the film's 2½ emulated minutes
-/// in about 15 s, the teletype still readable as it prints).
+/// The default of `manip8 demo --speed`: ten times real time (the film's two emulated minutes
+/// in about 12 s, the teletype still readable as it prints).
 pub const DEMO_SPEED_DEFAULT: &str = "10";
 
 /// Options of `manip8 demo`.
@@ -242,7 +243,7 @@ pub struct DemoArgs {
     pub echo: bool,
     /// Chapter V's blocked doorway instead (docs/chapter5.md): the planner on the `figure13`
     /// table, its walls known, plays firmware/scripts/figure13-dw.txt (the blocks named, IS,
-    /// DW): the Pick-Put answer typed, then executed with PK and CY (about 93 s of PDP-8 time,
+    /// DW): the Pick-Put answer typed, then executed with PK and CY (about 94 s of PDP-8 time,
     /// 39 s of it the silent search).
     #[arg(long, conflicts_with = "echo")]
     pub doorway: bool,

@@ -8,8 +8,9 @@ use std::fmt::Write as _;
 const GRAPH: std::ops::RangeInclusive<u16> = 0o2000..=0o2777;
 /// The path, 3300–3377.
 const PATH: std::ops::RangeInclusive<u16> = 0o3300..=0o3377;
-/// Where what goes beyond the thesis is assembled after the planner (Chapter V,
-/// docs/chapter5.md): 5200–7577, below the loaders' page.
+/// Where what goes beyond the thesis is assembled after the planner (the spec's place):
+/// 5200–7577, below the loaders' page. Chapter V (docs/chapter5.md) has 5200–7377 of it when
+/// the option of ours holds [`OPTION`]'s page.
 pub const EXTENSION: std::ops::RangeInclusive<u16> = 0o5200..=0o7577;
 
 /// The option of ours (docs/firmware.md, "The option page"): refinements the thesis does not
