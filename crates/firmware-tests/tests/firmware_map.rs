@@ -9,8 +9,8 @@ use rig::SessionStop;
 use table::Scenario;
 
 /// Ceilings on what issue 11 has won (docs/firmware.md, words per page): the planner proper's
-/// program and constants with the option of ours assembled in (the built-in image: the hooks
-/// cost it two words) and without it (the thesis-map build).
+/// program and constants with the option of ours assembled in (the built-in planner, Chapter V
+/// aside: the hooks cost it two words) and without it (the thesis-map build).
 const PROGRAM_CEILING: usize = 1913;
 /// The thesis-map build's program and constants at most.
 const THESIS_MAP_CEILING: usize = 1911;
@@ -24,7 +24,8 @@ fn inside_map(address: u16) -> bool {
         && !(0o3300..=0o3377).contains(&address)
 }
 
-/// Where the built-in planner may load a word: inside the map, or on the option's page.
+/// Where the built-in planner, Chapter V aside ([`assemble_planner`]), may load a word: inside
+/// the map, or on the option's page.
 fn allowed(address: u16) -> bool {
     inside_map(address) || OPTION_PAGE.contains(&address)
 }
@@ -157,9 +158,10 @@ fn the_planner_fits_the_thesiss_memory_map() {
     }
 }
 
-/// With the option of ours (the built-in image) the planner proper is the same size but for the
-/// hooks, and the only words beyond the thesis-map build's are the option's, on 7400-7577: as
-/// many as docs/firmware.md's budget (`manip8 firmware --budget`) says.
+/// With the option of ours (the built-in planner, Chapter V aside) the planner proper is the
+/// same size but for the hooks, and the only words beyond the thesis-map build's are the
+/// option's, on 7400-7577: as many as docs/firmware.md's budget (`manip8 firmware --budget`)
+/// says.
 #[test]
 fn the_option_is_one_page_and_the_budget_counts_it() {
     let with = assemble_planner(&[]);
