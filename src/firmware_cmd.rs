@@ -73,7 +73,7 @@ pub fn planner_has_chapter5() -> bool {
 /// the thesis-map build's (`no_option`).
 pub fn planner_budget(no_option: bool) -> Result<String> {
     let b = build(no_option);
-    // Chapter V built in: 5200–7577 is its (but the option's page). The option of ours: its
+    // Chapter V built in: 5200–7577 is its but the option's page (so 5200–7377). The option of ours: its
     // page symbol OPTPG in the listing.
     let chapter5 = listed_symbol(b.list, "C5TAB").is_some();
     let option = listed_symbol(b.list, "OPTPG").is_some();

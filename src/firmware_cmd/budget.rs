@@ -144,10 +144,16 @@ impl Budget {
             .expect("string write");
         }
         let graph = self.pages.iter().any(|p| GRAPH.contains(&(p.page << 7)));
+        // With the option of ours on page 36, Chapter V has the pages below it.
+        let chapter5_end = if self.option.is_some() {
+            "7377"
+        } else {
+            "7577"
+        };
         let (whose, extension) = match self.extension {
             Some(n) => (
                 " of the planner",
-                format!(" Chapter V (docs/chapter5.md): {n} more in 5200–7577."),
+                format!(" Chapter V (docs/chapter5.md): {n} more in 5200–{chapter5_end}."),
             ),
             None => ("", String::new()),
         };
@@ -267,6 +273,12 @@ mod tests {
         let b = Budget::of(&image, &[], true, true);
         assert_eq!((b.extension, b.option), (Some(1), Some(1)));
         assert_eq!((b.planner(), b.program()), (2, 1));
+        // And Chapter V's pages end below it.
+        let text = b.render();
+        assert!(
+            text.ends_with("Chapter V (docs/chapter5.md): 1 more in 5200–7377.\n"),
+            "{text}"
+        );
     }
 
     #[test]

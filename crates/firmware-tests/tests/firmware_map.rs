@@ -190,10 +190,19 @@ fn the_option_is_one_page_and_the_budget_counts_it() {
     let doc = include_str!("../../../docs/firmware.md");
     let said = format!("{option} words of the option of ours on 7400–7577");
     assert!(doc.contains(&said), "docs/firmware.md does not say: {said}");
-    // The thesis-map build is the planner alone less the option's two files: the same
-    // sources the built-in planner has, the option left out.
-    let alone = assemble_planner(&[]);
-    assert_eq!(option_words(&alone), option);
+    // The built-in planner, Chapter V and all, has the same option page: Chapter V (on
+    // 5200-7377) adds no word to it.
+    let built_in = firmware_tests::assemble(&[]);
+    assert!(!built_in.has_errors());
+    assert_eq!(option_words(&built_in), option);
+    let on_page = |asm: &pal8::Assembly| -> Vec<(u16, u16)> {
+        asm.image
+            .iter()
+            .filter(|(l, _)| OPTION_PAGE.contains(&l.address))
+            .map(|(l, w)| (l.address, w))
+            .collect()
+    };
+    assert_eq!(on_page(&built_in), on_page(&with));
 }
 
 #[test]
