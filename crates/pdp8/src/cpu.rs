@@ -23,7 +23,8 @@ pub const WORD_MASK: u16 = 0o7777;
 pub const FIELD_WORDS: usize = 4096;
 
 /// Entries in the array behind [`Memory`]: one for every `u16`, although only the first
-/// [`FIELD_WORDS`] are memory (the rest stay 0; nothing writes there).
+/// [`FIELD_WORDS`] are memory (the rest stay as made, [`WRAP`] and then 0; nothing writes
+/// there).
 ///
 /// Why: the hot loop indexes memory with PC, an effective address or a pointer read from
 /// memory, each within 12 bits by the machine's invariants, but the compiler cannot prove it
@@ -37,9 +38,23 @@ pub(crate) const CORE_SLOTS: usize = 1 << 16;
 /// The array the engines run on: memory and its unused tail (see [`CORE_SLOTS`]).
 pub(crate) type Core = [u16; CORE_SLOTS];
 
-/// A cleared core array, made on the heap (as an array value it would pass through the stack).
+/// The word the core array holds just past the field, at [`FIELD_WORDS`]: not a PDP-8 word
+/// (bit 12 is set), and one that [`Regs::step`] decodes as "PC has run off the end of
+/// memory" (as an IOT of device 00, the rare arm it shares).
+///
+/// Why: the hot loop steps PC by a plain `+ 1`, without the mask to 12 bits that the wrap from
+/// 7777 to 0000 needs; that mask was one host instruction on the path of every instruction.
+/// Only an instruction at 7777 that does not jump or skip leaves PC at 10000, where the fetch
+/// then finds this word, and the step sets PC to 0000 and asks for the fetch again
+/// ([`Flow::Wrap`]), which takes no time and counts no instruction. Everything that keeps PC
+/// outside the hot loop masks it (see [`Regs`]).
+pub(crate) const WRAP: u16 = 0o16000;
+
+/// A cleared core array, made on the heap (as an array value it would pass through the stack),
+/// with [`WRAP`] just past the field.
 pub(crate) fn new_core() -> Box<Core> {
-    let words: Box<[u16]> = vec![0; CORE_SLOTS].into_boxed_slice();
+    let mut words: Box<[u16]> = vec![0; CORE_SLOTS].into_boxed_slice();
+    words[FIELD_WORDS] = WRAP;
     words
         .try_into()
         .expect("a boxed slice of CORE_SLOTS words is a Core")
@@ -152,6 +167,10 @@ pub(crate) enum Flow {
     /// Only from [`Regs`]: a group-3 (MQ/EAE) instruction with this word, which needs the
     /// whole register set; its time has not been counted. [`Cpu::finish`] runs it.
     Group3(u16),
+    /// Only from [`Regs::step`], only when PC was 10000 (an instruction at 7777 ran on past
+    /// the end of memory, see [`WRAP`]): PC is now 0000 and nothing ran, no time passed; the
+    /// caller takes back the instruction it counted and steps again.
+    Wrap,
     /// Only from [`Regs`]: a JMP to its own address or below (the end of a loop iteration,
     /// where the machine's idle fast-forward may probe the loop). Otherwise as `Next`.
     JumpBack,
@@ -272,7 +291,11 @@ impl Cpu {
         now: &mut Nanos,
     ) -> Flow {
         let mut regs = Regs::of(self);
-        let flow = regs.step(mem, t, f.model, self.sr, now);
+        let mut flow = regs.step(mem, t, f.model, self.sr, now);
+        if flow == Flow::Wrap {
+            // Not from a PC that `Regs::of` masked; kept exact anyway.
+            flow = regs.step(mem, t, f.model, self.sr, now);
+        }
         regs.store(self);
         self.finish(flow, mem, t, f, now)
     }
@@ -297,7 +320,7 @@ impl Cpu {
                 self.run = false;
                 flow
             }
-            Flow::JumpBack => Flow::Next,
+            Flow::JumpBack | Flow::Wrap => Flow::Next,
             Flow::DeviceIot(ir) => Flow::Iot(ir),
             other => other,
         }
@@ -574,7 +597,9 @@ fn decode(ir: u16) -> Decode {
 /// values (a `u16` and a `bool`) the link needed a compare, a set and an exclusive-or at every
 /// TAD, and the register allocator spilled it to the stack.
 ///
-/// Invariant: L'AC within 13 bits, PC within 12, and every word of memory within 12 bits
+/// Invariant: L'AC within 13 bits, PC within 12 bits or exactly 10000 (after an instruction at
+/// 7777 that neither jumped nor skipped: the fetch steps PC without a mask, see [`WRAP`]; a
+/// skip, a JMS and [`Regs::store`] mask it), and every word of memory within 12 bits
 /// (`Memory::write` masks, and so does every store below).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Regs {
@@ -599,12 +624,12 @@ impl Regs {
         }
     }
 
-    /// Puts AC, L and PC back into `cpu`.
+    /// Puts AC, L and PC back into `cpu` (PC masked: see the invariant above).
     #[inline(always)]
     pub(crate) fn store(self, cpu: &mut Cpu) {
         cpu.ac = self.ac();
         cpu.link = self.lac & LINK != 0;
-        cpu.pc = self.pc;
+        cpu.pc = self.pc & WORD_MASK;
     }
 
     /// The accumulator.
@@ -644,7 +669,8 @@ impl Regs {
         // (see [`CORE_SLOTS`]).
         let pc = self.pc;
         let ir = mem[usize::from(pc)];
-        self.pc = (pc + 1) & WORD_MASK;
+        // No mask: PC 7777 steps to 10000, where the fetch finds [`WRAP`].
+        self.pc = pc + 1;
         // Masked although every word is within 12 bits, and IOT and OPR split by their own
         // bits as the memory-reference instructions are (IOT by whether device 00 is among
         // its codes, OPR by group and CLA): so the compiler sees 32 cases with almost as many
@@ -679,11 +705,16 @@ impl Regs {
             Decode::D26 => self.memory_reference::<5, true, false>(ir, pc, mem, t, now),
             Decode::D27 => self.memory_reference::<5, true, true>(ir, pc, mem, t, now),
             // 6000-6177: devices 00-17, so possibly the processor's own IOTs (device 00).
+            // And [`WRAP`], whose device bits are 00.
             Decode::D30 => {
-                *now += t.iot_time(ir);
                 if ir & 0o770 != 0 {
+                    *now += t.iot;
                     Flow::DeviceIot(ir)
+                } else if ir > WORD_MASK {
+                    self.pc = 0;
+                    Flow::Wrap
                 } else {
+                    *now += t.iot_processor;
                     Flow::Iot(ir)
                 }
             }
@@ -789,7 +820,8 @@ impl Regs {
     /// JMS: the return address into `ea`, continue after it.
     #[inline(always)]
     fn jms(&mut self, ea: usize, mem: &mut Core) {
-        mem[ea] = self.pc;
+        // PC may be 10000 here (a JMS at 7777 returns to 0000).
+        mem[ea] = self.pc & WORD_MASK;
         self.pc = (ea as u16 + 1) & WORD_MASK;
     }
 

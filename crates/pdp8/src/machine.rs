@@ -843,6 +843,8 @@ impl Machine {
                     seeking = IDLE;
                     stop_at = real_stop;
                 }
+                // PC ran past 7777 (see `cpu::WRAP`): it is now 0000, and nothing ran.
+                Flow::Wrap => count -= 1,
                 // Only while seeking.
                 Flow::JumpBack => {
                     if IDLE {
@@ -933,6 +935,7 @@ impl Machine {
                 }
             }
         }
+        regs.pc &= WORD_MASK;
         regs.store(cpu);
         self.now = now;
         self.instructions = count;

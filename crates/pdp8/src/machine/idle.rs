@@ -158,6 +158,9 @@ fn probe_loop(run: &mut Run, mem: &mut Core, io: &mut Io, t: &Timing, f: Feature
         }
         let start = run.now;
         let flow = run.regs.step(mem, t, f.model, run.sr, &mut run.now);
+        // The fetch steps PC without its mask (see `cpu::WRAP`); the probe compares and
+        // fetches with PC as the machine has it.
+        run.regs.pc &= WORD_MASK;
         run.count += 1;
         if let Flow::DeviceIot(ir) = flow {
             // A device IOT (`stores_nothing` refused device 00), exactly as the hot loop
