@@ -161,12 +161,19 @@ pub enum StopReason {
 }
 
 /// The machine: processor, memory, devices, time.
+///
+/// `repr(C)` with the I/O side first, so that the machine's address is also its `Io`'s and
+/// the `Io`'s extension table's (see `Io`): the hot loop then holds one base address for the
+/// machine, its devices and their table rather than two or three (with more live values than
+/// the host keeps in call-preserved registers, each one more was reloaded from the stack
+/// after every device call).
+#[repr(C)]
 pub struct Machine {
+    pub(crate) io: Io,
     pub(crate) cpu: Cpu,
     pub(crate) memory: Memory,
     pub(crate) features: Features,
     pub(crate) timing: Timing,
-    pub(crate) io: Io,
     pub(crate) now: Nanos,
     pub(crate) instructions: u64,
     /// Single-cycle stepping state; also the MA/MB/major-state lights.

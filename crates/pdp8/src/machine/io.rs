@@ -1,7 +1,7 @@
 //! The I/O side of the machine: the device table, the event queue, the interrupt requests and
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
-use super::slot::{Extension, FlagKind, Slot};
+use super::slot::{Extension, FlagKind, Slot, vacant};
 use crate::cpu::{Cpu, Features, WORD_MASK};
 use crate::device::{Bus, Device, DeviceId, IotResult, Pulses};
 use crate::model::Model;
@@ -55,7 +55,7 @@ impl Io {
     pub(crate) fn new() -> Self {
         Self {
             devices: Vec::new(),
-            extensions: [const { None }; 256],
+            extensions: std::array::from_fn(|_| vacant()),
             routes: [Route {
                 kind: FlagKind::Absent,
                 index: NO_DEVICE,
@@ -272,13 +272,8 @@ impl Io {
     ) -> LoopIot {
         let index = usize::from(route.index);
         if route.kind == FlagKind::Extension {
-            return LoopIot::Ran(match &mut self.extensions[index] {
-                Some(device) => {
-                    let bus = self.bus.at(at, DeviceId(index));
-                    device.iot(code, Pulses((ir & 7) as u8), ac, bus)
-                }
-                None => IotResult::unchanged(ac),
-            });
+            let bus = self.bus.at(at, DeviceId(index));
+            return LoopIot::Ran(self.extensions[index].iot(code, Pulses((ir & 7) as u8), ac, bus));
         }
         match self.flag_test(route, ir) {
             Some(skip) => LoopIot::Answered(skip),

@@ -66,22 +66,49 @@ pub(crate) enum Slot {
 /// extension table). `$vacant` is for an extension slot whose entry is empty, which the
 /// machine never makes (it fills both together): what an absent device would do.
 macro_rules! on_device {
-    ($slot:expr, $ext:expr, $d:ident => $body:expr, $vacant:expr) => {
+    ($slot:expr, $ext:expr, $d:ident => $body:expr) => {
         match $slot {
             Slot::Teletype($d) => $body,
             Slot::Reader($d) => $body,
             Slot::Punch($d) => $body,
             Slot::Clock($d) => $body,
-            Slot::Extension => match $ext {
-                Some($d) => $body,
-                None => $vacant,
-            },
+            Slot::Extension => {
+                let $d = $ext;
+                $body
+            }
         }
     };
 }
 
-/// An entry of the extension table: the box of an extension device, or nothing.
-pub(crate) type Extension = Option<Box<dyn Device>>;
+/// An entry of the extension table: the box of an extension device, or of [`Vacant`] where
+/// there is none (a standard device's index, or beyond the last device).
+///
+/// Never empty, so that the hot loop calls the box its route names without testing it first
+/// (an `Option` cost a test and a branch at every extension IOT); `Vacant` is a zero-sized
+/// type, so its boxes allocate nothing.
+pub(crate) type Extension = Box<dyn Device>;
+
+/// What the extension table holds where there is no extension device. No route leads to it
+/// (a route of kind [`FlagKind::Extension`] is made only for an extension's own codes); it
+/// answers as an absent device would.
+pub(crate) struct Vacant;
+
+impl Device for Vacant {
+    fn name(&self) -> &'static str {
+        "(none)"
+    }
+    fn device_codes(&self) -> &[u8] {
+        &[]
+    }
+    fn iot(&mut self, _: u8, _: Pulses, ac: u16, _: &mut Bus<'_>) -> IotResult {
+        IotResult::unchanged(ac)
+    }
+}
+
+/// A [`Vacant`] entry.
+pub(crate) fn vacant() -> Extension {
+    Box::new(Vacant)
+}
 
 /// Moves `device` out of `holder` if it is a `T` (the standard devices are recognised by
 /// their type, without `unsafe`: through `Any` on an `Option` that can be emptied).
@@ -96,19 +123,19 @@ impl Slot {
     pub(crate) fn new<D: Device>(device: D) -> (Slot, Extension) {
         let mut holder = Some(device);
         if let Some(d) = take_as::<Teletype, D>(&mut holder) {
-            return (Slot::Teletype(d), None);
+            return (Slot::Teletype(d), vacant());
         }
         if let Some(d) = take_as::<HighSpeedReader, D>(&mut holder) {
-            return (Slot::Reader(d), None);
+            return (Slot::Reader(d), vacant());
         }
         if let Some(d) = take_as::<HighSpeedPunch, D>(&mut holder) {
-            return (Slot::Punch(d), None);
+            return (Slot::Punch(d), vacant());
         }
         if let Some(d) = take_as::<LineClock, D>(&mut holder) {
-            return (Slot::Clock(d), None);
+            return (Slot::Clock(d), vacant());
         }
         match holder {
-            Some(d) => (Slot::Extension, Some(Box::new(d))),
+            Some(d) => (Slot::Extension, Box::new(d)),
             // Every branch above that emptied the holder returned.
             None => unreachable!("a device is moved out of its holder only to be returned"),
         }
@@ -117,7 +144,7 @@ impl Slot {
     /// The device as a trait object (for the host's rare calls); `ext` is the slot's entry in
     /// the extension table (as for every method here that reaches the device).
     pub(crate) fn device<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Device> {
-        on_device!(self, ext, d => Some(d.as_ref_dyn()), None)
+        on_device!(self, ext, d => Some(d.as_ref_dyn()))
     }
 
     /// The device as a writable trait object.
@@ -125,17 +152,17 @@ impl Slot {
         &'a mut self,
         ext: &'a mut Extension,
     ) -> Option<&'a mut dyn Device> {
-        on_device!(self, ext, d => Some(d.as_mut_dyn()), None)
+        on_device!(self, ext, d => Some(d.as_mut_dyn()))
     }
 
     /// The device as `Any`, for getting it back by its concrete type.
     pub(crate) fn as_any<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Any> {
-        on_device!(self, ext, d => Some(d.as_any_ref()), None)
+        on_device!(self, ext, d => Some(d.as_any_ref()))
     }
 
     /// The device as writable `Any`.
     pub(crate) fn as_any_mut<'a>(&'a mut self, ext: &'a mut Extension) -> Option<&'a mut dyn Any> {
-        on_device!(self, ext, d => Some(d.as_any_mut()), None)
+        on_device!(self, ext, d => Some(d.as_any_mut()))
     }
 
     /// [`Device::iot`], called statically for the standard devices. Inlined into its callers
@@ -149,7 +176,7 @@ impl Slot {
         ac: u16,
         bus: &mut Bus<'_>,
     ) -> IotResult {
-        on_device!(self, ext, d => d.iot(code, pulses, ac, bus), IotResult::unchanged(ac))
+        on_device!(self, ext, d => d.iot(code, pulses, ac, bus))
     }
 
     /// Which flag IOP1 alone tests on `code` of this device, as far as the hot loop may
@@ -194,18 +221,18 @@ impl Slot {
     /// [`Device::is_pure_poll`].
     #[inline]
     pub(crate) fn is_pure_poll(&self, ext: &Extension, code: u8, pulses: Pulses, ac: u16) -> bool {
-        on_device!(self, ext, d => d.is_pure_poll(code, pulses, ac), true)
+        on_device!(self, ext, d => d.is_pure_poll(code, pulses, ac))
     }
 
     /// [`Device::event`].
     #[inline]
     pub(crate) fn event(&mut self, ext: &mut Extension, token: u32, bus: &mut Bus<'_>) {
-        on_device!(self, ext, d => d.event(token, bus), ())
+        on_device!(self, ext, d => d.event(token, bus))
     }
 
     /// [`Device::initialize`].
     pub(crate) fn initialize(&mut self, ext: &mut Extension, bus: &mut Bus<'_>) {
-        on_device!(self, ext, d => d.initialize(bus), ())
+        on_device!(self, ext, d => d.initialize(bus))
     }
 }
 
@@ -252,6 +279,7 @@ impl Views for Box<dyn Device> {
 
 #[cfg(test)]
 mod tests {
+    use super::vacant as vacant_entry;
     use super::*;
     use crate::device::IotResult;
 
@@ -337,24 +365,20 @@ mod tests {
 
     #[test]
     fn the_standard_devices_are_held_by_value_and_others_boxed() {
-        assert!(matches!(
-            Slot::new(Teletype::new()),
-            (Slot::Teletype(_), None)
-        ));
-        assert!(matches!(
-            Slot::new(HighSpeedReader::new()),
-            (Slot::Reader(_), None)
-        ));
-        assert!(matches!(
-            Slot::new(HighSpeedPunch::new()),
-            (Slot::Punch(_), None)
-        ));
-        assert!(matches!(
-            Slot::new(LineClock::new()),
-            (Slot::Clock(_), None)
-        ));
+        let vacant = |ext: &Extension| {
+            let any: &dyn Any = ext.as_any_ref();
+            any.is::<Vacant>()
+        };
+        let (tty, none) = Slot::new(Teletype::new());
+        assert!(matches!(tty, Slot::Teletype(_)) && vacant(&none));
+        let (reader, none) = Slot::new(HighSpeedReader::new());
+        assert!(matches!(reader, Slot::Reader(_)) && vacant(&none));
+        let (punch, none) = Slot::new(HighSpeedPunch::new());
+        assert!(matches!(punch, Slot::Punch(_)) && vacant(&none));
+        let (clock, none) = Slot::new(LineClock::new());
+        assert!(matches!(clock, Slot::Clock(_)) && vacant(&none));
         let (other, ext) = Slot::new(Other);
-        assert!(matches!(other, Slot::Extension) && ext.is_some());
+        assert!(matches!(other, Slot::Extension) && !vacant(&ext));
         assert_eq!(other.device(&ext).map(|d| d.name()), Some("OTHER"));
         assert!(
             other
@@ -362,15 +386,14 @@ mod tests {
                 .and_then(|a| a.downcast_ref::<Other>())
                 .is_some()
         );
-        // An extension slot without its entry answers as no device would.
-        assert!(other.device(&None).is_none());
+        // An extension slot with a vacant entry (which the machine never makes: it fills
+        // both together) answers as no device would.
         let mut bus = Bus::new();
-        let mut vacant = Slot::Extension;
+        let mut slot = Slot::Extension;
         assert_eq!(
-            vacant.iot(&mut None, 0o50, Pulses(1), 0o17, &mut bus),
+            slot.iot(&mut vacant_entry(), 0o50, Pulses(1), 0o17, &mut bus),
             IotResult::unchanged(0o17)
         );
-        let (tty, none) = Slot::new(Teletype::new());
         assert!(
             tty.as_any(&none)
                 .and_then(|a| a.downcast_ref::<Teletype>())
