@@ -48,10 +48,33 @@ impl Scheduler {
 
     /// Schedules `token` for `device` at `at`, replacing any pending event with the same
     /// device and token (a device re-arming a timer moves it rather than doubling it).
+    #[inline]
     pub fn schedule(&mut self, device: DeviceId, token: u32, at: Nanos) {
-        self.remove(device, token);
         let seq = self.next_seq;
         self.next_seq += 1;
+        if self.pending.is_empty() && self.pending.capacity() > 0 {
+            // The common case (a device that re-arms once its event has come: nothing else
+            // is pending): nothing to replace, nowhere else to put it, and (room known)
+            // nothing to allocate. Inline, with the rest out of line: the search, the
+            // ordered insert and the refresh that this case does not need, and the
+            // registers they save, were two thirds of a schedule's host instructions.
+            self.pending.push(Event {
+                at,
+                device,
+                token,
+                seq,
+            });
+            self.next_due = Some(at);
+            return;
+        }
+        self.schedule_among_others(device, token, at, seq);
+    }
+
+    /// [`Scheduler::schedule`] when events are pending: replaces this device's event with
+    /// `token` if there is one, and inserts in order.
+    #[inline(never)]
+    fn schedule_among_others(&mut self, device: DeviceId, token: u32, at: Nanos, seq: u64) {
+        self.remove(device, token);
         // The new event has the highest sequence number, so it goes after (nearer the front
         // than) every event due at the same time or earlier, before every one due later.
         let index = self.pending.partition_point(|e| e.at > at);

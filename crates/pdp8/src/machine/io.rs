@@ -122,6 +122,14 @@ impl Io {
 
     /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
+        self.deliver_due_inline(now);
+    }
+
+    /// [`Io::deliver_due`], inlined into [`Io::deliver_in_loop`]: a call fewer, and the
+    /// saving and restoring of registers that came with it, at every event the hot loop
+    /// delivers.
+    #[inline(always)]
+    fn deliver_due_inline(&mut self, now: Nanos) {
         while let Some(event) = self.bus.lines.scheduler.pop_due(now) {
             let id = event.device;
             let bus = self.bus.at(event.at, id);
@@ -154,7 +162,7 @@ impl Io {
         if until.is_some_and(|u| now >= u) {
             return None;
         }
-        self.deliver_due(now);
+        self.deliver_due_inline(now);
         self.bus.lines.changed = false;
         if self.bus.lines.stop_requested || (ion && self.bus.lines.requests.any()) {
             return None;
