@@ -863,22 +863,10 @@ impl Regs {
     #[inline(always)]
     fn group1_cla<const CLA: bool>(&mut self, ir: u16, pc: u16, model: Model) {
         debug_assert_eq!(ir & 0o200 != 0, CLA);
-        if CLA {
-            self.lac &= LINK;
-        }
-        if ir & 0o100 != 0 {
-            self.lac &= WORD_MASK;
-        }
-        if ir & 0o040 != 0 {
-            self.lac ^= WORD_MASK;
-        }
-        if ir & 0o020 != 0 {
-            self.lac ^= LINK;
-        }
-        if ir & 0o001 != 0 {
-            // As TAD of 1: a carry out of AC complements the link.
-            self.lac = (self.lac + 1) & LAC_MASK;
-        }
+        // CLA/CLL, then CMA/CML, as one AND and one exclusive-or (see [`GROUP1`]); then IAC,
+        // as TAD of 1 (a carry out of AC complements the link).
+        let masks = GROUP1[usize::from(ir & 0o377)];
+        self.lac = (((self.lac & masks.keep) ^ masks.flip) + (ir & 0o001)) & LAC_MASK;
         if ir & 0o016 != 0 {
             self.rotate(ir, pc, model);
         }
@@ -985,6 +973,45 @@ impl Regs {
         }
     }
 }
+
+/// What group 1's first two event times do to L'AC, for each value of an OPR's low eight
+/// bits: `(lac & keep) ^ flip` is CLA and CLL (bits 0200, 0100: clear AC, clear L) followed
+/// by CMA and CML (0040, 0020: complement AC, complement L).
+///
+/// Why a table: as four tests of the instruction's bits the compiler made four conditional
+/// moves, one after the other on L'AC, so every OPR waited for all of them (and paid about a
+/// dozen host instructions); from the table it is a load that depends only on the
+/// instruction word, then an AND and an exclusive-or.
+#[derive(Debug, Clone, Copy)]
+struct Group1Masks {
+    keep: u16,
+    flip: u16,
+}
+
+/// See [`Group1Masks`]; indexed by `ir & 0o377`.
+static GROUP1: [Group1Masks; 256] = {
+    let mut table = [Group1Masks { keep: 0, flip: 0 }; 256];
+    let mut bits = 0;
+    while bits < 256 {
+        let mut keep = LAC_MASK;
+        if bits & 0o200 != 0 {
+            keep &= LINK;
+        }
+        if bits & 0o100 != 0 {
+            keep &= WORD_MASK;
+        }
+        let mut flip = 0;
+        if bits & 0o040 != 0 {
+            flip |= WORD_MASK;
+        }
+        if bits & 0o020 != 0 {
+            flip |= LINK;
+        }
+        table[bits as usize] = Group1Masks { keep, flip };
+        bits += 1;
+    }
+    table
+};
 
 /// PC after a skip (ISZ's, a device's): the next word but one.
 ///

@@ -224,8 +224,9 @@ impl Slot {
         on_device!(self, ext, d => d.is_pure_poll(code, pulses, ac))
     }
 
-    /// [`Device::event`].
-    #[inline]
+    /// [`Device::event`]. Inlined into the event delivery: out of line it was one more call
+    /// at every event the hot loop delivers.
+    #[inline(always)]
     pub(crate) fn event(&mut self, ext: &mut Extension, token: u32, bus: &mut Bus<'_>) {
         on_device!(self, ext, d => d.event(token, bus))
     }
