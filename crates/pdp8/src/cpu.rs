@@ -820,9 +820,10 @@ impl Regs {
     /// JMS: the return address into `ea`, continue after it.
     #[inline(always)]
     fn jms(&mut self, ea: usize, mem: &mut Core) {
-        // PC may be 10000 here (a JMS at 7777 returns to 0000).
+        // PC may be 10000 here (a JMS at 7777 returns to 0000), and may become 10000 (a
+        // subroutine at 7777 goes on at 0000): left to the marker word, see [`WRAP`].
         mem[ea] = self.pc & WORD_MASK;
-        self.pc = (ea as u16 + 1) & WORD_MASK;
+        self.pc = ea as u16 + 1;
     }
 
     /// An operate instruction (7xxx). Groups 1 and 2 take one fetch cycle, counted here;

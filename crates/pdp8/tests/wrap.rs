@@ -45,6 +45,11 @@ const PROGRAMS: &[(&str, &[(u16, u16)])] = &[
             (0o0005, 0o5404),
         ],
     ),
+    // JMS to 7777: the subroutine's first instruction is at 0000 (PC 7777 + 1).
+    (
+        "JMS to 7777",
+        &[(0o0000, 0o7001), (0o0001, 0o4403), (0o0003, 0o7777)],
+    ),
     // A device's skip at 7777 (the test device's flag, raised by its clock): to 0000 while
     // the flag is down, to 0001 (clear the flag) when it is up.
     (
