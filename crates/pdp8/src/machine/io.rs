@@ -38,9 +38,10 @@ pub(crate) enum LoopIot {
 /// more value, spilled to the stack and reloaded at every extension IOT).
 #[repr(C)]
 pub(crate) struct Io {
-    /// The extension devices' boxes, at their device index (empty for a standard device and
-    /// beyond the last device). 256 entries, so that a route's `u8` index reaches its entry
-    /// with no bounds test; filled only by [`Io::add`], with the slot.
+    /// The extension devices' boxes, at their device index (a zero-sized `Vacant` for a
+    /// standard device and beyond the last device, see [`Extension`]). 256 entries, so that a
+    /// route's `u8` index reaches its entry with no bounds test; filled only by [`Io::add`],
+    /// with the slot.
     extensions: [Extension; 256],
     /// The devices, the standard ones by value (see [`Slot`]).
     pub(crate) devices: Vec<Slot>,

@@ -10,9 +10,10 @@
 //! compare. A device from outside the crate (the rig's, a test's) is recognised by nothing
 //! and keeps the trait object: the same [`Device`] contract, one virtual call. Its box lives
 //! in the machine's extension table (`Io`'s, by device index), not in its slot: the hot loop
-//! reaches it with one load and a null test instead of the slot's bounds test, its size
-//! times the index and its variant test (three host instructions of about fifty per poll
-//! IOT); the slot only says "extension".
+//! reaches it with one load instead of the slot's bounds test, its size times the index and
+//! its variant test (three host instructions of about fifty per poll IOT), and the table is
+//! never empty (see [`Extension`]), so the box needs no test either; the slot only says
+//! "extension".
 //!
 //! Which kind a device is gets decided once, when it is added ([`Slot::new`], by its type), so
 //! nothing changes for a caller of [`crate::machine::Machine::add_device`] or
