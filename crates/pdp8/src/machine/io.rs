@@ -1,7 +1,7 @@
 //! The I/O side of the machine: the device table, the event queue, the interrupt requests and
 //! the IOT dispatch (device 00, the interrupt system, is decoded here too).
 
-use super::slot::{Extension, FlagKind, Slot};
+use super::slot::{Extension, FlagKind, Slot, vacant};
 use crate::cpu::{Cpu, Features, WORD_MASK};
 use crate::device::{Bus, Device, DeviceId, IotResult, Pulses};
 use crate::model::Model;
@@ -38,9 +38,10 @@ pub(crate) enum LoopIot {
 /// more value, spilled to the stack and reloaded at every extension IOT).
 #[repr(C)]
 pub(crate) struct Io {
-    /// The extension devices' boxes, at their device index (empty for a standard device and
-    /// beyond the last device). 256 entries, so that a route's `u8` index reaches its entry
-    /// with no bounds test; filled only by [`Io::add`], with the slot.
+    /// The extension devices' boxes, at their device index (a zero-sized `Vacant` for a
+    /// standard device and beyond the last device, see [`Extension`]). 256 entries, so that a
+    /// route's `u8` index reaches its entry with no bounds test; filled only by [`Io::add`],
+    /// with the slot.
     extensions: [Extension; 256],
     /// The devices, the standard ones by value (see [`Slot`]).
     pub(crate) devices: Vec<Slot>,
@@ -55,7 +56,7 @@ impl Io {
     pub(crate) fn new() -> Self {
         Self {
             devices: Vec::new(),
-            extensions: [const { None }; 256],
+            extensions: std::array::from_fn(|_| vacant()),
             routes: [Route {
                 kind: FlagKind::Absent,
                 index: NO_DEVICE,
@@ -122,6 +123,14 @@ impl Io {
 
     /// Delivers every event due at or before `now`, each at its own scheduled time.
     pub(crate) fn deliver_due(&mut self, now: Nanos) {
+        self.deliver_due_inline(now);
+    }
+
+    /// [`Io::deliver_due`], inlined into [`Io::deliver_in_loop`]: a call fewer, and the
+    /// saving and restoring of registers that came with it, at every event the hot loop
+    /// delivers.
+    #[inline(always)]
+    fn deliver_due_inline(&mut self, now: Nanos) {
         while let Some(event) = self.bus.lines.scheduler.pop_due(now) {
             let id = event.device;
             let bus = self.bus.at(event.at, id);
@@ -154,7 +163,7 @@ impl Io {
         if until.is_some_and(|u| now >= u) {
             return None;
         }
-        self.deliver_due(now);
+        self.deliver_due_inline(now);
         self.bus.lines.changed = false;
         if self.bus.lines.stop_requested || (ion && self.bus.lines.requests.any()) {
             return None;
@@ -272,13 +281,8 @@ impl Io {
     ) -> LoopIot {
         let index = usize::from(route.index);
         if route.kind == FlagKind::Extension {
-            return LoopIot::Ran(match &mut self.extensions[index] {
-                Some(device) => {
-                    let bus = self.bus.at(at, DeviceId(index));
-                    device.iot(code, Pulses((ir & 7) as u8), ac, bus)
-                }
-                None => IotResult::unchanged(ac),
-            });
+            let bus = self.bus.at(at, DeviceId(index));
+            return LoopIot::Ran(self.extensions[index].iot(code, Pulses((ir & 7) as u8), ac, bus));
         }
         match self.flag_test(route, ir) {
             Some(skip) => LoopIot::Answered(skip),
