@@ -780,4 +780,45 @@ impl Session {
         }
         play
     }
+
+    /// The blocked retreat (docs/firmware.md, RT), from jaws stopped by H part of the way into
+    /// the second step of a plan east along row 2 from (6, 2) to (9, 2): block A is put down
+    /// just behind the west finger (its outer face 25 pulses behind the jaws' centre), RT
+    /// must then end the paper with `blocked_tail` and leave PART what is left to undo, the
+    /// last state (6, 2); with A taken away and every switch down, a second RT finishes the
+    /// retreat exactly, plans again and goes on to (9, 2), no pulse lost.
+    pub fn retreat_blocked_then_finished(&mut self, blocked_tail: &str) {
+        use pdp8::time::SECOND;
+        let (x, _) = self.jaws();
+        assert!(
+            (551..650).contains(&x),
+            "stopped part of the way into the second step: {x}"
+        );
+        let face = f64::from(x - 25) / 100.0;
+        self.sys
+            .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
+            .expect("room for A");
+        assert!(self.converse(&["RT"], &mut |_| unreachable!(), 30 * SECOND));
+        let text = self.text();
+        assert!(text.ends_with(blocked_tail), "{text}");
+        let part = self.var("PART");
+        let (bx, _) = self.jaws();
+        assert!(part > 0);
+        assert_eq!(i32::from(part), bx - 550, "PART is what is left to undo");
+        assert_eq!(self.var("LASTXY"), 16 * 6 + 2);
+        // After LOAD ADD 5000 the switches are not all down, and RT would only plan.
+        self.sys.machine_mut().set_switches(0);
+        self.sys
+            .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.5, 10.5]))
+            .expect("room for A");
+        assert!(self.converse(&["RT"], &mut |_| unreachable!(), 60 * SECOND));
+        assert!(self.text().ends_with("RT\nREADY\n"), "{}", self.text());
+        assert_eq!(
+            self.jaws(),
+            (850, 150),
+            "at (9, 2) after the retreat and the new path"
+        );
+        let lost = self.sys.plant().truth().lost_pulses;
+        assert_eq!((lost.x, lost.y, lost.jaw), (0, 0, 0));
+    }
 }

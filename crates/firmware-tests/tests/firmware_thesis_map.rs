@@ -200,35 +200,8 @@ fn a_blocked_retreat_ends_at_ready_and_rt_finishes_it() {
     }
     s.sys.type_text("H");
     assert!(s.until_ready(10 * S), "{}", s.text());
-    let (x, _) = s.jaws();
-    assert!(
-        (551..650).contains(&x),
-        "part of the way into the second step: {x}"
-    );
-    let face = f64::from(x - 25) / 100.0;
-    s.sys
-        .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
-        .expect("room for A");
-    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 30 * S));
-    let text = s.text();
-    assert!(text.ends_with("H\nREADY\nRT\nREADY\n"), "{text}");
-    let part = s.var("PART");
-    let (bx, _) = s.jaws();
-    assert_eq!(i32::from(part), bx - 550, "PART is what is left to undo");
-    assert!(part > 0);
-    assert_eq!(s.var("LASTXY"), 16 * 6 + 2);
-    s.sys.machine_mut().set_switches(0);
-    s.sys
-        .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.5, 10.5]))
-        .expect("room for A");
-    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 60 * S));
-    assert!(s.text().ends_with("RT\nREADY\n"), "{}", s.text());
-    assert_eq!(
-        s.jaws(),
-        (850, 150),
-        "at (9, 2) after the retreat and the new path"
-    );
-    assert_eq!(lost(&s), (0, 0, 0));
+    // A put down behind the west finger: the retreat stops, nothing said.
+    s.retreat_blocked_then_finished("H\nREADY\nRT\nREADY\n");
 }
 
 /// Wide-open jaws at (8, 8) going north one step, an unknown block on (9, 9): only the east

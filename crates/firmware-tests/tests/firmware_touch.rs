@@ -271,37 +271,8 @@ fn stopped_in_the_second_step() -> Session {
 #[test]
 fn a_retreat_blocked_by_something_put_in_the_way_stops_and_can_be_finished() {
     let mut s = stopped_in_the_second_step();
-    let (x, _) = s.jaws();
-    assert!(
-        (551..650).contains(&x),
-        "stopped part of the way into the second step: {x}"
-    );
-    // Someone puts A down just behind the jaws' west finger (outer face at x - 25 pulses).
-    let face = f64::from(x - 25) / 100.0;
-    s.sys
-        .with_rig(|rig, _| rig.plant_mut().place_block("A", [face - 0.1 - 0.375, 1.5]))
-        .expect("room for A");
-    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 30 * S));
-    let text = s.text();
-    assert!(text.ends_with("RT\nRETREAT BLOCKED\nREADY\n"), "{text}");
-    let part = s.var("PART");
-    let (bx, _) = s.jaws();
-    assert_eq!(i32::from(part), bx - 550, "PART is what is left to undo");
-    assert_eq!(s.var("LASTXY"), 16 * 6 + 2);
-    // A taken away again: RT finishes the retreat exactly, then plans and goes (all the
-    // switches down; after LOAD ADD 5000 they are not).
-    s.sys.machine_mut().set_switches(0);
-    s.sys
-        .with_rig(|rig, _| rig.plant_mut().place_block("A", [4.5, 10.5]))
-        .expect("room for A");
-    assert!(s.converse(&["RT"], &mut |_| unreachable!(), 60 * S));
-    assert!(s.text().ends_with("RT\nREADY\n"), "{}", s.text());
-    assert_eq!(
-        s.jaws(),
-        (850, 150),
-        "at (9, 2) after the retreat and the new path"
-    );
-    assert_eq!(lost(&s), (0, 0, 0));
+    // Someone puts A down just behind the jaws' west finger: RETREAT BLOCKED.
+    s.retreat_blocked_then_finished("RT\nRETREAT BLOCKED\nREADY\n");
 }
 
 #[test]
