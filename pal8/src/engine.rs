@@ -23,6 +23,65 @@ pub(crate) fn fold_name(name: &str) -> String {
         .collect()
 }
 
+/// A symbol name as read from a line: upper case, at most six ASCII letters and digits, held
+/// inline. Every symbol in an expression used to be collected into a fresh `String` (an
+/// allocation and a UTF-8 encoding per character), about 13 % of assembling Kermit-12; the
+/// table is still keyed by `String` and looked up with [`Name::as_str`].
+#[derive(Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Name {
+    len: u8,
+    bytes: [u8; 6],
+}
+
+impl Name {
+    /// The first six characters of `chars` (ASCII letters and digits), upper-cased.
+    fn fold(chars: &[char]) -> Self {
+        let mut bytes = [0u8; 6];
+        let mut len = 0;
+        for &c in chars.iter().take(6) {
+            // `read_symbol` stops at anything not ASCII alphanumeric, so this is exact.
+            bytes[len] = (c as u8).to_ascii_uppercase();
+            len += 1;
+        }
+        Name {
+            len: len as u8,
+            bytes,
+        }
+    }
+
+    /// The name as text.
+    pub(crate) fn as_str(&self) -> &str {
+        // Only ASCII bytes are ever stored, so this never fails.
+        std::str::from_utf8(&self.bytes[..usize::from(self.len)]).unwrap_or("")
+    }
+}
+
+impl std::ops::Deref for Name {
+    type Target = str;
+
+    fn deref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl std::fmt::Display for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Debug for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.as_str(), f)
+    }
+}
+
+impl PartialEq<&str> for Name {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
 /// FNV-1a, the symbol table's hash: names are at most six characters, for which SipHash's
 /// set-up cost dominated (about 5 % of assembling Kermit-12); the table is the assembler's own,
 /// filled from source text, so resistance to chosen collisions is not needed.
@@ -332,17 +391,13 @@ impl<'a> Engine<'a> {
     }
 
     /// Read a symbol at the cursor (which must be on a letter); returns the folded name.
-    pub(crate) fn read_symbol(&mut self) -> String {
+    pub(crate) fn read_symbol(&mut self) -> Name {
         let start = self.pos;
         while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
             self.pos += 1;
         }
         // Folded straight from the line: six characters, upper case (see `fold_name`).
-        self.chars[start..self.pos]
-            .iter()
-            .take(6)
-            .map(|c| c.to_ascii_uppercase())
-            .collect()
+        Name::fold(&self.chars[start..self.pos])
     }
 
     /// True at end of statement: end of line, comment or `;`.
@@ -794,7 +849,10 @@ impl<'a> Engine<'a> {
             _ => {
                 // A label or equate of the same name shadows a pseudo-op, as in palbart's
                 // symbol table (FUTIL's `ASCII,` label is then used as a word).
-                let shadowed = self.syms.get(&name).is_some_and(|s| s.pass_seen > 0);
+                let shadowed = self
+                    .syms
+                    .get(name.as_str())
+                    .is_some_and(|s| s.pass_seen > 0);
                 if let Some(p) = permanent::pseudo(&name, self.opts.palbart)
                     && !shadowed
                 {

@@ -435,7 +435,7 @@ impl Engine<'_> {
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
-                match self.syms.get(&name) {
+                match self.syms.get(name.as_str()) {
                     Some(s) => {
                         let s = s.clone();
                         self.symbol_soundness(&name, &s, col);

@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 use std::fmt::Write;
 
+use crate::engine::{Fnv, FnvSet};
 use crate::{Assembly, Diagnostic, ListedWord, SymbolKind};
 
 /// `v` in octal, zero-padded to at least `width` digits (as `{:0width$o}`).
@@ -45,16 +46,41 @@ fn push_word_cols(out: &mut String, w: &ListedWord, link_mark: char) {
     out.push(if w.link { link_mark } else { ' ' });
 }
 
+/// A map hashed like the symbol table (small integer keys here).
+type FnvMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<Fnv>>;
+
 /// Render the listing. `pal8_marks` selects PAL8's `'` link mark instead of palbart's `@`.
 pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
     let link_mark = if pal8_marks { '\'' } else { '@' };
-    let mut by_line: HashMap<(&str, usize), Vec<&Diagnostic>> = HashMap::new();
-    for d in &asm.diagnostics {
-        by_line
-            .entry((d.file.as_str(), d.line))
-            .or_default()
-            .push(d);
+    // Diagnostics are found by (source index, line), the index being the first source of the
+    // diagnostic's file name; each listed line is looked up by its own source's first index
+    // of that name. Keyed by name and line, with SipHash on the name for every listed line,
+    // this was a tenth of rendering Kermit-12's listing; with no diagnostics nothing is looked
+    // up at all.
+    let first_of: Vec<Option<usize>> = asm
+        .sources
+        .iter()
+        .map(|n| asm.sources.iter().position(|m| m == n))
+        .collect();
+    let diag_source: Vec<Option<usize>> = asm
+        .diagnostics
+        .iter()
+        .map(|d| asm.sources.iter().position(|n| *n == d.file))
+        .collect();
+    let mut by_line: FnvMap<(usize, usize), Vec<&Diagnostic>> = FnvMap::default();
+    for (d, s) in asm.diagnostics.iter().zip(&diag_source) {
+        if let Some(s) = *s {
+            by_line.entry((s, d.line)).or_default().push(d);
+        }
     }
+    // The lines diagnostics belong to (an unknown file counts as the first source's), to learn
+    // which of them the listing shows; the others are printed after it.
+    let mut unlisted: FnvSet<(usize, usize)> = asm
+        .diagnostics
+        .iter()
+        .zip(&diag_source)
+        .map(|(d, s)| (s.unwrap_or(0), d.line))
+        .collect();
     let text_len: usize = asm.listing.iter().map(|l| l.text.len() + 24).sum();
     let mut out = String::with_capacity(text_len + 32 * asm.symbols.len() + 256);
     let mut current: Option<usize> = None;
@@ -106,8 +132,16 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
                         out.push('\n');
                     }
                 }
-                let name = asm.sources.get(s).map_or("", String::as_str);
-                if let Some(ds) = by_line.get(&(name, l.line)) {
+                if !unlisted.is_empty() {
+                    unlisted.remove(&(s, l.line));
+                }
+                if let Some(ds) = first_of
+                    .get(s)
+                    .copied()
+                    .flatten()
+                    .filter(|_| !by_line.is_empty())
+                    .and_then(|first| by_line.get(&(first, l.line)))
+                {
                     for d in ds {
                         let _ = writeln!(
                             out,
@@ -123,14 +157,8 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         }
     }
     // Diagnostics on lines that were not listed (after `$`, XLIST, end of input).
-    let listed: std::collections::HashSet<(usize, usize)> = asm
-        .listing
-        .iter()
-        .filter_map(|l| l.source.map(|s| (s, l.line)))
-        .collect();
-    for d in &asm.diagnostics {
-        let s = asm.sources.iter().position(|n| *n == d.file).unwrap_or(0);
-        if !listed.contains(&(s, d.line)) {
+    for (d, s) in asm.diagnostics.iter().zip(&diag_source) {
+        if unlisted.contains(&(s.unwrap_or(0), d.line)) {
             let _ = writeln!(
                 out,
                 "      *** {}[{}] {}:{}:{}: {}",
@@ -145,18 +173,22 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
     }
     out.push_str("\n      Symbol Table\n\n");
     for s in &asm.symbols {
-        let mark = if s.undefined { '?' } else { ' ' };
-        if s.kind == SymbolKind::Label {
-            let _ = writeln!(
-                out,
-                "      {}{:<6} {:05o}",
-                mark,
-                s.name,
-                u32::from(s.field) << 12 | u32::from(s.value)
-            );
-        } else {
-            let _ = writeln!(out, "      {}{:<6}  {:04o}", mark, s.name, s.value);
+        // `      {mark}{name:<6} {:05o}` for a label, `      {mark}{name:<6}  {:04o}` else,
+        // written directly (a `format!` per symbol was most of the table's cost).
+        out.push_str("      ");
+        out.push(if s.undefined { '?' } else { ' ' });
+        out.push_str(&s.name);
+        for _ in s.name.chars().count()..6 {
+            out.push(' ');
         }
+        if s.kind == SymbolKind::Label {
+            out.push(' ');
+            push_octal(&mut out, u32::from(s.field) << 12 | u32::from(s.value), 5);
+        } else {
+            out.push_str("  ");
+            push_octal(&mut out, u32::from(s.value), 4);
+        }
+        out.push('\n');
     }
     let errors = asm.error_count();
     out.push('\n');

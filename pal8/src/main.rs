@@ -156,10 +156,16 @@ fn run() -> Result<bool> {
     )?;
     let mut sources = Vec::new();
     for f in &cli.files {
-        let bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
+        let mut bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
         check_text(f, &bytes)?;
-        // PAL sources are 7-bit; strip the parity bit some tapes carry.
-        let text: String = bytes.iter().map(|&b| char::from(b & 0x7f)).collect();
+        // PAL sources are 7-bit; strip the parity bit some tapes carry. Done in place: the
+        // masked bytes are ASCII, so they are the text as they are (collecting them as chars
+        // into a new String was 6 % of assembling Kermit-12).
+        for b in &mut bytes {
+            *b &= 0x7f;
+        }
+        let text = String::from_utf8(bytes)
+            .with_context(|| format!("{}: not ASCII after masking", f.display()))?;
         sources.push(pal8::Source::new(f.display().to_string(), text));
     }
     let options = pal8::Options {

@@ -308,7 +308,7 @@ impl Engine<'_> {
         };
         self.list_value(v.value);
         self.syms.insert(
-            name,
+            name.to_string(),
             Sym {
                 value: v.value,
                 kind: SymbolKind::Mri,
