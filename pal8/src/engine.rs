@@ -26,7 +26,8 @@ pub(crate) fn fold_name(name: &str) -> String {
 /// A symbol name as read from a line: upper case, at most six ASCII letters and digits, held
 /// inline. Every symbol in an expression used to be collected into a fresh `String` (an
 /// allocation and a UTF-8 encoding per character), about 13 % of assembling Kermit-12; the
-/// table is still keyed by `String` and looked up with [`Name::as_str`].
+/// symbol table and the assembler's name sets are keyed by it too, so that a look-up neither
+/// allocates nor validates text, and a name hashes as one 64-bit word.
 #[derive(Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) struct Name {
     len: u8,
@@ -49,10 +50,38 @@ impl Name {
         }
     }
 
+    /// A name from text (the built-in tables' names): its first six characters, upper-cased,
+    /// as [`fold_name`] folds them. Only ASCII is expected; anything else is replaced by `?`.
+    pub(crate) fn new(name: &str) -> Self {
+        let mut bytes = [0u8; 6];
+        let mut len = 0;
+        for c in name.chars().take(6) {
+            bytes[len] = if c.is_ascii() {
+                (c as u8).to_ascii_uppercase()
+            } else {
+                b'?'
+            };
+            len += 1;
+        }
+        Name {
+            len: len as u8,
+            bytes,
+        }
+    }
+
     /// The name as text.
     pub(crate) fn as_str(&self) -> &str {
         // Only ASCII bytes are ever stored, so this never fails.
         std::str::from_utf8(&self.bytes[..usize::from(self.len)]).unwrap_or("")
+    }
+}
+
+impl std::hash::Hash for Name {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        let mut word = [0u8; 8];
+        word[..6].copy_from_slice(&self.bytes);
+        word[6] = self.len;
+        state.write_u64(u64::from_le_bytes(word));
     }
 }
 
@@ -107,7 +136,7 @@ impl std::hash::Hasher for Fnv {
 }
 
 /// The symbol table's map type.
-pub(crate) type SymbolMap = HashMap<String, Sym, std::hash::BuildHasherDefault<Fnv>>;
+pub(crate) type SymbolMap = HashMap<Name, Sym, std::hash::BuildHasherDefault<Fnv>>;
 /// A set hashed like the symbol table (names, line numbers).
 pub(crate) type FnvSet<T> = HashSet<T, std::hash::BuildHasherDefault<Fnv>>;
 
@@ -145,8 +174,8 @@ pub(crate) struct Engine<'a> {
     pub(crate) sources: &'a [Source],
     pub(crate) pass: u8,
     pub(crate) syms: SymbolMap,
-    pub(crate) undefined_refs: FnvSet<String>,
-    pub(crate) labels_seen: FnvSet<String>,
+    pub(crate) undefined_refs: FnvSet<Name>,
+    pub(crate) labels_seen: FnvSet<Name>,
     pub(crate) field: u8,
     /// Physical location counter (12 bits).
     pub(crate) loc: u16,
@@ -185,7 +214,7 @@ pub(crate) struct Engine<'a> {
     /// Equates whose value depends on a symbol that had no value when it was evaluated
     /// (`A=B` with B never defined, or circular `A=B`, `B=A`). Kept across the passes: a
     /// forward reference in pass 2 sees the pass-1 state.
-    pub(crate) unsound: FnvSet<String>,
+    pub(crate) unsound: FnvSet<Name>,
     /// Set when the expression being evaluated reads an unsound symbol.
     pub(crate) unsound_hit: bool,
     /// Pass-2 forward references to equates: the pass-1 value they were given, checked when
@@ -196,7 +225,7 @@ pub(crate) struct Engine<'a> {
 /// A pass-2 use of an equate before its pass-2 definition (so with its pass-1 value).
 #[derive(Debug, Clone)]
 pub(crate) struct ForwardUse {
-    pub(crate) name: String,
+    pub(crate) name: Name,
     pub(crate) value: u16,
     pub(crate) file: usize,
     pub(crate) line: usize,
@@ -256,7 +285,7 @@ impl<'a> Engine<'a> {
                 continue;
             }
             syms.insert(
-                name.to_string(),
+                Name::new(name),
                 Sym {
                     value,
                     kind,
@@ -411,16 +440,16 @@ impl<'a> Engine<'a> {
     }
 
     /// Is `name` defined at this point of the current pass (IFDEF's view)?
-    pub(crate) fn defined_now(&self, name: &str) -> bool {
+    pub(crate) fn defined_now(&self, name: Name) -> bool {
         self.syms
-            .get(name)
+            .get(&name)
             .is_some_and(|s| s.perm || s.pass_seen == self.pass)
     }
 
     /// Note a reference to an undefined symbol.
-    pub(crate) fn note_undefined(&mut self, name: &str) {
+    pub(crate) fn note_undefined(&mut self, name: Name) {
         if self.pass == 2 {
-            self.undefined_refs.insert(name.to_string());
+            self.undefined_refs.insert(name);
         }
     }
 
@@ -513,7 +542,7 @@ impl<'a> Engine<'a> {
             // Built-ins are left out; symbols the program made (FIXTAB'ed or not) stay in.
             .filter(|(_, s)| !s.perm || s.pass_seen > 0)
             .map(|(n, s)| Symbol {
-                name: n.clone(),
+                name: n.to_string(),
                 value: s.value,
                 field: s.field,
                 kind: s.kind,
@@ -523,7 +552,7 @@ impl<'a> Engine<'a> {
         for n in &self.undefined_refs {
             if !self.syms.contains_key(n) {
                 symbols.push(Symbol {
-                    name: n.clone(),
+                    name: n.to_string(),
                     value: 0,
                     field: 0,
                     kind: SymbolKind::Equate,
@@ -838,21 +867,18 @@ impl<'a> Engine<'a> {
         match self.peek() {
             Some(',') => {
                 self.pos += 1;
-                self.define_label(&name, start);
+                self.define_label(name, start);
                 true
             }
             Some('=') => {
                 self.pos += 1;
-                self.assignment(&name, start);
+                self.assignment(name, start);
                 false
             }
             _ => {
                 // A label or equate of the same name shadows a pseudo-op, as in palbart's
                 // symbol table (FUTIL's `ASCII,` label is then used as a word).
-                let shadowed = self
-                    .syms
-                    .get(name.as_str())
-                    .is_some_and(|s| s.pass_seen > 0);
+                let shadowed = self.syms.get(&name).is_some_and(|s| s.pass_seen > 0);
                 if let Some(p) = permanent::pseudo(&name, self.opts.palbart)
                     && !shadowed
                 {
@@ -867,11 +893,11 @@ impl<'a> Engine<'a> {
         }
     }
 
-    pub(crate) fn define_label(&mut self, name: &str, col: usize) {
+    pub(crate) fn define_label(&mut self, name: Name, col: usize) {
         let value = self.here();
         let field = self.field;
-        if self.labels_seen.contains(name) {
-            if let Some(s) = self.syms.get(name)
+        if self.labels_seen.contains(&name) {
+            if let Some(s) = self.syms.get(&name)
                 && s.value != value
             {
                 let old = s.value;
@@ -882,7 +908,7 @@ impl<'a> Engine<'a> {
                 );
                 // palbart redefines it anyway (the last definition wins); PAL8 keeps the first.
                 if self.opts.palbart
-                    && let Some(s) = self.syms.get_mut(name)
+                    && let Some(s) = self.syms.get_mut(&name)
                 {
                     s.value = value;
                     s.field = field;
@@ -890,7 +916,7 @@ impl<'a> Engine<'a> {
             }
             return;
         }
-        if let Some(s) = self.syms.get(name).cloned() {
+        if let Some(s) = self.syms.get(&name).cloned() {
             if !s.perm && s.pass_seen == self.pass && s.value != value {
                 self.err(
                     "ID",
@@ -913,10 +939,10 @@ impl<'a> Engine<'a> {
                 );
             }
         }
-        self.labels_seen.insert(name.to_string());
-        self.unsound.remove(name);
+        self.labels_seen.insert(name);
+        self.unsound.remove(&name);
         self.syms.insert(
-            name.to_string(),
+            name,
             Sym {
                 value,
                 kind: SymbolKind::Label,
@@ -927,7 +953,7 @@ impl<'a> Engine<'a> {
         );
     }
 
-    pub(crate) fn assignment(&mut self, name: &str, col: usize) {
+    pub(crate) fn assignment(&mut self, name: Name, col: usize) {
         self.unsound_hit = false;
         let v = self.eval_list();
         let unsound =
@@ -942,7 +968,7 @@ impl<'a> Engine<'a> {
         // pools see the same thing in both passes; pass 2 then gives it its real value. (PAL8
         // leaves it undefined in pass 1 and flags IE, which makes IFDEF disagree between its
         // passes.) The undefined part itself is reported as US where it is used, in pass 2.
-        if let Some(s) = self.syms.get(name).cloned() {
+        if let Some(s) = self.syms.get(&name).cloned() {
             if s.kind == SymbolKind::Label && !s.perm && s.value != v.value {
                 self.err(
                     "ID",
@@ -954,7 +980,7 @@ impl<'a> Engine<'a> {
                 );
                 return;
             }
-            let dec_permanent = s.pass_seen > 0 || permanent::PAL8_V13.contains(&name);
+            let dec_permanent = s.pass_seen > 0 || permanent::PAL8_V13.contains(&name.as_str());
             if s.perm && dec_permanent && s.value != v.value && !self.opts.palbart && self.pass == 1
             {
                 self.diag_now(
@@ -971,18 +997,18 @@ impl<'a> Engine<'a> {
         if self.pass == 2
             && self
                 .syms
-                .get(name)
+                .get(&name)
                 .is_some_and(|s| !s.perm && s.pass_seen == 1)
         {
             self.check_forward_uses(name, v.value);
         }
         if unsound {
-            self.unsound.insert(name.to_string());
+            self.unsound.insert(name);
         } else {
-            self.unsound.remove(name);
+            self.unsound.remove(&name);
         }
         self.syms.insert(
-            name.to_string(),
+            name,
             Sym {
                 value: v.value,
                 kind: SymbolKind::Equate,
@@ -996,11 +1022,11 @@ impl<'a> Engine<'a> {
     /// Bookkeeping for reading symbol `name` (entry `s`) in an expression: an unsound value is
     /// error US in pass 2 (it has no real value, PAL8 would have it undefined), and a pass-2
     /// forward reference to an equate is remembered for [`Self::check_forward_uses`].
-    pub(crate) fn symbol_soundness(&mut self, name: &str, s: &Sym, col: usize) {
+    pub(crate) fn symbol_soundness(&mut self, name: Name, s: &Sym, col: usize) {
         if s.perm {
             return;
         }
-        if self.unsound.contains(name) {
+        if self.unsound.contains(&name) {
             self.unsound_hit = true;
             self.err(
                 "US",
@@ -1012,7 +1038,7 @@ impl<'a> Engine<'a> {
             );
         } else if self.pass == 2 && s.kind == SymbolKind::Equate && s.pass_seen == 1 {
             self.forward_uses.push(ForwardUse {
-                name: name.to_string(),
+                name,
                 value: s.value & 0o7777,
                 file: self.file,
                 line: self.line_no,
@@ -1026,7 +1052,7 @@ impl<'a> Engine<'a> {
     /// value, which must be this one, or what was assembled there is wrong (`A=B+1`,
     /// `B=A+1`: A used B's pass-1 value). PAL8 has no phase-error code for an equate; it
     /// flags an equate it cannot evaluate IE, so that is the code used.
-    fn check_forward_uses(&mut self, name: &str, value: u16) {
+    fn check_forward_uses(&mut self, name: Name, value: u16) {
         let (mine, rest): (Vec<ForwardUse>, Vec<ForwardUse>) =
             std::mem::take(&mut self.forward_uses)
                 .into_iter()

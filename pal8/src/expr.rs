@@ -1,7 +1,7 @@
 //! Expressions: operands, left-to-right operators, blank-separated lists, the MRI operand rule
 //! with page and link resolution, and the operate-group check (pal8's own `OC` error).
 
-use crate::engine::{Engine, is_letter};
+use crate::engine::{Engine, Name, is_letter};
 use crate::permanent;
 use crate::{OperateCheck, SymbolKind};
 
@@ -435,10 +435,10 @@ impl Engine<'_> {
         match self.peek() {
             Some(c) if is_letter(c) => {
                 let name = self.read_symbol();
-                match self.syms.get(name.as_str()) {
+                match self.syms.get(&name) {
                     Some(s) => {
                         let s = s.clone();
-                        self.symbol_soundness(&name, &s, col);
+                        self.symbol_soundness(name, &s, col);
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
@@ -455,7 +455,7 @@ impl Engine<'_> {
                     }
                     None => {
                         t.defined = false;
-                        self.note_undefined(&name);
+                        self.note_undefined(name);
                         if self.pass == 2 {
                             let hint = self
                                 .similar_symbol(&name)
@@ -518,13 +518,13 @@ impl Engine<'_> {
     /// A defined symbol one edit away from `name` (a typo's likely intent), alphabetically
     /// first if several.
     fn similar_symbol(&self, name: &str) -> Option<String> {
-        let mut best: Option<&String> = None;
-        for candidate in self.syms.keys() {
+        let mut best: Option<&str> = None;
+        for candidate in self.syms.keys().map(Name::as_str) {
             if one_edit_apart(name, candidate) && best.is_none_or(|b| candidate < b) {
                 best = Some(candidate);
             }
         }
-        best.cloned()
+        best.map(str::to_string)
     }
 
     /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates

@@ -88,7 +88,7 @@ impl Engine<'_> {
             Pseudo::Device | Pseudo::Filename => self.device_name(p == Pseudo::Filename, col),
             Pseudo::Expunge => {
                 if self.pass == 1 {
-                    self.syms.retain(|n, s| !s.perm || n == "I" || n == "Z");
+                    self.syms.retain(|n, s| !s.perm || *n == "I" || *n == "Z");
                 }
             }
             Pseudo::Fixtab => {
@@ -111,7 +111,7 @@ impl Engine<'_> {
                     return;
                 }
                 let name = self.read_symbol();
-                let d = self.defined_now(&name);
+                let d = self.defined_now(name);
                 self.conditional(if p == Pseudo::Ifdef { d } else { !d }, col);
             }
             Pseudo::Ifzero | Pseudo::Ifnzro => {
@@ -308,7 +308,7 @@ impl Engine<'_> {
         };
         self.list_value(v.value);
         self.syms.insert(
-            name.to_string(),
+            name,
             Sym {
                 value: v.value,
                 kind: SymbolKind::Mri,
