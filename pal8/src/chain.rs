@@ -78,7 +78,7 @@ impl Engine<'_> {
         }
         let name = self.read_symbol();
         let opcode = match self.syms.get(&name) {
-            Some(s) if s.kind == crate::SymbolKind::Mri && !is_iz(&name, s.perm) => s.value,
+            Some(s) if s.kind == crate::SymbolKind::Mri && !is_iz(name, s.perm) => s.value,
             _ => {
                 self.pos = start;
                 return None;
@@ -99,7 +99,7 @@ impl Engine<'_> {
         while self.peek().is_some_and(is_letter) {
             let before = self.pos;
             let tag = self.read_symbol();
-            if !self.syms.get(&tag).is_some_and(|s| is_iz(&tag, s.perm)) {
+            if !self.syms.get(&tag).is_some_and(|s| is_iz(tag, s.perm)) {
                 self.pos = before;
                 break;
             }

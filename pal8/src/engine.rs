@@ -69,6 +69,11 @@ impl Name {
         }
     }
 
+    /// The name's bytes (ASCII), for comparisons that need no `str`.
+    pub(crate) fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..usize::from(self.len)]
+    }
+
     /// The name as text.
     pub(crate) fn as_str(&self) -> &str {
         // Only ASCII bytes are ever stored, so this never fails.
@@ -107,7 +112,7 @@ impl std::fmt::Debug for Name {
 
 impl PartialEq<&str> for Name {
     fn eq(&self, other: &&str) -> bool {
-        self.as_str() == *other
+        self.as_bytes() == other.as_bytes()
     }
 }
 
@@ -244,9 +249,19 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
 /// A source's lines as a pass reads them: split at `\n`, a final newline does not start
 /// another line, and a `\r` before a newline is dropped.
 pub(crate) fn source_lines(text: &str) -> impl Iterator<Item = &str> {
-    text.split_inclusive('\n').map(|l| {
-        let l = l.strip_suffix('\n').unwrap_or(l);
-        l.strip_suffix('\r').unwrap_or(l)
+    // A plain byte scan: source lines are short (about 33 bytes in Kermit-12), for which
+    // `split_inclusive`'s word-at-a-time `memchr` and its bookkeeping cost more than they save.
+    let mut rest = text;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let (line, next) = match rest.bytes().position(|b| b == b'\n') {
+            Some(i) => (&rest[..i], &rest[i + 1..]),
+            None => (rest, ""),
+        };
+        rest = next;
+        Some(line.strip_suffix('\r').unwrap_or(line))
     })
 }
 
@@ -560,7 +575,9 @@ impl<'a> Engine<'a> {
                 });
             }
         }
-        symbols.sort_by(|a, b| a.name.cmp(&b.name));
+        // Names are unique (table keys, then names not in the table), so an unstable sort
+        // gives the same order as a stable one, without the merge buffer.
+        symbols.sort_unstable_by(|a, b| a.name.cmp(&b.name));
         let order: BTreeMap<&str, usize> = self
             .sources
             .iter()
@@ -879,7 +896,7 @@ impl<'a> Engine<'a> {
                 // A label or equate of the same name shadows a pseudo-op, as in palbart's
                 // symbol table (FUTIL's `ASCII,` label is then used as a word).
                 let shadowed = self.syms.get(&name).is_some_and(|s| s.pass_seen > 0);
-                if let Some(p) = permanent::pseudo(&name, self.opts.palbart)
+                if let Some(p) = permanent::pseudo(name.as_bytes(), self.opts.palbart)
                     && !shadowed
                 {
                     self.pos = after;

@@ -139,7 +139,7 @@ pub(crate) fn is_operator(c: char) -> bool {
 }
 
 /// The permanent `I` and `Z`, which PAL8 flags as such (not as MRIs).
-pub(crate) fn is_iz(name: &str, perm: bool) -> bool {
+pub(crate) fn is_iz(name: Name, perm: bool) -> bool {
     perm && (name == "I" || name == "Z")
 }
 
@@ -442,7 +442,7 @@ impl Engine<'_> {
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
-                        t.iz = is_iz(&name, s.perm);
+                        t.iz = is_iz(name, s.perm);
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
                             if s.value & 0o7000 == 0o7000 {
@@ -450,7 +450,7 @@ impl Engine<'_> {
                             }
                         }
                     }
-                    None if permanent::pseudo(&name, self.opts.palbart).is_some() => {
+                    None if permanent::pseudo(name.as_bytes(), self.opts.palbart).is_some() => {
                         self.err("IP", col, format!("pseudo-op {name} used in an expression"));
                     }
                     None => {

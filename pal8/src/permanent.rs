@@ -226,37 +226,37 @@ pub(crate) enum Pseudo {
 /// Look up a pseudo-op by its (already truncated, upper-case) name. ASCII, RIMPUN, BINPUN
 /// and SEGMNT are palbart's and only pseudo-ops in palbart mode: DEC sources use such names
 /// as symbols (FUTIL's `ASCII`).
-pub(crate) fn pseudo(name: &str, palbart: bool) -> Option<Pseudo> {
-    if !palbart && matches!(name, "ASCII" | "RIMPUN" | "BINPUN" | "SEGMNT") {
+pub(crate) fn pseudo(name: &[u8], palbart: bool) -> Option<Pseudo> {
+    if !palbart && matches!(name, b"ASCII" | b"RIMPUN" | b"BINPUN" | b"SEGMNT") {
         return None;
     }
     Some(match name {
-        "DECIMA" => Pseudo::Decimal,
-        "OCTAL" => Pseudo::Octal,
-        "PAGE" => Pseudo::Page,
-        "FIELD" => Pseudo::Field,
-        "RELOC" => Pseudo::Reloc,
-        "ZBLOCK" => Pseudo::Zblock,
-        "TEXT" => Pseudo::Text,
-        "DEVICE" => Pseudo::Device,
-        "FILENA" => Pseudo::Filename,
-        "EXPUNG" => Pseudo::Expunge,
-        "FIXTAB" => Pseudo::Fixtab,
-        "FIXMRI" => Pseudo::Fixmri,
-        "IFDEF" => Pseudo::Ifdef,
-        "IFNDEF" => Pseudo::Ifndef,
-        "IFZERO" => Pseudo::Ifzero,
-        "IFNZRO" | "IFNZER" => Pseudo::Ifnzro,
-        "NOPUNC" => Pseudo::Nopunch,
-        "ENPUNC" => Pseudo::Enpunch,
-        "XLIST" => Pseudo::Xlist,
-        "EJECT" => Pseudo::Eject,
-        "PAUSE" => Pseudo::Pause,
-        "DUBL" => Pseudo::Dubl,
-        "FLTG" => Pseudo::Fltg,
-        "ASCII" => Pseudo::Ascii,
-        "RIMPUN" | "BINPUN" => Pseudo::Ignored,
-        "DTORG" | "SEGMNT" => Pseudo::Unsupported,
+        b"DECIMA" => Pseudo::Decimal,
+        b"OCTAL" => Pseudo::Octal,
+        b"PAGE" => Pseudo::Page,
+        b"FIELD" => Pseudo::Field,
+        b"RELOC" => Pseudo::Reloc,
+        b"ZBLOCK" => Pseudo::Zblock,
+        b"TEXT" => Pseudo::Text,
+        b"DEVICE" => Pseudo::Device,
+        b"FILENA" => Pseudo::Filename,
+        b"EXPUNG" => Pseudo::Expunge,
+        b"FIXTAB" => Pseudo::Fixtab,
+        b"FIXMRI" => Pseudo::Fixmri,
+        b"IFDEF" => Pseudo::Ifdef,
+        b"IFNDEF" => Pseudo::Ifndef,
+        b"IFZERO" => Pseudo::Ifzero,
+        b"IFNZRO" | b"IFNZER" => Pseudo::Ifnzro,
+        b"NOPUNC" => Pseudo::Nopunch,
+        b"ENPUNC" => Pseudo::Enpunch,
+        b"XLIST" => Pseudo::Xlist,
+        b"EJECT" => Pseudo::Eject,
+        b"PAUSE" => Pseudo::Pause,
+        b"DUBL" => Pseudo::Dubl,
+        b"FLTG" => Pseudo::Fltg,
+        b"ASCII" => Pseudo::Ascii,
+        b"RIMPUN" | b"BINPUN" => Pseudo::Ignored,
+        b"DTORG" | b"SEGMNT" => Pseudo::Unsupported,
         _ => return None,
     })
 }
