@@ -225,6 +225,10 @@ pub(crate) struct Engine<'a> {
     /// Pass-2 forward references to equates: the pass-1 value they were given, checked when
     /// the equate is defined in pass 2.
     pub(crate) forward_uses: Vec<ForwardUse>,
+    /// Lines read and words emitted in pass 1, to size pass 2's listing and records at once
+    /// (growing them by doubling copied them and left a third of their pages unused).
+    pub(crate) pass1_lines: usize,
+    pub(crate) pass1_words: usize,
 }
 
 /// A pass-2 use of an equate before its pass-2 definition (so with its pass-1 value).
@@ -347,6 +351,8 @@ impl<'a> Engine<'a> {
             unsound: FnvSet::default(),
             unsound_hit: false,
             forward_uses: Vec::new(),
+            pass1_lines: 0,
+            pass1_words: 0,
         }
     }
 
@@ -436,12 +442,15 @@ impl<'a> Engine<'a> {
 
     /// Read a symbol at the cursor (which must be on a letter); returns the folded name.
     pub(crate) fn read_symbol(&mut self) -> Name {
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
-            self.pos += 1;
-        }
+        let rest = self.chars.get(self.pos..).unwrap_or_default();
+        let len = rest
+            .iter()
+            .position(|c| !c.is_ascii_alphanumeric())
+            .unwrap_or(rest.len());
         // Folded straight from the line: six characters, upper case (see `fold_name`).
-        Name::fold(&self.chars[start..self.pos])
+        let name = Name::fold(&rest[..len]);
+        self.pos += len;
+        name
     }
 
     /// True at end of statement: end of line, comment or `;`.
@@ -486,12 +495,21 @@ impl<'a> Engine<'a> {
         self.data_mode = None;
         self.listing_off = false;
         self.labels_seen.clear();
+        if pass == 2 {
+            // Pass 2 reads what pass 1 read; a literal dump adds a line per page at most.
+            self.listing.reserve(self.pass1_lines + 64);
+            self.records
+                .reserve(self.pass1_words + self.pass1_words / 8 + 64);
+        }
         self.record(Record::Origin(0o200));
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
             for (li, raw) in source_lines(&src.text).enumerate() {
                 self.line_no = li + 1;
+                if pass == 1 {
+                    self.pass1_lines += 1;
+                }
                 // One buffer for every line: a fresh Vec per line was a tenth of the time. An
                 // ASCII line (nearly all) is widened byte by byte, with an exact length, rather
                 // than decoded as UTF-8 one character at a time.
@@ -644,6 +662,9 @@ impl<'a> Engine<'a> {
             );
         }
         self.code_high[page] = self.code_high[page].max(off + 1);
+        if self.pass == 1 {
+            self.pass1_words += 1;
+        }
         if self.pass == 2 {
             // No origin is added here even if the loader's address differs: `NOPUNCH`,
             // `*6600`, `ENPUNCH` is the idiom for code assembled for one place and punched

@@ -106,6 +106,19 @@ fn first_non_text(bytes: &[u8]) -> Option<(usize, u8)> {
     })
 }
 
+/// Whether every byte is text, as [`first_non_text`] judges it, in one branch-free pass the
+/// compiler can vectorise: the search with its early exit was 3 % of assembling Kermit-12.
+fn is_all_text(bytes: &[u8]) -> bool {
+    let mut bad = 0u8;
+    for &b in bytes {
+        let c = b & 0x7f;
+        // Non-short-circuit `|` and `&`: byte comparisons only, so the loop has no branch.
+        let ok = (c >= 0x20) | (c == 0) | (c.wrapping_sub(b'\t') <= 0x0d - b'\t') | (c == 0x1a);
+        bad |= u8::from(!ok);
+    }
+    bad == 0
+}
+
 /// Refuses a file that is not text, once, naming the first byte that is not.
 fn check_text(file: &Path, bytes: &[u8]) -> Result<()> {
     if let Some((offset, byte)) = first_non_text(bytes) {
@@ -157,8 +170,11 @@ fn run() -> Result<bool> {
     let mut sources = Vec::new();
     for f in &cli.files {
         let mut bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
-        check_text(f, &bytes)?;
-        // PAL sources are 7-bit; strip the parity bit some tapes carry. Done in place: the
+        // Only a file that is not text is searched again, for the byte to name.
+        if !is_all_text(&bytes) {
+            check_text(f, &bytes)?;
+        }
+        // PAL sources are 7-bit; strip the parity bit some tapes carry. Masked in place: the
         // masked bytes are ASCII, so they are the text as they are (collecting them as chars
         // into a new String was 6 % of assembling Kermit-12).
         for b in &mut bytes {
@@ -279,6 +295,15 @@ mod tests {
         let mut source = b"*200\n\tCLA\x0c\r\n".to_vec();
         source.extend([0o200, 0o200, b'$' | 0o200, 0o377, 0x1a]);
         assert_eq!(first_non_text(&source), None);
+        assert!(is_all_text(&source));
+        // The fast test and the search agree on every byte value.
+        for b in 0..=255u8 {
+            assert_eq!(
+                is_all_text(&[b' ', b]),
+                first_non_text(&[b' ', b]).is_none(),
+                "{b:#x}"
+            );
+        }
         // A BIN tape: leader, origin 0200 (0102 0000), a word 0001 0002: 0001 is at offset 4.
         assert_eq!(
             first_non_text(&[0o200, 0o200, 0o102, 0, 0o001, 0o002]),
