@@ -193,6 +193,11 @@ pub(crate) struct Engine<'a> {
     pub(crate) wrapped: bool,
     pub(crate) records: Vec<Record>,
     pub(crate) listing: Vec<ListingLine>,
+    /// The listing's words (each line holds a range of them).
+    pub(crate) listed_words: Vec<ListedWord>,
+    /// The current line's words, moved to `listed_words` when the line is listed (literal
+    /// dumps in the middle of a line are listed before it, with their own words).
+    pub(crate) line_words: Vec<ListedWord>,
     pub(crate) diags: Vec<Diagnostic>,
     pub(crate) links: usize,
     pub(crate) uo_lines: FnvSet<(usize, usize)>,
@@ -253,19 +258,28 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
 /// A source's lines as a pass reads them: split at `\n`, a final newline does not start
 /// another line, and a `\r` before a newline is dropped.
 pub(crate) fn source_lines(text: &str) -> impl Iterator<Item = &str> {
+    source_line_spans(text).map(|(_, l)| l)
+}
+
+/// [`source_lines`] with each line's byte offset in `text`.
+pub(crate) fn source_line_spans(text: &str) -> impl Iterator<Item = (usize, &str)> {
     // A plain byte scan: source lines are short (about 33 bytes in Kermit-12), for which
     // `split_inclusive`'s word-at-a-time `memchr` and its bookkeeping cost more than they save.
-    let mut rest = text;
+    let mut at = 0;
     std::iter::from_fn(move || {
-        if rest.is_empty() {
-            return None;
-        }
-        let (line, next) = match rest.bytes().position(|b| b == b'\n') {
-            Some(i) => (&rest[..i], &rest[i + 1..]),
-            None => (rest, ""),
+        let rest = text.get(at..).filter(|r| !r.is_empty())?;
+        let start = at;
+        let line = match rest.bytes().position(|b| b == b'\n') {
+            Some(i) => {
+                at += i + 1;
+                &rest[..i]
+            }
+            None => {
+                at = text.len();
+                rest
+            }
         };
-        rest = next;
-        Some(line.strip_suffix('\r').unwrap_or(line))
+        Some((start, line.strip_suffix('\r').unwrap_or(line)))
     })
 }
 
@@ -331,6 +345,8 @@ impl<'a> Engine<'a> {
             wrapped: false,
             records: Vec::new(),
             listing: Vec::new(),
+            listed_words: Vec::new(),
+            line_words: Vec::new(),
             diags: Vec::new(),
             links: 0,
             uo_lines: FnvSet::default(),
@@ -500,12 +516,13 @@ impl<'a> Engine<'a> {
             self.listing.reserve(self.pass1_lines + 64);
             self.records
                 .reserve(self.pass1_words + self.pass1_words / 8 + 64);
+            self.listed_words.reserve(self.pass1_words + 64);
         }
         self.record(Record::Origin(0o200));
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
-            for (li, raw) in source_lines(&src.text).enumerate() {
+            for (li, (start, raw)) in source_line_spans(&src.text).enumerate() {
                 self.line_no = li + 1;
                 if pass == 1 {
                     self.pass1_lines += 1;
@@ -522,19 +539,23 @@ impl<'a> Engine<'a> {
                 self.pos = 0;
                 self.line_diags = 0;
                 if self.pass == 2 {
+                    self.line_words.clear();
                     self.cur = Some(ListingLine {
                         source: Some(fi),
                         line: li + 1,
-                        text: raw.to_string(),
+                        span: start..start + raw.len(),
                         value: None,
-                        words: Vec::new(),
+                        words: 0..0,
                     });
                 }
                 let listed_before = !self.listing_off;
                 self.process_line();
-                if let Some(l) = self.cur.take()
+                if let Some(mut l) = self.cur.take()
                     && (listed_before || !self.listing_off)
                 {
+                    let first = self.listed_words.len();
+                    self.listed_words.append(&mut self.line_words);
+                    l.words = first..self.listed_words.len();
                     self.listing.push(l);
                 }
                 if self.ended {
@@ -616,6 +637,8 @@ impl<'a> Engine<'a> {
             records: self.records,
             symbols,
             listing: self.listing,
+            source_texts: self.sources.iter().map(|s| s.text.clone()).collect(),
+            listed_words: self.listed_words,
             diagnostics: self.diags,
             links: self.links,
         }
@@ -671,8 +694,8 @@ impl<'a> Engine<'a> {
             // (loaded) at another, to be moved there at run time.
             self.record(Record::Data(word));
             let address = self.here();
-            if let Some(cur) = self.cur.as_mut() {
-                cur.words.push(ListedWord {
+            if self.cur.is_some() {
+                self.line_words.push(ListedWord {
                     field: self.field,
                     address,
                     physical: phys,
@@ -713,25 +736,24 @@ impl<'a> Engine<'a> {
             for &w in &words {
                 self.record(Record::Data(w));
             }
-            let listed = words
-                .iter()
-                .enumerate()
-                .map(|(i, &w)| ListedWord {
-                    field: self.field,
-                    address: base + i as u16,
-                    physical: base + i as u16,
-                    word: w,
-                    relocated: false,
-                    link: false,
-                })
-                .collect();
             if !self.listing_off {
+                let first = self.listed_words.len();
+                let field = self.field;
+                self.listed_words
+                    .extend(words.iter().enumerate().map(|(i, &w)| ListedWord {
+                        field,
+                        address: base + i as u16,
+                        physical: base + i as u16,
+                        word: w,
+                        relocated: false,
+                        link: false,
+                    }));
                 self.listing.push(ListingLine {
                     source: None,
                     line: 0,
-                    text: String::new(),
+                    span: 0..0,
                     value: None,
-                    words: listed,
+                    words: first..self.listed_words.len(),
                 });
             }
         }

@@ -206,19 +206,22 @@ pub struct ListedWord {
     pub link: bool,
 }
 
-/// One line of the listing.
+/// One line of the listing. Its text and words are ranges into the assembly's
+/// [`Assembly::source_texts`] and [`Assembly::listed_words`] (read them with
+/// [`Assembly::line_text`] and [`Assembly::line_words`]): a string and a vector of its own
+/// per line were two allocations per source line and most of the memory the command touched.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ListingLine {
     /// Index into the sources (`None` for generated lines such as literal dumps).
     pub source: Option<usize>,
     /// 1-based line number in that source (0 for generated lines).
     pub line: usize,
-    /// The source text (empty for generated lines).
-    pub text: String,
+    /// Byte range of the line's text in its source's text (empty for generated lines).
+    pub span: std::ops::Range<usize>,
     /// A value printed without an address (for `=`, `*`, PAGE, ...).
     pub value: Option<u16>,
-    /// Words assembled by this line.
-    pub words: Vec<ListedWord>,
+    /// Range of the words this line assembled in [`Assembly::listed_words`].
+    pub words: std::ops::Range<usize>,
 }
 
 /// Everything one assembly produces.
@@ -236,6 +239,10 @@ pub struct Assembly {
     pub symbols: Vec<Symbol>,
     /// The listing, line by line, including literal dumps.
     pub listing: Vec<ListingLine>,
+    /// The sources' texts, in the order given (what the listing lines' spans index).
+    pub source_texts: Vec<String>,
+    /// Every listed word, in listing order (what the listing lines' word ranges index).
+    pub listed_words: Vec<ListedWord>,
     /// Every problem found, in source order.
     pub diagnostics: Vec<Diagnostic>,
     /// Number of links generated for off-page references.
@@ -264,6 +271,19 @@ impl Assembly {
         self.symbols.iter().find(|s| s.name == key)
     }
 
+    /// The source text of listing line `l` (empty for generated lines).
+    pub fn line_text(&self, l: &ListingLine) -> &str {
+        l.source
+            .and_then(|s| self.source_texts.get(s))
+            .and_then(|t| t.get(l.span.clone()))
+            .unwrap_or("")
+    }
+
+    /// The words listing line `l` assembled.
+    pub fn line_words(&self, l: &ListingLine) -> &[ListedWord] {
+        self.listed_words.get(l.words.clone()).unwrap_or_default()
+    }
+
     /// The listing as text (palbart's column layout, with errors inline and the symbol table at
     /// the end). `pal8_marks` uses PAL8's `'` for links instead of palbart's `@`.
     pub fn listing_text(&self, pal8_marks: bool) -> String {
@@ -276,7 +296,7 @@ impl Assembly {
             .iter()
             .filter_map(|l| l.source.map(|s| (s, l)))
             .flat_map(|(s, l)| {
-                l.words
+                self.line_words(l)
                     .iter()
                     .map(move |w| (w.field, w.physical, s, l.line))
             })

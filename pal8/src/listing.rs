@@ -81,7 +81,7 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         .zip(&diag_source)
         .map(|(d, s)| (s.unwrap_or(0), d.line))
         .collect();
-    let text_len: usize = asm.listing.iter().map(|l| l.text.len() + 24).sum();
+    let text_len: usize = asm.listing.iter().map(|l| l.span.len() + 24).sum();
     let mut out = String::with_capacity(text_len + 32 * asm.symbols.len() + 256);
     let mut current: Option<usize> = None;
     for l in &asm.listing {
@@ -95,15 +95,16 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         }
         match l.source {
             None => {
-                for w in &l.words {
+                for w in asm.line_words(l) {
                     out.push_str("      ");
                     push_word_cols(&mut out, w, link_mark);
                     out.push('\n');
                 }
             }
             Some(s) => {
-                let text = &l.text;
-                match (l.words.first(), l.value) {
+                let text = asm.line_text(l);
+                let words = asm.line_words(l);
+                match (words.first(), l.value) {
                     (Some(w), _) => {
                         push_line_number(&mut out, l.line);
                         out.push(' ');
@@ -111,7 +112,7 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
                         out.push_str("  ");
                         out.push_str(text);
                         out.push('\n');
-                        for w in &l.words[1..] {
+                        for w in &words[1..] {
                             out.push_str("      ");
                             push_word_cols(&mut out, w, link_mark);
                             out.push('\n');
