@@ -2,48 +2,63 @@
 //! diagnostics under the line they belong to, then the symbol table and the totals.
 
 use std::collections::HashMap;
-use std::fmt::Write;
+use std::io::Write;
 
 use crate::engine::{Fnv, FnvSet};
 use crate::{Assembly, Diagnostic, ListedWord, SymbolKind};
 
 /// `v` in octal, zero-padded to at least `width` digits (as `{:0width$o}`).
-fn push_octal(out: &mut String, v: u32, width: u32) {
+fn push_octal(out: &mut Vec<u8>, v: u32, width: u32) {
     let needed = (32 - v.leading_zeros()).div_ceil(3).max(width);
     for i in (0..needed).rev() {
-        out.push(char::from(b'0' + ((v >> (3 * i)) & 7) as u8));
+        out.push(b'0' + ((v >> (3 * i)) & 7) as u8);
     }
 }
 
-/// `n` in decimal, right-aligned in five columns (as `{:5}`).
-fn push_line_number(out: &mut String, n: usize) {
-    let mut digits = [0u8; 20];
-    let mut len = 0;
+/// `n` in decimal, right-aligned in five columns (as `{:5}`): formed in a small buffer from
+/// the right and copied once (a push per character was most of the listing's cost).
+fn push_line_number(out: &mut Vec<u8>, n: usize) {
+    let mut buf = [b' '; 20];
+    let mut at = buf.len();
     let mut v = n;
     loop {
-        digits[len] = b'0' + (v % 10) as u8;
-        len += 1;
+        at -= 1;
+        buf[at] = b'0' + (v % 10) as u8;
         v /= 10;
         if v == 0 {
             break;
         }
     }
-    for _ in len..5 {
-        out.push(' ');
-    }
-    for &d in digits[..len].iter().rev() {
-        out.push(char::from(d));
-    }
+    out.extend_from_slice(&buf[at.min(buf.len() - 5)..]);
 }
 
 /// The word columns, as `{:05o}{reloc} {:04o}{link}`. Written straight into the listing: a
-/// `format!` per word was a fifth of the whole command's time on a large program.
-fn push_word_cols(out: &mut String, w: &ListedWord, link_mark: char) {
-    push_octal(out, u32::from(w.field) << 12 | u32::from(w.address), 5);
-    out.push(if w.relocated { '*' } else { ' ' });
-    out.push(' ');
-    push_octal(out, u32::from(w.word), 4);
-    out.push(if w.link { link_mark } else { ' ' });
+/// `format!` per word was a fifth of the whole command's time on a large program. The usual
+/// case (a 15-bit field and address, a 12-bit word) is formed in a fixed buffer.
+fn push_word_cols(out: &mut Vec<u8>, w: &ListedWord, link_mark: u8) {
+    let at = u32::from(w.field) << 12 | u32::from(w.address);
+    let word = u32::from(w.word);
+    let reloc = if w.relocated { b'*' } else { b' ' };
+    let link = if w.link { link_mark } else { b' ' };
+    if at <= 0o77777 && word <= 0o7777 {
+        let mut buf = [0u8; 12];
+        for (i, d) in buf[..5].iter_mut().enumerate() {
+            *d = b'0' + ((at >> (3 * (4 - i))) & 7) as u8;
+        }
+        buf[5] = reloc;
+        buf[6] = b' ';
+        for (i, d) in buf[7..11].iter_mut().enumerate() {
+            *d = b'0' + ((word >> (3 * (3 - i))) & 7) as u8;
+        }
+        buf[11] = link;
+        out.extend_from_slice(&buf);
+    } else {
+        push_octal(out, at, 5);
+        out.push(reloc);
+        out.push(b' ');
+        push_octal(out, word, 4);
+        out.push(link);
+    }
 }
 
 /// A map hashed like the symbol table (small integer keys here).
@@ -51,7 +66,7 @@ type FnvMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<Fnv>>;
 
 /// Render the listing. `pal8_marks` selects PAL8's `'` link mark instead of palbart's `@`.
 pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
-    let link_mark = if pal8_marks { '\'' } else { '@' };
+    let link_mark = if pal8_marks { b'\'' } else { b'@' };
     // Diagnostics are found by (source index, line), the index being the first source of the
     // diagnostic's file name; each listed line is looked up by its own source's first index
     // of that name. Keyed by name and line, with SipHash on the name for every listed line,
@@ -82,7 +97,9 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         .map(|(d, s)| (s.unwrap_or(0), d.line))
         .collect();
     let text_len: usize = asm.listing.iter().map(|l| l.span.len() + 24).sum();
-    let mut out = String::with_capacity(text_len + 32 * asm.symbols.len() + 256);
+    // Bytes, made a String once at the end: every piece is ASCII or a name or message that
+    // is already a string, so the conversion cannot fail.
+    let mut out: Vec<u8> = Vec::with_capacity(text_len + 32 * asm.symbols.len() + 256);
     let mut current: Option<usize> = None;
     for l in &asm.listing {
         // With several sources, say where each one starts (line numbers restart).
@@ -96,9 +113,9 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
         match l.source {
             None => {
                 for w in asm.line_words(l) {
-                    out.push_str("      ");
+                    out.extend_from_slice(b"      ");
                     push_word_cols(&mut out, w, link_mark);
-                    out.push('\n');
+                    out.push(b'\n');
                 }
             }
             Some(s) => {
@@ -107,30 +124,30 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
                 match (words.first(), l.value) {
                     (Some(w), _) => {
                         push_line_number(&mut out, l.line);
-                        out.push(' ');
+                        out.push(b' ');
                         push_word_cols(&mut out, w, link_mark);
-                        out.push_str("  ");
-                        out.push_str(text);
-                        out.push('\n');
+                        out.extend_from_slice(b"  ");
+                        out.extend_from_slice(text.as_bytes());
+                        out.push(b'\n');
                         for w in &words[1..] {
-                            out.push_str("      ");
+                            out.extend_from_slice(b"      ");
                             push_word_cols(&mut out, w, link_mark);
-                            out.push('\n');
+                            out.push(b'\n');
                         }
                     }
                     (None, Some(v)) => {
                         push_line_number(&mut out, l.line);
-                        out.push_str("        ");
+                        out.extend_from_slice(b"        ");
                         push_octal(&mut out, u32::from(v), 4);
-                        out.push_str("  ");
-                        out.push_str(text);
-                        out.push('\n');
+                        out.extend_from_slice(b"  ");
+                        out.extend_from_slice(text.as_bytes());
+                        out.push(b'\n');
                     }
                     (None, None) => {
                         push_line_number(&mut out, l.line);
-                        out.push_str("              ");
-                        out.push_str(text);
-                        out.push('\n');
+                        out.extend_from_slice(b"              ");
+                        out.extend_from_slice(text.as_bytes());
+                        out.push(b'\n');
                     }
                 }
                 if !unlisted.is_empty() {
@@ -172,40 +189,89 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
             );
         }
     }
-    out.push_str("\n      Symbol Table\n\n");
+    out.extend_from_slice(b"\n      Symbol Table\n\n");
     for s in &asm.symbols {
         // `      {mark}{name:<6} {:05o}` for a label, `      {mark}{name:<6}  {:04o}` else,
         // written directly (a `format!` per symbol was most of the table's cost).
-        out.push_str("      ");
-        out.push(if s.undefined { '?' } else { ' ' });
-        out.push_str(&s.name);
-        for _ in s.name.chars().count()..6 {
-            out.push(' ');
-        }
+        out.extend_from_slice(b"      ");
+        out.push(if s.undefined { b'?' } else { b' ' });
+        out.extend_from_slice(s.name.as_bytes());
+        out.extend(std::iter::repeat_n(
+            b' ',
+            6usize.saturating_sub(s.name.chars().count()),
+        ));
         if s.kind == SymbolKind::Label {
-            out.push(' ');
+            out.push(b' ');
             push_octal(&mut out, u32::from(s.field) << 12 | u32::from(s.value), 5);
         } else {
-            out.push_str("  ");
+            out.extend_from_slice(b"  ");
             push_octal(&mut out, u32::from(s.value), 4);
         }
-        out.push('\n');
+        out.push(b'\n');
     }
     let errors = asm.error_count();
-    out.push('\n');
+    out.push(b'\n');
     match errors {
-        0 => out.push_str("      No detected errors\n"),
-        1 => out.push_str("      1 detected error\n"),
+        0 => out.extend_from_slice(b"      No detected errors\n"),
+        1 => out.extend_from_slice(b"      1 detected error\n"),
         n => {
             let _ = writeln!(out, "      {n} detected errors");
         }
     }
     match asm.links {
-        0 => out.push_str("      No links generated\n"),
-        1 => out.push_str("      1 link generated\n"),
+        0 => out.extend_from_slice(b"      No links generated\n"),
+        1 => out.extend_from_slice(b"      1 link generated\n"),
         n => {
             let _ = writeln!(out, "      {n} links generated");
         }
     }
-    out
+    String::from_utf8(out).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_are_the_formatted_ones() {
+        for n in [0, 7, 12_345, 99_999, 100_000, 1_234_567] {
+            let mut out = Vec::new();
+            push_line_number(&mut out, n);
+            assert_eq!(out, format!("{n:5}").into_bytes());
+        }
+        for (field, address, word) in [(0, 0, 0), (7, 0o7777, 0o7777), (3, 0o200, 0o1377)] {
+            for (relocated, link) in [(false, false), (true, true)] {
+                let w = ListedWord {
+                    field,
+                    address,
+                    physical: address,
+                    word,
+                    relocated,
+                    link,
+                };
+                let mut out = Vec::new();
+                push_word_cols(&mut out, &w, b'@');
+                let expected = format!(
+                    "{:05o}{} {:04o}{}",
+                    u32::from(field) << 12 | u32::from(address),
+                    if relocated { '*' } else { ' ' },
+                    word,
+                    if link { '@' } else { ' ' }
+                );
+                assert_eq!(String::from_utf8(out).unwrap(), expected);
+            }
+        }
+        // Out of the usual range (a field past 7 cannot be made, but the columns still widen).
+        let w = ListedWord {
+            field: 9,
+            address: 1,
+            physical: 1,
+            word: 0o17777,
+            relocated: false,
+            link: false,
+        };
+        let mut out = Vec::new();
+        push_word_cols(&mut out, &w, b'@');
+        assert_eq!(out, b"110001  17777 ".to_vec());
+    }
 }
