@@ -23,6 +23,99 @@ pub(crate) fn fold_name(name: &str) -> String {
         .collect()
 }
 
+/// A symbol name as read from a line: upper case, at most six ASCII letters and digits, held
+/// inline. Every symbol in an expression used to be collected into a fresh `String` (an
+/// allocation and a UTF-8 encoding per character), about 13 % of assembling Kermit-12; the
+/// symbol table and the assembler's name sets are keyed by it too, so that a look-up neither
+/// allocates nor validates text, and a name hashes as one 64-bit word.
+#[derive(Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Name {
+    len: u8,
+    bytes: [u8; 6],
+}
+
+impl Name {
+    /// The first six characters of `chars` (ASCII letters and digits), upper-cased.
+    fn fold(chars: &[char]) -> Self {
+        let mut bytes = [0u8; 6];
+        let mut len = 0;
+        for &c in chars.iter().take(6) {
+            // `read_symbol` stops at anything not ASCII alphanumeric, so this is exact.
+            bytes[len] = (c as u8).to_ascii_uppercase();
+            len += 1;
+        }
+        Name {
+            len: len as u8,
+            bytes,
+        }
+    }
+
+    /// A name from text (the built-in tables' names): its first six characters, upper-cased,
+    /// as [`fold_name`] folds them. Only ASCII is expected; anything else is replaced by `?`.
+    pub(crate) fn new(name: &str) -> Self {
+        let mut bytes = [0u8; 6];
+        let mut len = 0;
+        for c in name.chars().take(6) {
+            bytes[len] = if c.is_ascii() {
+                (c as u8).to_ascii_uppercase()
+            } else {
+                b'?'
+            };
+            len += 1;
+        }
+        Name {
+            len: len as u8,
+            bytes,
+        }
+    }
+
+    /// The name's bytes (ASCII), for comparisons that need no `str`.
+    pub(crate) fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..usize::from(self.len)]
+    }
+
+    /// The name as text.
+    pub(crate) fn as_str(&self) -> &str {
+        // Only ASCII bytes are ever stored, so this never fails.
+        std::str::from_utf8(&self.bytes[..usize::from(self.len)]).unwrap_or("")
+    }
+}
+
+impl std::hash::Hash for Name {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        let mut word = [0u8; 8];
+        word[..6].copy_from_slice(&self.bytes);
+        word[6] = self.len;
+        state.write_u64(u64::from_le_bytes(word));
+    }
+}
+
+impl std::ops::Deref for Name {
+    type Target = str;
+
+    fn deref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl std::fmt::Display for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Debug for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.as_str(), f)
+    }
+}
+
+impl PartialEq<&str> for Name {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_bytes() == other.as_bytes()
+    }
+}
+
 /// FNV-1a, the symbol table's hash: names are at most six characters, for which SipHash's
 /// set-up cost dominated (about 5 % of assembling Kermit-12); the table is the assembler's own,
 /// filled from source text, so resistance to chosen collisions is not needed.
@@ -48,7 +141,7 @@ impl std::hash::Hasher for Fnv {
 }
 
 /// The symbol table's map type.
-pub(crate) type SymbolMap = HashMap<String, Sym, std::hash::BuildHasherDefault<Fnv>>;
+pub(crate) type SymbolMap = HashMap<Name, Sym, std::hash::BuildHasherDefault<Fnv>>;
 /// A set hashed like the symbol table (names, line numbers).
 pub(crate) type FnvSet<T> = HashSet<T, std::hash::BuildHasherDefault<Fnv>>;
 
@@ -86,8 +179,8 @@ pub(crate) struct Engine<'a> {
     pub(crate) sources: &'a [Source],
     pub(crate) pass: u8,
     pub(crate) syms: SymbolMap,
-    pub(crate) undefined_refs: FnvSet<String>,
-    pub(crate) labels_seen: FnvSet<String>,
+    pub(crate) undefined_refs: FnvSet<Name>,
+    pub(crate) labels_seen: FnvSet<Name>,
     pub(crate) field: u8,
     /// Physical location counter (12 bits).
     pub(crate) loc: u16,
@@ -100,6 +193,11 @@ pub(crate) struct Engine<'a> {
     pub(crate) wrapped: bool,
     pub(crate) records: Vec<Record>,
     pub(crate) listing: Vec<ListingLine>,
+    /// The listing's words (each line holds a range of them).
+    pub(crate) listed_words: Vec<ListedWord>,
+    /// The current line's words, moved to `listed_words` when the line is listed (literal
+    /// dumps in the middle of a line are listed before it, with their own words).
+    pub(crate) line_words: Vec<ListedWord>,
     pub(crate) diags: Vec<Diagnostic>,
     pub(crate) links: usize,
     pub(crate) uo_lines: FnvSet<(usize, usize)>,
@@ -126,18 +224,22 @@ pub(crate) struct Engine<'a> {
     /// Equates whose value depends on a symbol that had no value when it was evaluated
     /// (`A=B` with B never defined, or circular `A=B`, `B=A`). Kept across the passes: a
     /// forward reference in pass 2 sees the pass-1 state.
-    pub(crate) unsound: FnvSet<String>,
+    pub(crate) unsound: FnvSet<Name>,
     /// Set when the expression being evaluated reads an unsound symbol.
     pub(crate) unsound_hit: bool,
     /// Pass-2 forward references to equates: the pass-1 value they were given, checked when
     /// the equate is defined in pass 2.
     pub(crate) forward_uses: Vec<ForwardUse>,
+    /// Lines read and words emitted in pass 1, to size pass 2's listing and records at once
+    /// (growing them by doubling copied them and left a third of their pages unused).
+    pub(crate) pass1_lines: usize,
+    pub(crate) pass1_words: usize,
 }
 
 /// A pass-2 use of an equate before its pass-2 definition (so with its pass-1 value).
 #[derive(Debug, Clone)]
 pub(crate) struct ForwardUse {
-    pub(crate) name: String,
+    pub(crate) name: Name,
     pub(crate) value: u16,
     pub(crate) file: usize,
     pub(crate) line: usize,
@@ -156,9 +258,28 @@ pub(crate) fn run(sources: &[Source], opts: &Options) -> Assembly {
 /// A source's lines as a pass reads them: split at `\n`, a final newline does not start
 /// another line, and a `\r` before a newline is dropped.
 pub(crate) fn source_lines(text: &str) -> impl Iterator<Item = &str> {
-    text.split_inclusive('\n').map(|l| {
-        let l = l.strip_suffix('\n').unwrap_or(l);
-        l.strip_suffix('\r').unwrap_or(l)
+    source_line_spans(text).map(|(_, l)| l)
+}
+
+/// [`source_lines`] with each line's byte offset in `text`.
+pub(crate) fn source_line_spans(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    // A plain byte scan: source lines are short (about 33 bytes in Kermit-12), for which
+    // `split_inclusive`'s word-at-a-time `memchr` and its bookkeeping cost more than they save.
+    let mut at = 0;
+    std::iter::from_fn(move || {
+        let rest = text.get(at..).filter(|r| !r.is_empty())?;
+        let start = at;
+        let line = match rest.bytes().position(|b| b == b'\n') {
+            Some(i) => {
+                at += i + 1;
+                &rest[..i]
+            }
+            None => {
+                at = text.len();
+                rest
+            }
+        };
+        Some((start, line.strip_suffix('\r').unwrap_or(line)))
     })
 }
 
@@ -197,7 +318,7 @@ impl<'a> Engine<'a> {
                 continue;
             }
             syms.insert(
-                name.to_string(),
+                Name::new(name),
                 Sym {
                     value,
                     kind,
@@ -224,6 +345,8 @@ impl<'a> Engine<'a> {
             wrapped: false,
             records: Vec::new(),
             listing: Vec::new(),
+            listed_words: Vec::new(),
+            line_words: Vec::new(),
             diags: Vec::new(),
             links: 0,
             uo_lines: FnvSet::default(),
@@ -244,6 +367,8 @@ impl<'a> Engine<'a> {
             unsound: FnvSet::default(),
             unsound_hit: false,
             forward_uses: Vec::new(),
+            pass1_lines: 0,
+            pass1_words: 0,
         }
     }
 
@@ -332,17 +457,16 @@ impl<'a> Engine<'a> {
     }
 
     /// Read a symbol at the cursor (which must be on a letter); returns the folded name.
-    pub(crate) fn read_symbol(&mut self) -> String {
-        let start = self.pos;
-        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric()) {
-            self.pos += 1;
-        }
-        // Folded straight from the line: six characters, upper case (see `fold_name`).
-        self.chars[start..self.pos]
+    pub(crate) fn read_symbol(&mut self) -> Name {
+        let rest = self.chars.get(self.pos..).unwrap_or_default();
+        let len = rest
             .iter()
-            .take(6)
-            .map(|c| c.to_ascii_uppercase())
-            .collect()
+            .position(|c| !c.is_ascii_alphanumeric())
+            .unwrap_or(rest.len());
+        // Folded straight from the line: six characters, upper case (see `fold_name`).
+        let name = Name::fold(&rest[..len]);
+        self.pos += len;
+        name
     }
 
     /// True at end of statement: end of line, comment or `;`.
@@ -356,16 +480,16 @@ impl<'a> Engine<'a> {
     }
 
     /// Is `name` defined at this point of the current pass (IFDEF's view)?
-    pub(crate) fn defined_now(&self, name: &str) -> bool {
+    pub(crate) fn defined_now(&self, name: Name) -> bool {
         self.syms
-            .get(name)
+            .get(&name)
             .is_some_and(|s| s.perm || s.pass_seen == self.pass)
     }
 
     /// Note a reference to an undefined symbol.
-    pub(crate) fn note_undefined(&mut self, name: &str) {
+    pub(crate) fn note_undefined(&mut self, name: Name) {
         if self.pass == 2 {
-            self.undefined_refs.insert(name.to_string());
+            self.undefined_refs.insert(name);
         }
     }
 
@@ -387,12 +511,22 @@ impl<'a> Engine<'a> {
         self.data_mode = None;
         self.listing_off = false;
         self.labels_seen.clear();
+        if pass == 2 {
+            // Pass 2 reads what pass 1 read; a literal dump adds a line per page at most.
+            self.listing.reserve(self.pass1_lines + 64);
+            self.records
+                .reserve(self.pass1_words + self.pass1_words / 8 + 64);
+            self.listed_words.reserve(self.pass1_words + 64);
+        }
         self.record(Record::Origin(0o200));
         let sources = self.sources;
         for (fi, src) in sources.iter().enumerate() {
             self.file = fi;
-            for (li, raw) in source_lines(&src.text).enumerate() {
+            for (li, (start, raw)) in source_line_spans(&src.text).enumerate() {
                 self.line_no = li + 1;
+                if pass == 1 {
+                    self.pass1_lines += 1;
+                }
                 // One buffer for every line: a fresh Vec per line was a tenth of the time. An
                 // ASCII line (nearly all) is widened byte by byte, with an exact length, rather
                 // than decoded as UTF-8 one character at a time.
@@ -405,19 +539,23 @@ impl<'a> Engine<'a> {
                 self.pos = 0;
                 self.line_diags = 0;
                 if self.pass == 2 {
+                    self.line_words.clear();
                     self.cur = Some(ListingLine {
                         source: Some(fi),
                         line: li + 1,
-                        text: raw.to_string(),
+                        span: start..start + raw.len(),
                         value: None,
-                        words: Vec::new(),
+                        words: 0..0,
                     });
                 }
                 let listed_before = !self.listing_off;
                 self.process_line();
-                if let Some(l) = self.cur.take()
+                if let Some(mut l) = self.cur.take()
                     && (listed_before || !self.listing_off)
                 {
+                    let first = self.listed_words.len();
+                    self.listed_words.append(&mut self.line_words);
+                    l.words = first..self.listed_words.len();
                     self.listing.push(l);
                 }
                 if self.ended {
@@ -458,7 +596,7 @@ impl<'a> Engine<'a> {
             // Built-ins are left out; symbols the program made (FIXTAB'ed or not) stay in.
             .filter(|(_, s)| !s.perm || s.pass_seen > 0)
             .map(|(n, s)| Symbol {
-                name: n.clone(),
+                name: n.to_string(),
                 value: s.value,
                 field: s.field,
                 kind: s.kind,
@@ -468,7 +606,7 @@ impl<'a> Engine<'a> {
         for n in &self.undefined_refs {
             if !self.syms.contains_key(n) {
                 symbols.push(Symbol {
-                    name: n.clone(),
+                    name: n.to_string(),
                     value: 0,
                     field: 0,
                     kind: SymbolKind::Equate,
@@ -476,7 +614,9 @@ impl<'a> Engine<'a> {
                 });
             }
         }
-        symbols.sort_by(|a, b| a.name.cmp(&b.name));
+        // Names are unique (table keys, then names not in the table), so an unstable sort
+        // gives the same order as a stable one, without the merge buffer.
+        symbols.sort_unstable_by(|a, b| a.name.cmp(&b.name));
         let order: BTreeMap<&str, usize> = self
             .sources
             .iter()
@@ -497,6 +637,8 @@ impl<'a> Engine<'a> {
             records: self.records,
             symbols,
             listing: self.listing,
+            source_texts: self.sources.iter().map(|s| s.text.clone()).collect(),
+            listed_words: self.listed_words,
             diagnostics: self.diags,
             links: self.links,
         }
@@ -543,14 +685,17 @@ impl<'a> Engine<'a> {
             );
         }
         self.code_high[page] = self.code_high[page].max(off + 1);
+        if self.pass == 1 {
+            self.pass1_words += 1;
+        }
         if self.pass == 2 {
             // No origin is added here even if the loader's address differs: `NOPUNCH`,
             // `*6600`, `ENPUNCH` is the idiom for code assembled for one place and punched
             // (loaded) at another, to be moved there at run time.
             self.record(Record::Data(word));
             let address = self.here();
-            if let Some(cur) = self.cur.as_mut() {
-                cur.words.push(ListedWord {
+            if self.cur.is_some() {
+                self.line_words.push(ListedWord {
                     field: self.field,
                     address,
                     physical: phys,
@@ -591,25 +736,24 @@ impl<'a> Engine<'a> {
             for &w in &words {
                 self.record(Record::Data(w));
             }
-            let listed = words
-                .iter()
-                .enumerate()
-                .map(|(i, &w)| ListedWord {
-                    field: self.field,
-                    address: base + i as u16,
-                    physical: base + i as u16,
-                    word: w,
-                    relocated: false,
-                    link: false,
-                })
-                .collect();
             if !self.listing_off {
+                let first = self.listed_words.len();
+                let field = self.field;
+                self.listed_words
+                    .extend(words.iter().enumerate().map(|(i, &w)| ListedWord {
+                        field,
+                        address: base + i as u16,
+                        physical: base + i as u16,
+                        word: w,
+                        relocated: false,
+                        link: false,
+                    }));
                 self.listing.push(ListingLine {
                     source: None,
                     line: 0,
-                    text: String::new(),
+                    span: 0..0,
                     value: None,
-                    words: listed,
+                    words: first..self.listed_words.len(),
                 });
             }
         }
@@ -783,19 +927,19 @@ impl<'a> Engine<'a> {
         match self.peek() {
             Some(',') => {
                 self.pos += 1;
-                self.define_label(&name, start);
+                self.define_label(name, start);
                 true
             }
             Some('=') => {
                 self.pos += 1;
-                self.assignment(&name, start);
+                self.assignment(name, start);
                 false
             }
             _ => {
                 // A label or equate of the same name shadows a pseudo-op, as in palbart's
                 // symbol table (FUTIL's `ASCII,` label is then used as a word).
                 let shadowed = self.syms.get(&name).is_some_and(|s| s.pass_seen > 0);
-                if let Some(p) = permanent::pseudo(&name, self.opts.palbart)
+                if let Some(p) = permanent::pseudo(name.as_bytes(), self.opts.palbart)
                     && !shadowed
                 {
                     self.pos = after;
@@ -809,11 +953,11 @@ impl<'a> Engine<'a> {
         }
     }
 
-    pub(crate) fn define_label(&mut self, name: &str, col: usize) {
+    pub(crate) fn define_label(&mut self, name: Name, col: usize) {
         let value = self.here();
         let field = self.field;
-        if self.labels_seen.contains(name) {
-            if let Some(s) = self.syms.get(name)
+        if self.labels_seen.contains(&name) {
+            if let Some(s) = self.syms.get(&name)
                 && s.value != value
             {
                 let old = s.value;
@@ -824,7 +968,7 @@ impl<'a> Engine<'a> {
                 );
                 // palbart redefines it anyway (the last definition wins); PAL8 keeps the first.
                 if self.opts.palbart
-                    && let Some(s) = self.syms.get_mut(name)
+                    && let Some(s) = self.syms.get_mut(&name)
                 {
                     s.value = value;
                     s.field = field;
@@ -832,7 +976,7 @@ impl<'a> Engine<'a> {
             }
             return;
         }
-        if let Some(s) = self.syms.get(name).cloned() {
+        if let Some(s) = self.syms.get(&name).cloned() {
             if !s.perm && s.pass_seen == self.pass && s.value != value {
                 self.err(
                     "ID",
@@ -855,10 +999,10 @@ impl<'a> Engine<'a> {
                 );
             }
         }
-        self.labels_seen.insert(name.to_string());
-        self.unsound.remove(name);
+        self.labels_seen.insert(name);
+        self.unsound.remove(&name);
         self.syms.insert(
-            name.to_string(),
+            name,
             Sym {
                 value,
                 kind: SymbolKind::Label,
@@ -869,7 +1013,7 @@ impl<'a> Engine<'a> {
         );
     }
 
-    pub(crate) fn assignment(&mut self, name: &str, col: usize) {
+    pub(crate) fn assignment(&mut self, name: Name, col: usize) {
         self.unsound_hit = false;
         let v = self.eval_list();
         let unsound =
@@ -884,7 +1028,7 @@ impl<'a> Engine<'a> {
         // pools see the same thing in both passes; pass 2 then gives it its real value. (PAL8
         // leaves it undefined in pass 1 and flags IE, which makes IFDEF disagree between its
         // passes.) The undefined part itself is reported as US where it is used, in pass 2.
-        if let Some(s) = self.syms.get(name).cloned() {
+        if let Some(s) = self.syms.get(&name).cloned() {
             if s.kind == SymbolKind::Label && !s.perm && s.value != v.value {
                 self.err(
                     "ID",
@@ -896,7 +1040,7 @@ impl<'a> Engine<'a> {
                 );
                 return;
             }
-            let dec_permanent = s.pass_seen > 0 || permanent::PAL8_V13.contains(&name);
+            let dec_permanent = s.pass_seen > 0 || permanent::PAL8_V13.contains(&name.as_str());
             if s.perm && dec_permanent && s.value != v.value && !self.opts.palbart && self.pass == 1
             {
                 self.diag_now(
@@ -913,18 +1057,18 @@ impl<'a> Engine<'a> {
         if self.pass == 2
             && self
                 .syms
-                .get(name)
+                .get(&name)
                 .is_some_and(|s| !s.perm && s.pass_seen == 1)
         {
             self.check_forward_uses(name, v.value);
         }
         if unsound {
-            self.unsound.insert(name.to_string());
+            self.unsound.insert(name);
         } else {
-            self.unsound.remove(name);
+            self.unsound.remove(&name);
         }
         self.syms.insert(
-            name.to_string(),
+            name,
             Sym {
                 value: v.value,
                 kind: SymbolKind::Equate,
@@ -938,11 +1082,11 @@ impl<'a> Engine<'a> {
     /// Bookkeeping for reading symbol `name` (entry `s`) in an expression: an unsound value is
     /// error US in pass 2 (it has no real value, PAL8 would have it undefined), and a pass-2
     /// forward reference to an equate is remembered for [`Self::check_forward_uses`].
-    pub(crate) fn symbol_soundness(&mut self, name: &str, s: &Sym, col: usize) {
+    pub(crate) fn symbol_soundness(&mut self, name: Name, s: &Sym, col: usize) {
         if s.perm {
             return;
         }
-        if self.unsound.contains(name) {
+        if self.unsound.contains(&name) {
             self.unsound_hit = true;
             self.err(
                 "US",
@@ -954,7 +1098,7 @@ impl<'a> Engine<'a> {
             );
         } else if self.pass == 2 && s.kind == SymbolKind::Equate && s.pass_seen == 1 {
             self.forward_uses.push(ForwardUse {
-                name: name.to_string(),
+                name,
                 value: s.value & 0o7777,
                 file: self.file,
                 line: self.line_no,
@@ -968,7 +1112,7 @@ impl<'a> Engine<'a> {
     /// value, which must be this one, or what was assembled there is wrong (`A=B+1`,
     /// `B=A+1`: A used B's pass-1 value). PAL8 has no phase-error code for an equate; it
     /// flags an equate it cannot evaluate IE, so that is the code used.
-    fn check_forward_uses(&mut self, name: &str, value: u16) {
+    fn check_forward_uses(&mut self, name: Name, value: u16) {
         let (mine, rest): (Vec<ForwardUse>, Vec<ForwardUse>) =
             std::mem::take(&mut self.forward_uses)
                 .into_iter()

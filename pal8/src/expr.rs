@@ -1,7 +1,7 @@
 //! Expressions: operands, left-to-right operators, blank-separated lists, the MRI operand rule
 //! with page and link resolution, and the operate-group check (pal8's own `OC` error).
 
-use crate::engine::{Engine, is_letter};
+use crate::engine::{Engine, Name, is_letter};
 use crate::permanent;
 use crate::{OperateCheck, SymbolKind};
 
@@ -139,7 +139,7 @@ pub(crate) fn is_operator(c: char) -> bool {
 }
 
 /// The permanent `I` and `Z`, which PAL8 flags as such (not as MRIs).
-pub(crate) fn is_iz(name: &str, perm: bool) -> bool {
+pub(crate) fn is_iz(name: Name, perm: bool) -> bool {
     perm && (name == "I" || name == "Z")
 }
 
@@ -438,11 +438,11 @@ impl Engine<'_> {
                 match self.syms.get(&name) {
                     Some(s) => {
                         let s = s.clone();
-                        self.symbol_soundness(&name, &s, col);
+                        self.symbol_soundness(name, &s, col);
                         t.value = i32::from(s.value & 0o7777);
                         t.mri = s.kind == SymbolKind::Mri;
                         t.zero = name == "Z" && s.perm;
-                        t.iz = is_iz(&name, s.perm);
+                        t.iz = is_iz(name, s.perm);
                         if s.perm && s.kind == SymbolKind::Permanent {
                             t.groups = group_of(s.value);
                             if s.value & 0o7000 == 0o7000 {
@@ -450,12 +450,12 @@ impl Engine<'_> {
                             }
                         }
                     }
-                    None if permanent::pseudo(&name, self.opts.palbart).is_some() => {
+                    None if permanent::pseudo(name.as_bytes(), self.opts.palbart).is_some() => {
                         self.err("IP", col, format!("pseudo-op {name} used in an expression"));
                     }
                     None => {
                         t.defined = false;
-                        self.note_undefined(&name);
+                        self.note_undefined(name);
                         if self.pass == 2 {
                             let hint = self
                                 .similar_symbol(&name)
@@ -518,13 +518,13 @@ impl Engine<'_> {
     /// A defined symbol one edit away from `name` (a typo's likely intent), alphabetically
     /// first if several.
     fn similar_symbol(&self, name: &str) -> Option<String> {
-        let mut best: Option<&String> = None;
-        for candidate in self.syms.keys() {
+        let mut best: Option<&str> = None;
+        for candidate in self.syms.keys().map(Name::as_str) {
             if one_edit_apart(name, candidate) && best.is_none_or(|b| candidate < b) {
                 best = Some(candidate);
             }
         }
-        best.cloned()
+        best.map(str::to_string)
     }
 
     /// A digit string in the current radix. An 8 or 9 in octal is IC (the value accumulates
