@@ -73,8 +73,8 @@ pub fn planner_has_chapter5() -> bool {
 /// the thesis-map build's (`no_option`).
 pub fn planner_budget(no_option: bool) -> Result<String> {
     let b = build(no_option);
-    // Chapter V built in: 5200–7577 is its but the option's page (so 5200–7377). The option of ours: its
-    // page symbol OPTPG in the listing.
+    // Chapter V is in an image whose listing has its table C5TAB, the option of ours in one
+    // that has its page symbol OPTPG.
     let chapter5 = listed_symbol(b.list, "C5TAB").is_some();
     let option = listed_symbol(b.list, "OPTPG").is_some();
     Ok(Budget::of(b.image, &planner_tables(b.list)?, chapter5, option).render())

@@ -144,23 +144,30 @@ impl Budget {
             .expect("string write");
         }
         let graph = self.pages.iter().any(|p| GRAPH.contains(&(p.page << 7)));
-        // With the option of ours on page 36, Chapter V has the pages below it.
+        // With the option of ours on its page, Chapter V has the pages below it.
         let chapter5_end = if self.option.is_some() {
-            "7377"
+            OPTION.start() - 1
         } else {
-            "7577"
+            *EXTENSION.end()
         };
         let (whose, extension) = match self.extension {
             Some(n) => (
                 " of the planner",
-                format!(" Chapter V (docs/chapter5.md): {n} more in 5200–{chapter5_end}."),
+                format!(
+                    " Chapter V (docs/chapter5.md): {n} more in {:04o}–{chapter5_end:04o}.",
+                    EXTENSION.start()
+                ),
             ),
             None => ("", String::new()),
         };
         let (proper, option) = match self.option {
             Some(n) => (
                 " of the planner proper",
-                format!("; {n} words of the option of ours on 7400–7577"),
+                format!(
+                    "; {n} words of the option of ours on {:04o}–{:04o}",
+                    OPTION.start(),
+                    OPTION.end()
+                ),
             ),
             None => ("", String::new()),
         };

@@ -182,8 +182,14 @@ pub const DEFAULT_COSTS: [u32; 8] = [2, 3, 2, 3, 2, 3, 2, 3];
 /// Assembles the built-in planner (the option of ours and Chapter V included: all of
 /// [`SOURCES`]), with `options` (such as [`MAZE`]) placed just before `end.pa`.
 pub fn assemble(options: &[(&str, &str)]) -> pal8::Assembly {
+    assemble_sources(|_| true, options)
+}
+
+/// Assembles the [`SOURCES`] that `keep` keeps (by name; `end.pa` always), with `options`
+/// placed just before `end.pa`.
+fn assemble_sources(keep: impl Fn(&str) -> bool, options: &[(&str, &str)]) -> pal8::Assembly {
     let mut sources: Vec<pal8::Source> = Vec::new();
-    for (name, text) in SOURCES {
+    for (name, text) in SOURCES.iter().filter(|(n, _)| *n == "end.pa" || keep(n)) {
         if *name == "end.pa" {
             sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
         }
@@ -202,14 +208,7 @@ pub fn is_chapter5(name: &str) -> bool {
 /// with `options` placed just before `end.pa`. What the memory map and the hooks are about: an
 /// extension assembled after the planner (Chapter V, a test's) sets the hooks itself.
 pub fn assemble_planner(options: &[(&str, &str)]) -> pal8::Assembly {
-    let mut sources: Vec<pal8::Source> = Vec::new();
-    for (name, text) in SOURCES.iter().filter(|(n, _)| !is_chapter5(n)) {
-        if *name == "end.pa" {
-            sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
-        }
-        sources.push(pal8::Source::new(*name, *text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
+    assemble_sources(|n| !is_chapter5(n), options)
 }
 
 /// The option of ours (docs/firmware.md, "The option page"): its switch, assembled first, and
@@ -229,17 +228,7 @@ pub fn is_option(name: &str) -> bool {
 /// of ours, with `options` (such as [`MAZE`]) placed just before `end.pa`. Everything it loads
 /// lies inside the thesis's map (tests/firmware_map.rs).
 pub fn assemble_thesis_map(options: &[(&str, &str)]) -> pal8::Assembly {
-    let mut sources: Vec<pal8::Source> = Vec::new();
-    for (name, text) in SOURCES
-        .iter()
-        .filter(|(n, _)| !is_chapter5(n) && !is_option(n))
-    {
-        if *name == "end.pa" {
-            sources.extend(options.iter().map(|(n, t)| pal8::Source::new(*n, *t)));
-        }
-        sources.push(pal8::Source::new(*name, *text));
-    }
-    pal8::assemble(&sources, &pal8::Options::default())
+    assemble_sources(|n| !is_chapter5(n) && !is_option(n), options)
 }
 
 /// Every `JMS I` in `asm`'s image, as (its address, the address of the pointer it calls
