@@ -439,7 +439,7 @@ fn chapter5_pages_are_the_documents() {
 /// same sources without `ch5*.pa`.
 #[test]
 fn chapter5_adds_words_only_in_5200_7377_and_sets_only_its_hooks() {
-    let planner = chapter5_common::assemble_planner_placed();
+    let planner = firmware_tests::assemble_planner(&[]);
     let with = chapter5_common::assemble();
     assert!(!planner.has_errors() && !with.has_errors());
     let at = |name: &str| with.symbol(name).map(|s| s.value).expect(name);

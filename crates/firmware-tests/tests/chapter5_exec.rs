@@ -6,7 +6,7 @@
 
 mod chapter5_common;
 
-use chapter5_common::{S, exec_session};
+use chapter5_common::{S, session_on};
 use firmware_tests::{Session, addr};
 use table::Scenario;
 
@@ -72,7 +72,7 @@ fn execute(s: &mut Session, units: &[(u16, u16, u16)]) -> (bool, u32) {
 /// at L0, no pulse lost.
 #[test]
 fn the_doorway_plan_is_executed_with_collisions_recovered() {
-    let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
+    let mut s = session_on(&Scenario::builtin("doorway").unwrap());
     let script = [
         "CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02",
     ];
@@ -123,7 +123,7 @@ fn the_doorway_plan_is_executed_with_collisions_recovered() {
 /// READY ends the execution (no later stage starts).
 #[test]
 fn an_h_stops_the_execution() {
-    let mut s = exec_session(&Scenario::builtin("doorway").unwrap());
+    let mut s = session_on(&Scenario::builtin("doorway").unwrap());
     let script = [
         "CL", "NM", "07,08", "B1", "NM", "04,04", "A1", "IS", "03,02",
     ];
@@ -162,7 +162,7 @@ fn an_h_stops_the_execution() {
 #[test]
 fn the_figure13_plan_is_executed() {
     let sc = Scenario::builtin("figure13").unwrap();
-    let mut s = exec_session(&sc);
+    let mut s = session_on(&sc);
     let script = chapter5_common::figure13_naming(&sc);
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
@@ -221,7 +221,7 @@ fn the_figure13_plan_is_executed() {
 #[test]
 fn dw_typed_is_planned_and_executed() {
     let sc = Scenario::builtin("figure13").unwrap();
-    let mut s = chapter5_common::typed_exec_session(&sc);
+    let mut s = session_on(&sc);
     let script = chapter5_common::figure13_naming(&sc);
     let script: Vec<&str> = script.iter().map(String::as_str).collect();
     assert!(s.converse(&script, &mut |_| "NX".to_string(), 900 * S));
@@ -278,7 +278,7 @@ fn dw_typed_is_planned_and_executed() {
 #[test]
 fn tk_typed_is_planned_and_executed() {
     let sc = Scenario::builtin("doorway").unwrap();
-    let mut s = chapter5_common::typed_exec_session(&sc);
+    let mut s = session_on(&sc);
     let w = table::formal::World::from_scenario(&sc);
     let mut script = vec!["CL".to_string()];
     script.extend(chapter5_common::wall_naming(&w));

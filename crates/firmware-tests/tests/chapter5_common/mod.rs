@@ -27,12 +27,6 @@ pub fn assemble_with(options: &[(&str, &str)]) -> pal8::Assembly {
     firmware_tests::assemble(options)
 }
 
-/// The same planner without Chapter V's sources (`firmware_tests::assemble_planner`): what
-/// Chapter V's words are compared with.
-pub fn assemble_planner_placed() -> pal8::Assembly {
-    firmware_tests::assemble_planner(&[])
-}
-
 /// A session of the planner with Chapter V on a built-in scenario, started at 5000.
 pub fn session(scenario: &str) -> Session {
     session_on(&Scenario::builtin(scenario).unwrap())
@@ -210,28 +204,10 @@ pub fn call_path(s: &mut Session, routine: u16, from: (i32, i32), to: (i32, i32)
     }
 }
 
-/// The execution's image: the built-in planner ([`assemble`]), collision recovery included.
-/// The tests write a plan's units into UL and start EXRUN, as DW, SW and TK do after typing
-/// the plan.
-pub fn assemble_exec() -> pal8::Assembly {
-    assemble()
-}
-
-/// A session of the execution's image on `scenario`.
-pub fn exec_session(scenario: &Scenario) -> Session {
-    started("the execution's image", assemble_exec(), scenario)
-}
-
 /// Types Chapter V's command `command` (TK, DW, SW) in `s` at READY.
 pub fn enter(s: &mut Session, command: &str) {
     assert!(s.at_ready(), "{}", s.text());
     s.sys.script_lines([command]);
-}
-
-/// A session of the built-in planner ([`assemble`]) on `scenario`, for the commands typed and
-/// executed.
-pub fn typed_exec_session(scenario: &Scenario) -> Session {
-    started("the built-in planner", assemble(), scenario)
 }
 
 /// The thesis's Figure 13 as the host's eq. 9 sees it (`figure13` scenario): A to (11,13), the
