@@ -15,14 +15,6 @@ use crate::{
 /// At most this many diagnostics per source line and pass (the last says the rest are left out).
 const MAX_DIAGS_PER_LINE: usize = 20;
 
-/// Upper-case a name and keep its six significant characters.
-pub(crate) fn fold_name(name: &str) -> String {
-    name.chars()
-        .take(6)
-        .map(|c| c.to_ascii_uppercase())
-        .collect()
-}
-
 /// A symbol name as read from a line: upper case, at most six ASCII letters and digits, held
 /// inline. Every symbol in an expression used to be collected into a fresh `String` (an
 /// allocation and a UTF-8 encoding per character), about 13 % of assembling Kermit-12; the
@@ -35,7 +27,9 @@ pub(crate) struct Name {
 }
 
 impl Name {
-    /// The first six characters of `chars` (ASCII letters and digits), upper-cased.
+    /// The first six characters of `chars` (ASCII letters and digits), upper-cased. Not
+    /// shared with [`Self::new`]: its check for non-ASCII, per character here, was 2 % more
+    /// instructions in assembling Kermit-12 (callgrind).
     fn fold(chars: &[char]) -> Self {
         let mut bytes = [0u8; 6];
         let mut len = 0;
@@ -50,8 +44,9 @@ impl Name {
         }
     }
 
-    /// A name from text (the built-in tables' names): its first six characters, upper-cased,
-    /// as [`fold_name`] folds them. Only ASCII is expected; anything else is replaced by `?`.
+    /// A name from text (the built-in tables' names, a name asked for by
+    /// [`crate::Assembly::symbol`]): its six significant characters, upper-cased. Only ASCII
+    /// is expected; anything else is replaced by `?`, which no symbol contains.
     pub(crate) fn new(name: &str) -> Self {
         let mut bytes = [0u8; 6];
         let mut len = 0;
@@ -77,7 +72,7 @@ impl Name {
     /// The name as text.
     pub(crate) fn as_str(&self) -> &str {
         // Only ASCII bytes are ever stored, so this never fails.
-        std::str::from_utf8(&self.bytes[..usize::from(self.len)]).unwrap_or("")
+        std::str::from_utf8(self.as_bytes()).unwrap_or("")
     }
 }
 
@@ -463,7 +458,7 @@ impl<'a> Engine<'a> {
             .iter()
             .position(|c| !c.is_ascii_alphanumeric())
             .unwrap_or(rest.len());
-        // Folded straight from the line: six characters, upper case (see `fold_name`).
+        // Folded straight from the line: six characters, upper case (as `Name::new` folds).
         let name = Name::fold(&rest[..len]);
         self.pos += len;
         name

@@ -267,8 +267,8 @@ impl Assembly {
 
     /// A symbol's entry by name (case-insensitive, six significant characters).
     pub fn symbol(&self, name: &str) -> Option<&Symbol> {
-        let key = engine::fold_name(name);
-        self.symbols.iter().find(|s| s.name == key)
+        let key = engine::Name::new(name);
+        self.symbols.iter().find(|s| key == s.name.as_str())
     }
 
     /// The source text of listing line `l` (empty for generated lines).
