@@ -278,9 +278,9 @@ fn run() -> Result<bool> {
     if errors > 0 {
         say(format_args!("pal8: {errors} error(s)"));
     }
-    // The process ends here: freeing the assembly's tens of thousands of small allocations
-    // (a string and a vector per listing line) one by one was 4 % of the whole command on
-    // Kermit-12, for memory the system takes back at exit anyway.
+    // The process ends here: freeing the assembly piece by piece (a string per symbol among
+    // its allocations) is 1.5 % of the whole command on Kermit-12 (callgrind), for memory the
+    // system takes back at exit anyway.
     std::mem::forget(asm);
     Ok(errors == 0)
 }
