@@ -92,35 +92,38 @@ fn say(text: std::fmt::Arguments<'_>) {
     let _ = writeln!(std::io::stderr().lock(), "{text}");
 }
 
-/// The first byte of `bytes` that PAL-8 source text cannot hold, with its offset: source is
-/// 7-bit text (the parity bit some tapes carry is ignored), printing characters and the
-/// layout controls HT, LF, VT, FF, CR, with the paper tape's NUL leader, RUBOUT fill and
-/// OS/8's Ctrl-Z end of file. A BIN or RIM tape is mostly 6-bit frames, control codes as text.
+/// Whether PAL-8 source text can hold byte `b`: source is 7-bit text (the parity bit some
+/// tapes carry is ignored), printing characters and the layout controls HT, LF, VT, FF, CR,
+/// with the paper tape's NUL leader, RUBOUT fill and OS/8's Ctrl-Z end of file. A BIN or RIM
+/// tape is mostly 6-bit frames, control codes as text.
+fn is_text_byte(b: u8) -> bool {
+    let c = b & 0x7f;
+    // Non-short-circuit `|`: byte comparisons only, without a branch, so that
+    // [`is_all_text`]'s loop can be vectorised.
+    (c >= 0x20) | (c == 0) | (c.wrapping_sub(b'\t') <= 0x0d - b'\t') | (c == 0x1a)
+}
+
+/// The first byte of `bytes` that is not text ([`is_text_byte`]), with its offset.
 fn first_non_text(bytes: &[u8]) -> Option<(usize, u8)> {
-    bytes.iter().copied().enumerate().find(|&(_, b)| {
-        let c = b & 0x7f;
-        !matches!(
-            c,
-            0x20..=0x7f | b'\t' | b'\n' | 0x0b | 0x0c | b'\r' | 0 | 0x1a
-        )
-    })
+    bytes
+        .iter()
+        .copied()
+        .enumerate()
+        .find(|&(_, b)| !is_text_byte(b))
 }
 
-/// Whether every byte is text, as [`first_non_text`] judges it, in one branch-free pass the
-/// compiler can vectorise: the search with its early exit was 3 % of assembling Kermit-12.
+/// Whether every byte is text, in one branch-free pass the compiler can vectorise: the search
+/// with its early exit was 3 % of assembling Kermit-12.
 fn is_all_text(bytes: &[u8]) -> bool {
-    let mut bad = 0u8;
-    for &b in bytes {
-        let c = b & 0x7f;
-        // Non-short-circuit `|` and `&`: byte comparisons only, so the loop has no branch.
-        let ok = (c >= 0x20) | (c == 0) | (c.wrapping_sub(b'\t') <= 0x0d - b'\t') | (c == 0x1a);
-        bad |= u8::from(!ok);
-    }
-    bad == 0
+    bytes.iter().fold(true, |ok, &b| ok & is_text_byte(b))
 }
 
-/// Refuses a file that is not text, once, naming the first byte that is not.
+/// Refuses a file that is not text, once, naming the first byte that is not (searched for
+/// only in a file that fails the fast test).
 fn check_text(file: &Path, bytes: &[u8]) -> Result<()> {
+    if is_all_text(bytes) {
+        return Ok(());
+    }
     if let Some((offset, byte)) = first_non_text(bytes) {
         anyhow::bail!(
             "{}: not PAL-8 source text: byte {offset} (0x{offset:x}) is {byte:#04x}, which no \
@@ -170,10 +173,7 @@ fn run() -> Result<bool> {
     let mut sources = Vec::new();
     for f in &cli.files {
         let mut bytes = std::fs::read(f).with_context(|| format!("cannot read {}", f.display()))?;
-        // Only a file that is not text is searched again, for the byte to name.
-        if !is_all_text(&bytes) {
-            check_text(f, &bytes)?;
-        }
+        check_text(f, &bytes)?;
         // PAL sources are 7-bit; strip the parity bit some tapes carry. Masked in place: the
         // masked bytes are ASCII, so they are the text as they are (collecting them as chars
         // into a new String was 6 % of assembling Kermit-12).
