@@ -72,10 +72,11 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
     // of that name. Keyed by name and line, with SipHash on the name for every listed line,
     // this was a tenth of rendering Kermit-12's listing; with no diagnostics nothing is looked
     // up at all.
-    let first_of: Vec<Option<usize>> = asm
+    let first_of: Vec<usize> = asm
         .sources
         .iter()
-        .map(|n| asm.sources.iter().position(|m| m == n))
+        .enumerate()
+        .map(|(i, n)| asm.sources.iter().position(|m| m == n).unwrap_or(i))
         .collect();
     let diag_source: Vec<Option<usize>> = asm
         .diagnostics
@@ -155,10 +156,8 @@ pub(crate) fn render(asm: &Assembly, pal8_marks: bool) -> String {
                 }
                 if let Some(ds) = first_of
                     .get(s)
-                    .copied()
-                    .flatten()
                     .filter(|_| !by_line.is_empty())
-                    .and_then(|first| by_line.get(&(first, l.line)))
+                    .and_then(|&first| by_line.get(&(first, l.line)))
                 {
                     for d in ds {
                         let _ = writeln!(
