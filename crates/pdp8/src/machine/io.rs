@@ -84,19 +84,21 @@ impl Io {
 
     /// The device `id` as a trait object, if there is one.
     pub(crate) fn device(&self, id: DeviceId) -> Option<&dyn Device> {
-        self.devices.get(id.0)?.device(&self.extensions[id.0])
+        Some(self.devices.get(id.0)?.device(&self.extensions[id.0]))
     }
 
     /// The device `id` as `Any`, for getting it back by its own type.
     pub(crate) fn device_any(&self, id: DeviceId) -> Option<&dyn Any> {
-        self.devices.get(id.0)?.as_any(&self.extensions[id.0])
+        Some(self.devices.get(id.0)?.as_any(&self.extensions[id.0]))
     }
 
     /// The device `id` as writable `Any`.
     pub(crate) fn device_any_mut(&mut self, id: DeviceId) -> Option<&mut dyn Any> {
-        self.devices
-            .get_mut(id.0)?
-            .as_any_mut(&mut self.extensions[id.0])
+        Some(
+            self.devices
+                .get_mut(id.0)?
+                .as_any_mut(&mut self.extensions[id.0]),
+        )
     }
 
     /// Claims `code` for device `id` (the caller has checked it is free and in range).
@@ -114,10 +116,10 @@ impl Io {
         now: Nanos,
         f: impl FnOnce(Option<&mut dyn Device>, &mut Bus<'_>) -> R,
     ) -> R {
-        let device = match self.devices.get_mut(id.0) {
-            Some(slot) => slot.device_mut(&mut self.extensions[id.0]),
-            None => None,
-        };
+        let device = self
+            .devices
+            .get_mut(id.0)
+            .map(|slot| slot.device_mut(&mut self.extensions[id.0]));
         f(device, self.bus.at(now, id))
     }
 

@@ -64,8 +64,8 @@ pub(crate) enum Slot {
 
 /// Runs `$body` with `$d` bound to the slot's device by its own type (a static call for the
 /// standard devices, a virtual one for an extension, whose box is `$ext`: its entry in the
-/// extension table). `$vacant` is for an extension slot whose entry is empty, which the
-/// machine never makes (it fills both together): what an absent device would do.
+/// extension table: a [`Vacant`] one, which the machine never pairs with an extension slot,
+/// answers as an absent device would).
 macro_rules! on_device {
     ($slot:expr, $ext:expr, $d:ident => $body:expr) => {
         match $slot {
@@ -144,26 +144,23 @@ impl Slot {
 
     /// The device as a trait object (for the host's rare calls); `ext` is the slot's entry in
     /// the extension table (as for every method here that reaches the device).
-    pub(crate) fn device<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Device> {
-        on_device!(self, ext, d => Some(d.as_ref_dyn()))
+    pub(crate) fn device<'a>(&'a self, ext: &'a Extension) -> &'a dyn Device {
+        on_device!(self, ext, d => d.as_ref_dyn())
     }
 
     /// The device as a writable trait object.
-    pub(crate) fn device_mut<'a>(
-        &'a mut self,
-        ext: &'a mut Extension,
-    ) -> Option<&'a mut dyn Device> {
-        on_device!(self, ext, d => Some(d.as_mut_dyn()))
+    pub(crate) fn device_mut<'a>(&'a mut self, ext: &'a mut Extension) -> &'a mut dyn Device {
+        on_device!(self, ext, d => d.as_mut_dyn())
     }
 
     /// The device as `Any`, for getting it back by its concrete type.
-    pub(crate) fn as_any<'a>(&'a self, ext: &'a Extension) -> Option<&'a dyn Any> {
-        on_device!(self, ext, d => Some(d.as_any_ref()))
+    pub(crate) fn as_any<'a>(&'a self, ext: &'a Extension) -> &'a dyn Any {
+        on_device!(self, ext, d => d.as_any_ref())
     }
 
     /// The device as writable `Any`.
-    pub(crate) fn as_any_mut<'a>(&'a mut self, ext: &'a mut Extension) -> Option<&'a mut dyn Any> {
-        on_device!(self, ext, d => Some(d.as_any_mut()))
+    pub(crate) fn as_any_mut<'a>(&'a mut self, ext: &'a mut Extension) -> &'a mut dyn Any {
+        on_device!(self, ext, d => d.as_any_mut())
     }
 
     /// [`Device::iot`], called statically for the standard devices. Inlined into its callers
@@ -381,13 +378,8 @@ mod tests {
         assert!(matches!(clock, Slot::Clock(_)) && vacant(&none));
         let (other, ext) = Slot::new(Other);
         assert!(matches!(other, Slot::Extension) && !vacant(&ext));
-        assert_eq!(other.device(&ext).map(|d| d.name()), Some("OTHER"));
-        assert!(
-            other
-                .as_any(&ext)
-                .and_then(|a| a.downcast_ref::<Other>())
-                .is_some()
-        );
+        assert_eq!(other.device(&ext).name(), "OTHER");
+        assert!(other.as_any(&ext).downcast_ref::<Other>().is_some());
         // An extension slot with a vacant entry (which the machine never makes: it fills
         // both together) answers as no device would.
         let mut bus = Bus::new();
@@ -396,11 +388,7 @@ mod tests {
             slot.iot(&mut vacant_entry(), 0o50, Pulses(1), 0o17, &mut bus),
             IotResult::unchanged(0o17)
         );
-        assert!(
-            tty.as_any(&none)
-                .and_then(|a| a.downcast_ref::<Teletype>())
-                .is_some()
-        );
-        assert_eq!(tty.device(&none).map(|d| d.name()), Some("KL8/I"));
+        assert!(tty.as_any(&none).downcast_ref::<Teletype>().is_some());
+        assert_eq!(tty.device(&none).name(), "KL8/I");
     }
 }
