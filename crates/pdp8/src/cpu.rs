@@ -291,11 +291,10 @@ impl Cpu {
         now: &mut Nanos,
     ) -> Flow {
         let mut regs = Regs::of(self);
-        let mut flow = regs.step(mem, t, f.model, self.sr, now);
-        if flow == Flow::Wrap {
-            // Not from a PC that `Regs::of` masked; kept exact anyway.
-            flow = regs.step(mem, t, f.model, self.sr, now);
-        }
+        let flow = regs.step(mem, t, f.model, self.sr, now);
+        // `Regs::of` masks PC, so the fetch is from the field and never finds [`WRAP`] (a
+        // second, inlined `step` for it was a copy of the whole decode that never ran).
+        debug_assert_ne!(flow, Flow::Wrap);
         regs.store(self);
         self.finish(flow, mem, t, f, now)
     }
