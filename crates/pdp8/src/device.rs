@@ -146,9 +146,7 @@ impl Bus<'_> {
             _unchanged_signature: PhantomData,
         }
     }
-}
 
-impl Bus<'_> {
     /// Points the bus at `device` at time `now`, for one IOT, event or host call.
     #[inline(always)]
     pub(crate) fn at(&mut self, now: Nanos, device: DeviceId) -> &mut Self {
