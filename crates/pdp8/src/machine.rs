@@ -942,6 +942,7 @@ impl Machine {
                 }
             }
         }
+        // PC may be 10000 (see `cpu::WRAP`): masked once, for the store and the lamps below.
         regs.pc &= WORD_MASK;
         regs.store(cpu);
         self.now = now;
@@ -952,7 +953,7 @@ impl Machine {
         // instruction limit they show the word about to be fetched, a sample of a running
         // machine's flickering lamps rather than a stale word from the run's start.
         self.cycle.ma = regs.pc;
-        self.cycle.mb = mem[usize::from(regs.pc & WORD_MASK)];
+        self.cycle.mb = mem[usize::from(regs.pc)];
         self.cycle.ir = ended_by.unwrap_or(self.cycle.mb);
         self.cycle.lamp = MajorState::Fetch;
         if let Some(hlt) = ended_by.filter(|w| w >> 9 == 7) {
