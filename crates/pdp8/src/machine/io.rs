@@ -233,10 +233,9 @@ impl Io {
         }
     }
 
-    /// How device IOT `ir` reaches its device, and its code (01–77): one look-up, used by
-    /// both [`Io::flag_test`] and [`Io::loop_iot`] (the route was looked up twice, once for
-    /// the flag kind and once for the device), and the code worked out once for the look-up
-    /// and the device's `iot`.
+    /// How device IOT `ir` reaches its device, and its code (01–77), for [`Io::loop_iot`]:
+    /// one look-up serves both its test of the flag kind and its call of the device, and the
+    /// code is worked out once for the look-up and the device's `iot`.
     #[inline(always)]
     pub(crate) fn route(&self, ir: u16) -> (Route, u8) {
         let code = (ir >> 3) & 0o77;
@@ -245,10 +244,11 @@ impl Io {
 
     /// If device IOT `ir` (code 01–77, reached by `route`) only tests a flag of a standard
     /// device (TSF, RSF, PSF, KSF with the flag up: see [`Slot::flag_test`]), or goes to no
-    /// device at all, whether it skips: it changes nothing, so the hot loop answers it inline
-    /// and calls no device. `None`: run it by [`Io::loop_iot`].
+    /// device at all, whether it skips: it changes nothing, so [`Io::loop_iot`] answers it
+    /// inline and calls no device. `None`: the device must run it. (An extension's route,
+    /// which `loop_iot` has taken first, never gets here.)
     #[inline(always)]
-    pub(crate) fn flag_test(&self, route: Route, ir: u16) -> Option<bool> {
+    fn flag_test(&self, route: Route, ir: u16) -> Option<bool> {
         match route.kind {
             FlagKind::Extension | FlagKind::None => None,
             FlagKind::Absent => Some(false),
