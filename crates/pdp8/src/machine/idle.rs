@@ -6,9 +6,10 @@
 //! stores nothing (no DCA, ISZ, JMS, auto-index reference, group 3, HLT, device-00 IOT), whose
 //! device IOTs are pure polls ([`crate::device::Device::is_pure_poll`]), and whose AC, L and PC
 //! at the loop head come back to what they were after one pass or a few (the link may
-//! alternate), repeats that period exactly, at the same cost, until something outside the processor changes: an event (which
-//! ends the fast loop's run) or an IOT (none of its own have any effect). Memory is only changed
-//! by the processor (no device reaches it), so the words the loop reads stay as they are.
+//! alternate), repeats that period exactly, at the same cost, until something outside the
+//! processor changes: an event (after which the hot loop probes afresh) or an IOT (none of its
+//! own have any effect). Memory is only changed by the processor (no device reaches it), so the
+//! words the loop reads stay as they are.
 //!
 //! The hot loop calls [`probe`] when an instruction leaves PC at or below its own address (a
 //! backward or self jump: the end of a loop iteration), unless a probe was refused a short while
@@ -91,7 +92,8 @@ pub(crate) enum Probe {
     /// skipped; the hot loop carries on (it makes the last approach itself).
     Skipped,
     /// The probe reached the stop time or the count limit, or an IOT needs the slow path: the
-    /// hot loop must stop as it would have.
+    /// hot loop handles that as it would have (it delivers an event itself, and returns to
+    /// `run` for the rest).
     Stop,
 }
 
