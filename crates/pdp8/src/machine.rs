@@ -10,9 +10,9 @@
 //! The hot loop keeps the registers in locals, compares the time with one cached "next stop"
 //! (the earliest of the next event and the time limit) per instruction, delivers due events
 //! itself in the order above, and only returns to `run` for an interrupt, a device's stop
-//! request, a HLT, the ION delay or a limit. While the CPU is
-//! halted, `run` with a time limit moves time forward from event to event, so devices finish
-//! what they were doing (a printer completing a character) as they would on the real machine.
+//! request, a HLT, the ION delay or a limit. While the CPU is halted, `run` with a time limit
+//! moves time forward from event to event, so devices finish what they were doing (a printer
+//! completing a character) as they would on the real machine.
 
 mod idle;
 mod io;
