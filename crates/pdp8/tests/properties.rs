@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::TestDevice;
+use common::{TestDevice, run_cycles};
 use pdp8::machine::{Machine, MachineOptions, RunLimit, StopReason};
 use pdp8::model::Model;
 use proptest::prelude::*;
@@ -84,13 +84,6 @@ fn run_fast(m: &mut Machine, n: u64) {
             StopReason::InstructionLimit => {}
             other => panic!("unexpected stop {other:?}"),
         }
-    }
-}
-
-/// Runs `n` instructions one memory cycle at a time.
-fn run_cycles(m: &mut Machine, n: u64) {
-    while m.instructions() < n || m.next_major_state() != pdp8::model::MajorState::Fetch {
-        m.single_step();
     }
 }
 

@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::TestDevice;
+use common::{TestDevice, run_cycles};
 use pdp8::machine::{Machine, MachineOptions, RunLimit, StopReason};
-use pdp8::model::{MajorState, Model};
+use pdp8::model::Model;
 
 /// Programs with their instruction at 7777, each looping back to it through `JMP I 3`
 /// (0003 holds 7777).
@@ -130,12 +130,6 @@ fn run_fast(m: &mut Machine, n: u64, chunk: u64) {
             m.run(RunLimit::instructions(left)),
             StopReason::InstructionLimit
         );
-    }
-}
-
-fn run_cycles(m: &mut Machine, n: u64) {
-    while m.instructions() < n || m.next_major_state() != MajorState::Fetch {
-        m.single_step();
     }
 }
 

@@ -3,7 +3,7 @@
 
 use pdp8::device::{Bus, Device, IotResult, Pulses};
 use pdp8::machine::{Machine, MachineOptions};
-use pdp8::model::Model;
+use pdp8::model::{MajorState, Model};
 use pdp8::time::Nanos;
 
 /// A PDP-8/I with `image` loaded, PC at `pc`, started (RUN set, AC/L clear).
@@ -25,6 +25,14 @@ pub fn eae_machine(image: &[(u16, u16)], pc: u16) -> Machine {
     m.load_address(pc);
     m.start();
     m
+}
+
+/// Runs `m` one memory cycle at a time until `n` instructions have run and the next cycle is
+/// a fetch (the reference the faster paths are compared with).
+pub fn run_cycles(m: &mut Machine, n: u64) {
+    while m.instructions() < n || m.next_major_state() != MajorState::Fetch {
+        m.single_step();
+    }
 }
 
 /// One IOT as the test device saw it.
