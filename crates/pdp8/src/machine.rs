@@ -10,9 +10,9 @@
 //! The hot loop keeps the registers in locals, compares the time with one cached "next stop"
 //! (the earliest of the next event and the time limit) per instruction, delivers due events
 //! itself in the order above, and only returns to `run` for an interrupt, a device's stop
-//! request, a HLT, the ION delay or a limit. While the CPU is
-//! halted, `run` with a time limit moves time forward from event to event, so devices finish
-//! what they were doing (a printer completing a character) as they would on the real machine.
+//! request, a HLT, the ION delay or a limit. While the CPU is halted, `run` with a time limit
+//! moves time forward from event to event, so devices finish what they were doing (a printer
+//! completing a character) as they would on the real machine.
 
 mod idle;
 mod io;
@@ -942,6 +942,7 @@ impl Machine {
                 }
             }
         }
+        // PC may be 10000 (see `cpu::WRAP`): masked once, for the store and the lamps below.
         regs.pc &= WORD_MASK;
         regs.store(cpu);
         self.now = now;
@@ -952,7 +953,7 @@ impl Machine {
         // instruction limit they show the word about to be fetched, a sample of a running
         // machine's flickering lamps rather than a stale word from the run's start.
         self.cycle.ma = regs.pc;
-        self.cycle.mb = mem[usize::from(regs.pc & WORD_MASK)];
+        self.cycle.mb = mem[usize::from(regs.pc)];
         self.cycle.ir = ended_by.unwrap_or(self.cycle.mb);
         self.cycle.lamp = MajorState::Fetch;
         if let Some(hlt) = ended_by.filter(|w| w >> 9 == 7) {
